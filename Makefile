@@ -1,0 +1,30 @@
+# Newcomer entry points. Each target builds its own virtual environment in .venv first.
+PYTHON ?= python3.11
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: evaluate test setup lint bench clean
+
+$(STAMP): pyproject.toml constraints.txt
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -c constraints.txt -e ".[train,dev]"
+	touch $(STAMP)
+
+setup: $(STAMP)
+
+evaluate: $(STAMP)
+	$(BIN)/washenv spin
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -q
+
+lint: $(STAMP)
+	$(BIN)/ruff check washenv agents tests benchmarks
+
+bench: $(STAMP)
+	$(BIN)/washenv bench
+
+clean:
+	rm -rf $(VENV) results

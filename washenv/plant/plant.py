@@ -1,0 +1,266 @@
+"""The plant: one PyBullet client running the machine through a spin profile.
+
+``Plant`` owns the world, the suspension laws, the step motor, the IMU and the ground
+truth. It advances in physics steps of ``sim.dt`` and is driven by level commands. A
+world is built once per (parameters, load); ``reset`` restores a saved state instead of
+rebuilding, and only re-randomises what the seed controls (the drum's starting angle
+and the IMU's biases).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pybullet as pb
+
+from washenv.loads import LoadSpec
+from washenv.params import MachineParams
+from washenv.plant.actuator import StepMotor
+from washenv.plant.kinematics import Vec, cross, quat_to_mat, rot, rot_t
+from washenv.plant.suspension import BodyState, Suspension, SuspensionOutput
+from washenv.plant.truth import GroundTruth
+from washenv.plant.world import WorldIds, build_world
+from washenv.profiles import SpinProfile
+from washenv.sensors import Imu, ImuSample
+
+SETTLE_SECONDS = 1.5
+SETTLE_DAMPING = (2000.0, 100.0)  # N s/m, N m s/rad: about critical for the 3-7 Hz modes
+
+
+class PlantUnstable(RuntimeError):
+    """The integration blew up: a body's state is not finite or moves impossibly fast."""
+
+
+@dataclass
+class PlantState:
+    """A snapshot of the plant after a step, for observations and info."""
+
+    t: float
+    levels: tuple[int, int]
+    drum_rpm: float
+    suspension: SuspensionOutput
+    truth: GroundTruth
+    imu_samples: list[ImuSample] = field(default_factory=list)
+
+
+class Plant:
+    def __init__(self, params: MachineParams, load: LoadSpec,
+                 profile: SpinProfile, *, client: int | None = None) -> None:
+        self.params = params
+        self.load = load
+        self.profile = profile
+        self.dt = params.sim.dt
+        self.foot_mu = load.foot_mu if load.foot_mu is not None else params.cabinet.foot_mu
+        self._owns_client = client is None
+        self.client = pb.connect(pb.DIRECT) if client is None else client
+        try:
+            self.ids: WorldIds = build_world(self.client, params, load, self.foot_mu)
+            self.suspended_mass = params.suspended_mass(load.laundry_mass) + load.unbalance_mass
+            self.total_mass = self.suspended_mass + params.cabinet.mass
+            self.suspension = Suspension(params, self.ids.cab_com, self.ids.tub_com,
+                                         self.suspended_mass * params.sim.gravity)
+            self.motor = StepMotor(params.actuator)
+            self.imu = Imu(params.imu, self.dt, np.random.default_rng(0))
+            self._settle()
+            self._saved_state = pb.saveState(physicsClientId=self.client)
+        except Exception:
+            self.close()
+            raise
+        self.reset(np.random.default_rng(0))
+
+    # ------------------------------------------------------------------ lifecycle
+    def _settle(self) -> None:
+        """Let the feet and the suspension take their static load with the drum at rest."""
+        kw = {"physicsClientId": self.client}
+        ids = self.ids
+        pb.setJointMotorControl2(ids.tub, ids.drum_joint, pb.VELOCITY_CONTROL, targetVelocity=0.0,
+                                 force=self.params.drum.motor_torque_limit, **kw)
+        # Dampers released and a temporary, near-critical viscous link between tub and
+        # cabinet: the tub then converges to its elastic equilibrium (with friction it would
+        # stick wherever it happened to stop, and without damping it would still ring).
+        c_lin, c_rot = SETTLE_DAMPING
+        for _ in range(int(round(SETTLE_SECONDS / self.dt))):
+            cab, tub = self._read_bodies()
+            out = self.suspension.compute(cab, tub, 0.0, 0.0)
+            r = (tub.pos[0] - cab.pos[0], tub.pos[1] - cab.pos[1], tub.pos[2] - cab.pos[2])
+            vc = cross(cab.omega, r)
+            f = tuple(-c_lin * (tub.vel[i] - cab.vel[i] - vc[i]) for i in range(3))
+            tq = tuple(-c_rot * (tub.omega[i] - cab.omega[i]) for i in range(3))
+            arm = cross(r, f)
+            out.tub_force = tuple(out.tub_force[i] + f[i] for i in range(3))
+            out.tub_torque = tuple(out.tub_torque[i] + tq[i] for i in range(3))
+            out.cab_force = tuple(out.cab_force[i] - f[i] for i in range(3))
+            out.cab_torque = tuple(out.cab_torque[i] - tq[i] - arm[i] for i in range(3))
+            self._apply(cab, tub, out)
+            pb.stepSimulation(**kw)
+        # Start the episode from rest: velocities zeroed, the poses the settle reached.
+        for body in (ids.cabinet, ids.tub):
+            pb.resetBaseVelocity(body, (0, 0, 0), (0, 0, 0), **kw)
+        pb.resetJointState(ids.tub, ids.drum_joint, 0.0, 0.0, **kw)
+
+    def reset(self, rng: np.random.Generator, initial_level: int = 0) -> PlantState:
+        kw = {"physicsClientId": self.client}
+        pb.restoreState(self._saved_state, **kw)
+        ids = self.ids
+        self.drum_angle0 = float(rng.uniform(0.0, 2 * math.pi))
+        omega0 = self.profile.rad_s_at(0.0)
+        pb.resetJointState(ids.tub, ids.drum_joint, self.drum_angle0, omega0, **kw)
+        self.t = 0.0
+        self.step_count = 0
+        self.motor.reset(initial_level)
+        self.levels = self.motor.update(0.0)
+        cab, tub = self._read_bodies()
+        self.truth = GroundTruth(self.ids, cab)
+        first = self.imu.reset(rng)
+        n = self.imu.block_length
+        self._gyro_buf = np.zeros((n, 3))
+        self._accel_buf = np.zeros((n, 3))
+        self._buf_i = 0
+        self._prev_imu_vel = self._imu_point_velocity(cab)
+        self.imu_samples: list[ImuSample] = [first]
+        self.last_output = self.suspension.compute(cab, tub, *self._force_limits())
+        return self.snapshot([first])
+
+    def close(self) -> None:
+        if getattr(self, "client", None) is not None and self._owns_client:
+            try:
+                pb.disconnect(physicsClientId=self.client)
+            except pb.error:
+                pass
+        self.client = None  # type: ignore[assignment]
+
+    def __del__(self) -> None:
+        self.close()
+
+    # ------------------------------------------------------------------ stepping
+    def command(self, left: int, right: int | None = None) -> None:
+        self.motor.command(self.t, left, right)
+
+    def advance(self, duration: float) -> PlantState:
+        """Run ``duration`` seconds of physics (rounded to whole steps)."""
+        n = max(1, int(round(duration / self.dt)))
+        new_samples: list[ImuSample] = []
+        kw = {"physicsClientId": self.client}
+        ids = self.ids
+        dt = self.dt
+        torque = self.params.drum.motor_torque_limit
+        max_speed = self.params.sim.max_body_speed
+        for _ in range(n):
+            self.levels = self.motor.update(self.t)
+            cab, tub = self._read_bodies()
+            out = self.suspension.compute(cab, tub, *self._force_limits())
+            self._apply(cab, tub, out)
+            pb.setJointMotorControl2(ids.tub, ids.drum_joint, pb.VELOCITY_CONTROL,
+                                     targetVelocity=self.profile.rad_s_at(self.t + dt),
+                                     force=torque, **kw)
+            pb.stepSimulation(**kw)
+            self.t += dt
+            self.step_count += 1
+            cab, tub = self._read_bodies()
+            for v in (cab.vel, tub.vel):
+                s = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
+                if not s < max_speed * max_speed:  # also catches NaN
+                    raise PlantUnstable(
+                        f"body speed {math.sqrt(s) if s == s else s} m/s exceeds "
+                        f"sim.max_body_speed = {max_speed} m/s at t = {self.t:.3f} s")
+            self.last_output = out
+            self.truth.update(cab, out, dt)
+            self._record_imu(cab, new_samples)
+        self.imu_samples.extend(new_samples)
+        return self.snapshot(new_samples)
+
+    def snapshot(self, samples: list[ImuSample]) -> PlantState:
+        return PlantState(self.t, self.levels, self.drum_rpm(), self.last_output, self.truth,
+                          samples)
+
+    def drum_rpm(self) -> float:
+        w = pb.getJointState(self.ids.tub, self.ids.drum_joint, physicsClientId=self.client)[1]
+        return w * 30.0 / math.pi
+
+    # ------------------------------------------------------------------ internals
+    def _force_limits(self) -> tuple[float, float]:
+        if self.params.sim.suspension_locked:
+            return 0.0, 0.0
+        return self.params.damper.force_limits(*self.levels)
+
+    def _read_bodies(self) -> tuple[BodyState, BodyState]:
+        kw = {"physicsClientId": self.client}
+        ids = self.ids
+        cp, cq = pb.getBasePositionAndOrientation(ids.cabinet, **kw)
+        cv, cw = pb.getBaseVelocity(ids.cabinet, **kw)
+        tp, tq = pb.getBasePositionAndOrientation(ids.tub, **kw)
+        tv, tw = pb.getBaseVelocity(ids.tub, **kw)
+        return (BodyState(cp, quat_to_mat(cq), cv, cw), BodyState(tp, quat_to_mat(tq), tv, tw))
+
+    def _apply(self, cab: BodyState, tub: BodyState, out: SuspensionOutput) -> None:
+        if self.params.sim.suspension_locked:
+            return
+        kw = {"physicsClientId": self.client}
+        ids = self.ids
+        pb.applyExternalForce(ids.tub, -1, out.tub_force, tub.pos, pb.WORLD_FRAME, **kw)
+        pb.applyExternalTorque(ids.tub, -1, out.tub_torque, pb.WORLD_FRAME, **kw)
+        if not self.params.sim.cabinet_fixed:
+            pb.applyExternalForce(ids.cabinet, -1, out.cab_force, cab.pos, pb.WORLD_FRAME, **kw)
+            pb.applyExternalTorque(ids.cabinet, -1, out.cab_torque, pb.WORLD_FRAME, **kw)
+
+    def _imu_point_velocity(self, cab: BodyState) -> Vec:
+        r = rot(cab.mat, self.ids.imu_local)
+        w = cross(cab.omega, r)
+        return (cab.vel[0] + w[0], cab.vel[1] + w[1], cab.vel[2] + w[2])
+
+    def _record_imu(self, cab: BodyState, new_samples: list[ImuSample]) -> None:
+        v = self._imu_point_velocity(cab)
+        pv = self._prev_imu_vel
+        inv_dt = 1.0 / self.dt
+        g = self.params.sim.gravity
+        # Specific force: acceleration minus gravity, so a sensor at rest reads +1 g on z.
+        a = ((v[0] - pv[0]) * inv_dt, (v[1] - pv[1]) * inv_dt, (v[2] - pv[2]) * inv_dt + g)
+        self._prev_imu_vel = v
+        i = self._buf_i
+        self._gyro_buf[i] = rot_t(cab.mat, cab.omega)
+        self._accel_buf[i] = rot_t(cab.mat, a)
+        i += 1
+        if i == len(self._gyro_buf):
+            new_samples.append(self.imu.process(self._gyro_buf, self._accel_buf))
+            i = 0
+        self._buf_i = i
+
+    # ------------------------------------------------------------------ analysis helpers
+    def mechanical_energy(self) -> float:
+        """Kinetic + gravitational + elastic energy of the suspended system (J).
+
+        Meant for the conservation test (cabinet fixed, no friction); foot-contact
+        energy is not included.
+        """
+        kw = {"physicsClientId": self.client}
+        ids = self.ids
+        g = self.params.sim.gravity
+        cab, tub = self._read_bodies()
+        energy = self.suspension.elastic_energy(cab, tub)
+        tp = self.params.tub
+        energy += 0.5 * tp.mass * sum(v * v for v in tub.vel)
+        w_local = rot_t(tub.mat, tub.omega)
+        energy += 0.5 * sum(i * w * w for i, w in zip(tp.inertia, w_local, strict=True))
+        energy += tp.mass * g * tub.pos[2]
+        drum = self.ids.drum
+        links = [(ids.drum_joint, drum.mass, drum.inertia)]
+        links += [(ids.drum_joint + 1 + i, m, (0.0, 0.0, 0.0))
+                  for i, m in enumerate(drum.lump_masses)]
+        for link, m, inertia in links:
+            ls = pb.getLinkState(ids.tub, link, computeLinkVelocity=1, **kw)
+            pos, quat, vel, omega = ls[0], ls[1], ls[6], ls[7]
+            energy += 0.5 * m * sum(v * v for v in vel) + m * g * pos[2]
+            w_local = rot_t(quat_to_mat(quat), omega)
+            energy += 0.5 * sum(i * w * w for i, w in zip(inertia, w_local, strict=True))
+        if not self.params.sim.cabinet_fixed:
+            cp = self.params.cabinet
+            energy += 0.5 * cp.mass * sum(v * v for v in cab.vel) + cp.mass * g * cab.pos[2]
+            w_local = rot_t(cab.mat, cab.omega)
+            energy += 0.5 * sum(i * w * w for i, w in zip(cp.principal_inertia(), w_local,
+                                                          strict=True))
+        return energy
+
+    def body_states(self) -> tuple[BodyState, BodyState]:
+        return self._read_bodies()

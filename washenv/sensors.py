@@ -1,0 +1,243 @@
+"""An MPU-6050-like IMU on the cabinet, fed block-wise with the true kinematics.
+
+The physics runs at ``dt`` (1 ms by default) and the host reads the sensor every
+``sample_period`` (the paper's 300 ms). The plant buffers the true angular velocity and
+specific force of the IMU point, one row per physics step, and hands :class:`Imu` one
+block of ``n = round(sample_period / dt)`` rows per host sample, so the sensor costs one
+vectorised call per host sample instead of one Python call per physics step.
+
+Chain, per physics-rate row, for the 3 gyro and the 3 accelerometer channels at once:
+
+1. White noise and a per-episode bias are added. The noise std is
+   ``density * sqrt(1 / (2 dt))``: the datasheet density spread over the Nyquist band of
+   the physics rate, so that after the DLPF the noise the host sees depends on the
+   density and the cutoff, not on the choice of ``dt``. The bias stands for the residual
+   error after a start-up calibration and is drawn once per :meth:`Imu.reset`.
+2. The on-chip digital low-pass filter (DLPF), modelled as a 2nd-order Butterworth at
+   ``dlpf_hz`` sampled at ``1 / dt``. Its state is carried across blocks, so feeding
+   consecutive blocks is the same as filtering one long record.
+3. Saturation at the full-scale range and quantisation to the 16-bit ADC, in two's
+   complement codes (-2^15 .. 2^15 - 1), i.e. the top code is one LSB below full scale.
+4. Host decimation: the host value of a period is the MEAN of the block's codes. Picking
+   one sample out of 300 would alias everything above 1.67 Hz (the drum runs at 3 to
+   15 Hz) into the 300 ms record; the mean is a box filter with nulls at multiples of
+   1/T, and it also averages the noise and dithers the quantisation below one LSB.
+
+What the controller gets is what the paper's pipeline reports: theta, the angle obtained
+by integrating the host-read rate (``theta_k = theta_{k-1} + rate_k T``), and alpha, its
+backward difference (``alpha_k = (rate_k - rate_{k-1}) / T``). Integrating a gyro makes
+any residual bias a ramp: ``b t``, i.e. 0.05 deg/s is 60 deg after 20 minutes, whereas
+the white noise only random-walks (0.005 deg/s/sqrt(Hz) is 0.2 deg after 20 minutes).
+A cabinet that stands on its feet cannot tilt by tens of degrees, so the paper's
+uncontrolled +/-60 deg in theta_x is most plausibly this drift, and the simulator
+reproduces it by construction rather than hiding it.
+
+All randomness comes from the ``numpy.random.Generator`` given to the constructor or to
+the last :meth:`Imu.reset`, so a seeded reset reproduces an episode bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.signal import butter, lfilter, lfilter_zi
+
+from washenv.params import ImuParams
+
+__all__ = ["ImuSample", "Imu"]
+
+_RAD2DEG = 180.0 / math.pi
+# The accelerometer is calibrated so that it reads 1 g at rest in the simulated world;
+# 9.81 is SimParams.gravity's default. Pass ``g_ms2`` when the world uses another value.
+DEFAULT_G_MS2 = 9.81
+
+
+@dataclass(frozen=True)
+class ImuSample:
+    """One host-rate sample; arrays are read-only (3,) float64, axes x, y, z."""
+
+    t: float  # time of the sample (end of its block), s
+    theta_deg: np.ndarray  # integrated gyro rate (the paper's theta), deg
+    alpha_dps2: np.ndarray  # backward difference of the rate (the paper's alpha), deg/s^2
+    rate_dps: np.ndarray  # host-read gyro rate of this period, deg/s
+    accel_g: np.ndarray  # host-read accelerometer (specific force) of this period, g
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a
+
+
+class Imu:
+    """Block-based MPU-6050-like IMU: see the module docstring for the chain."""
+
+    def __init__(self, params: ImuParams, dt: float, rng: np.random.Generator, *,
+                 g_ms2: float = DEFAULT_G_MS2) -> None:
+        if not isinstance(params, ImuParams):
+            raise ValueError(f"params = {params!r}: must be an ImuParams")
+        if not (isinstance(dt, int | float) and math.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt = {dt!r}: must be a finite number > 0 (s)")
+        if not (isinstance(g_ms2, int | float) and math.isfinite(g_ms2) and g_ms2 > 0):
+            raise ValueError(f"g_ms2 = {g_ms2!r}: must be a finite number > 0 (m/s^2)")
+        # A tiny tolerance so that sample_period == dt, written as two float literals
+        # that differ in the last bit, still means one row per sample.
+        if params.sample_period < dt * (1.0 - 1e-9):
+            raise ValueError(f"imu.sample_period = {params.sample_period}: must be >= dt = {dt}"
+                             " (the host cannot sample faster than the physics)")
+        nyquist = 0.5 / dt
+        if params.dlpf_hz >= nyquist:
+            raise ValueError(f"imu.dlpf_hz = {params.dlpf_hz}: must be below the physics "
+                             f"Nyquist frequency 1/(2 dt) = {nyquist:g} Hz")
+        self._params = params
+        self._dt = float(dt)
+        self._n = max(1, round(params.sample_period / dt))
+        self._g = float(g_ms2)
+
+        # Channels 0-2 gyro (deg/s), 3-5 accelerometer (g), stacked channel-major (6, n) so
+        # that each stage is one numpy call and the filter and the mean run along
+        # contiguous memory. The chain works in ADC codes (LSB units) throughout: the
+        # filter is linear, so scaling before it instead of after saves a pass.
+        half = 2 ** (params.adc_bits - 1)
+        self._lsb = np.array([params.gyro_range_dps / half] * 3
+                             + [params.accel_range_g / half] * 3)
+        inv_lsb = 1.0 / self._lsb
+        to_units = np.array([_RAD2DEG] * 3 + [1.0 / self._g] * 3)
+        self._si_to_code = (to_units * inv_lsb)[:, None]
+        nyq_bw = 1.0 / (2.0 * self._dt)
+        noise_std = np.array([params.gyro_noise_density] * 3
+                             + [params.accel_noise_density] * 3) * math.sqrt(nyq_bw)
+        self._noise_code = (noise_std * inv_lsb)[:, None]
+        self._has_noise = bool(np.any(noise_std > 0))
+        self._bias_std = np.array([params.gyro_bias_std_dps] * 3 + [params.accel_bias_std_g] * 3)
+        self._inv_lsb = inv_lsb
+        self._code_lo = float(-half)
+        self._code_hi = float(half - 1)
+        # A single 2nd-order section is well conditioned in (b, a) form at these ratios, and
+        # lfilter is ~4x cheaper per call than sosfilt, which matters at one call per sample.
+        b, a = butter(2, params.dlpf_hz, btype="low", fs=1.0 / self._dt)
+        self._b: np.ndarray = np.asarray(b, dtype=float)
+        self._a: np.ndarray = np.asarray(a, dtype=float)
+        self._zi_unit = lfilter_zi(self._b, self._a)  # steady state for a unit input
+        self._rest = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 1.0])  # at rest: 1 g up on z
+        self.reset(rng)
+
+    # ----------------------------------------------------------------- properties
+    @property
+    def params(self) -> ImuParams:
+        return self._params
+
+    @property
+    def dt(self) -> float:
+        return self._dt
+
+    @property
+    def block_length(self) -> int:
+        """Physics steps per host sample, round(sample_period / dt), >= 1."""
+        return self._n
+
+    @property
+    def period(self) -> float:
+        """The effective host period block_length * dt (s), which theta integrates over."""
+        return self._n * self._dt
+
+    @property
+    def filter_ba(self) -> tuple[np.ndarray, np.ndarray]:
+        """The DLPF's (b, a) coefficients at the physics rate (copies)."""
+        return self._b.copy(), self._a.copy()
+
+    @property
+    def gyro_bias_dps(self) -> np.ndarray:
+        """This episode's gyro bias, deg/s (copy)."""
+        return self._bias[:3].copy()
+
+    @property
+    def accel_bias_g(self) -> np.ndarray:
+        """This episode's accelerometer bias, g (copy)."""
+        return self._bias[3:].copy()
+
+    @property
+    def time(self) -> float:
+        return self._steps * self._dt
+
+    # ----------------------------------------------------------------- episode
+    def reset(self, rng: np.random.Generator) -> ImuSample:
+        """Start an episode: new biases from ``rng``, which also feeds the noise from now on.
+
+        The DLPF starts in the steady state of a sensor at rest (zero rate, 1 g up, plus
+        the bias): a real IMU has been powered long before the spin starts, and a filter
+        started from zero would show a spurious 0 -> 1 g step in the first sample.
+        """
+        if not isinstance(rng, np.random.Generator):
+            raise ValueError(f"rng = {rng!r}: must be a numpy.random.Generator")
+        self._rng = rng
+        self._bias = rng.standard_normal(6) * self._bias_std
+        self._bias_code = (self._bias * self._inv_lsb)[:, None]
+        # lfilter's zi for axis=-1 of a (6, n) input has shape (channels, order).
+        rest_code = (self._rest + self._bias) * self._inv_lsb
+        self._zi = rest_code[:, None] * self._zi_unit[None, :]
+        self._theta = np.zeros(3)
+        self._prev_rate = np.zeros(3)
+        self._steps = 0
+        return ImuSample(t=0.0, theta_deg=_frozen(np.zeros(3)), alpha_dps2=_frozen(np.zeros(3)),
+                         rate_dps=_frozen(np.zeros(3)),
+                         accel_g=_frozen(self._rest[3:].copy()))
+
+    def process(self, gyro_rad_s: np.ndarray, specific_force: np.ndarray) -> ImuSample:
+        """Consume one block of true kinematics (n rows of physics steps), return a sample.
+
+        ``gyro_rad_s``: (n, 3) true angular velocity in the cabinet frame, rad/s.
+        ``specific_force``: (n, 3) true specific force in the cabinet frame, m/s^2
+        ((0, 0, +g) at rest). ``n`` is normally :attr:`block_length`; any n >= 1 works
+        and the sample then covers n * dt.
+        """
+        gyro = np.asarray(gyro_rad_s, dtype=float)
+        sf = np.asarray(specific_force, dtype=float)
+        if gyro.ndim != 2 or gyro.shape[1] != 3 or gyro.shape[0] < 1:
+            raise ValueError(f"gyro_rad_s: shape {gyro.shape}, must be (n, 3) with n >= 1")
+        if sf.shape != gyro.shape:
+            raise ValueError(f"specific_force: shape {sf.shape}, must equal gyro_rad_s's "
+                             f"{gyro.shape}")
+        n = gyro.shape[0]
+
+        x = np.empty((6, n))
+        x[:3] = gyro.T
+        x[3:] = sf.T
+        x *= self._si_to_code
+        if self._has_noise:
+            z = self._rng.standard_normal((6, n))
+            z *= self._noise_code
+            x += z
+        x += self._bias_code
+        y, zi = lfilter(self._b, self._a, x, axis=-1, zi=self._zi)
+        # Every coefficient of the IIR DLPF is non-zero, so a NaN or inf anywhere in the
+        # block (or a finite value that overflows) ends up in its state: checking 12 numbers
+        # here replaces two passes over the inputs. The state is committed only after.
+        if not math.isfinite(float(np.add.reduce(zi, axis=None))):
+            self._raise_non_finite(gyro, sf)
+        self._zi = zi
+        np.rint(y, out=y)
+        np.minimum(y, self._code_hi, out=y)  # two ufuncs are cheaper than np.clip here
+        np.maximum(y, self._code_lo, out=y)
+        host = np.add.reduce(y, axis=1) * (self._lsb / n)
+
+        period = n * self._dt
+        rate = host[:3]  # views of a fresh array, so they may be handed out read-only
+        alpha = (rate - self._prev_rate) * (1.0 / period)
+        # A new array each time (never in place), so the sample may share it read-only.
+        self._theta = _frozen(self._theta + rate * period)
+        self._prev_rate = rate
+        self._steps += n
+        return ImuSample(t=self._steps * self._dt, theta_deg=self._theta,
+                         alpha_dps2=_frozen(alpha), rate_dps=_frozen(rate),
+                         accel_g=_frozen(host[3:]))
+
+    @staticmethod
+    def _raise_non_finite(gyro: np.ndarray, sf: np.ndarray) -> None:
+        if not np.isfinite(gyro).all():
+            raise ValueError("gyro_rad_s: contains NaN or inf")
+        if not np.isfinite(sf).all():
+            raise ValueError("specific_force: contains NaN or inf")
+        raise ValueError("gyro_rad_s, specific_force: values so large that the sensor model "
+                         "overflows (|value| ~ 1e300)")
