@@ -47,14 +47,13 @@ class PlantState:
 
 class Plant:
     def __init__(self, params: MachineParams, load: LoadSpec,
-                 profile: SpinProfile, *, client: int | None = None) -> None:
+                 profile: SpinProfile, *, gui: bool = False) -> None:
         self.params = params
         self.load = load
         self.profile = profile
         self.dt = params.sim.dt
         self.foot_mu = load.foot_mu if load.foot_mu is not None else params.cabinet.foot_mu
-        self._owns_client = client is None
-        self.client = pb.connect(pb.DIRECT) if client is None else client
+        self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
         try:
             self.ids: WorldIds = build_world(self.client, params, load, self.foot_mu)
             self.suspended_mass = params.suspended_mass(load.laundry_mass) + load.unbalance_mass
@@ -124,7 +123,7 @@ class Plant:
         return self.snapshot([first])
 
     def close(self) -> None:
-        if getattr(self, "client", None) is not None and self._owns_client:
+        if getattr(self, "client", None) is not None:
             try:
                 pb.disconnect(physicsClientId=self.client)
             except pb.error:

@@ -1,0 +1,228 @@
+"""washenv/SpinCycle-v0: registration, spaces, API checks, determinism, errors, metrics."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from washenv import metrics
+from washenv.envs.spin_cycle_v0 import SpinCycleEnv
+from washenv.loads import LoadSpec, UnbalanceLump
+
+SHORT = {"ramp": {"start_rpm": 200, "end_rpm": 400, "duration": 3.0}}
+
+
+def make(**kw):
+    kw.setdefault("profile", SHORT)
+    return gym.make("washenv/SpinCycle-v0", **kw)
+
+
+def test_module_id_form_registers_without_prior_import():
+    code = ("import gymnasium as gym, sys; env = gym.make('washenv:washenv/SpinCycle-v0'); "
+            "print(env.action_space, 'torch' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
+                         text=True).stdout
+    assert "Discrete(12)" in out and out.strip().endswith("False")
+
+
+def test_import_washenv_imports_neither_torch_nor_pybullet():
+    code = "import sys, washenv; print('torch' in sys.modules, 'pybullet' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
+                         text=True).stdout
+    assert out.split() == ["False", "False"]
+
+
+def test_gymnasium_env_checker_passes_without_warnings():
+    from gymnasium.utils.env_checker import check_env
+
+    env = SpinCycleEnv(profile=SHORT)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env, skip_render_check=True)
+    env.close()
+
+
+def test_sb3_env_checker_passes_without_warnings():
+    from stable_baselines3.common.env_checker import check_env
+
+    env = SpinCycleEnv(profile=SHORT, control_period=0.3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env, warn=True)
+    env.close()
+
+
+def _rollout(env, seed: int, n: int = 5):
+    obs, _ = env.reset(seed=seed)
+    env.action_space.seed(seed)
+    out = [obs]
+    rewards = []
+    for _ in range(n):
+        obs, r, term, trunc, _ = env.step(env.action_space.sample())
+        out.append(obs)
+        rewards.append(r)
+        if term or trunc:
+            break
+    return np.array(out), np.array(rewards)
+
+
+def test_determinism_rollout():
+    """In the style of Gymnasium's test_env_determinism_rollout."""
+    env_1, env_2 = make(), make()
+    o1, r1 = _rollout(env_1, 42)
+    o2, r2 = _rollout(env_2, 42)
+    assert np.array_equal(o1, o2) and np.array_equal(r1, r2)
+    o3, _ = _rollout(env_1, 43)
+    assert not np.array_equal(o1, o3)
+    env_1.close()
+    env_2.close()
+
+
+def test_spaces_names_and_info():
+    env = make(history=3, raw_imu=True)
+    obs, info = env.reset(seed=0)
+    names = env.unwrapped.observation_names
+    assert len(names) == obs.shape[0] == 3 * 12 + 4
+    assert names[-4:] == ["drum_rpm", "level_left", "level_right", "phase"]
+    assert "theta_x" in names and "alpha_z[t-2]" in names
+    obs, r, term, trunc, info = env.step(5)
+    for key in ("level", "drum_rpm", "J", "G", "omega_walk_paper_rpm", "omega_walk_measured_rpm",
+                "damper_force_n", "slip_mm", "lift_off_s", "excursion_mm", "reward_terms"):
+        assert key in info
+    assert obs.dtype == np.float32 and env.observation_space.contains(obs)
+    assert info["J"] == pytest.approx(metrics.vibration_j(info["theta_deg"], info["alpha_dps2"]))
+    cfg = env.unwrapped.resolved_config()
+    assert cfg["params"]["spring"]["stiffness"] == env.unwrapped.params.spring.stiffness
+    env.close()
+
+
+def test_truncated_at_profile_end_with_episode_summary():
+    env = make(control_period=0.6)
+    env.reset(seed=1)
+    steps = 0
+    while True:
+        _, _, term, trunc, info = env.step(0)
+        steps += 1
+        if term or trunc:
+            break
+    assert trunc and not term and steps == 5
+    ep = info["episode"]
+    assert ep["n_samples"] == 10
+    for k in metrics.SIGNALS:
+        assert math.isfinite(ep[f"J_v_{k}"])
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(0)
+    env.close()
+
+
+def test_walking_machine_terminates():
+    load = LoadSpec(laundry_mass=0.5, lumps=(UnbalanceLump(mass=2.5, radius=0.24, axial=1.0),),
+                    foot_mu=0.1)
+    env = make(load=load, profile={"constant": {"rpm": 900, "duration": 20.0}}, max_walk=0.005)
+    env.reset(seed=0)
+    for _ in range(40):
+        _, _, term, trunc, info = env.step(11)
+        if term or trunc:
+            break
+    assert term and set(info["termination"]) & {"walked", "lift_off", "tub_strike"}
+    assert "episode" in info
+    env.close()
+
+
+def test_unstable_simulation_is_reported_not_returned_as_numbers():
+    # 1e7 N m/rad on the tub's ~1.3 kg m^2: omega dt = 2.8, past explicit stability.
+    env = make(overrides={"gasket.rotational_stiffness": [1e7, 1e7, 1e7]})
+    obs0, _ = env.reset(seed=0)
+    obs, r, term, trunc, info = env.step(0)  # detected within this one control step
+    assert term and not trunc and info["unstable"] and r == 0.0
+    assert "max_body_speed" in info["unstable_reason"]
+    assert np.all(np.isfinite(obs)) and info["episode"]["unstable"]
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(0)
+    env.close()
+
+
+def test_bad_input_is_refused_clearly():
+    with pytest.raises(TypeError, match="unknown argument.*allowed"):
+        SpinCycleEnv(colour="blue")
+    with pytest.raises(ValueError, match="reward"):
+        SpinCycleEnv(reward="happiness")
+    with pytest.raises(ValueError, match="control_period"):
+        SpinCycleEnv(control_period=0.00025)
+    with pytest.raises(ValueError, match="render_mode"):
+        SpinCycleEnv(render_mode="ascii")
+    with pytest.raises(ValueError, match="cabinet.mass"):
+        SpinCycleEnv(overrides={"cabinet.mass": -3})
+    env = make()
+    with pytest.raises(RuntimeError, match="reset"):
+        env.unwrapped.step(0)
+    env.reset(seed=0)
+    for bad in (12, -1, 2.5, np.float32(3), "3", [1, 2]):
+        with pytest.raises(ValueError, match="action"):
+            env.unwrapped.step(bad)
+    env.close()
+    side = make(per_side=True)
+    assert side.action_space == gym.spaces.MultiDiscrete([12, 12])
+    side.reset(seed=0)
+    _, _, _, _, info = side.step(np.array([11, 0]))
+    with pytest.raises(ValueError, match="action"):
+        side.unwrapped.step(np.array([1.0, 2.0]))
+    side.close()
+
+
+def test_paper_style_omega_walk_equals_eq19_by_hand():
+    env = make(preset="paper")
+    env.reset(seed=0)
+    _, _, _, _, info = env.step(0)
+    t = info["t"]
+    p3 = 0.1 * math.sin(5 * t)
+    s, c = math.sin(math.radians(55)), math.cos(math.radians(55))
+    a = -(120 + 112) * s - 2 * 250 * p3 * s
+    b = -(120 + 112) * c - 2 * 250 * p3 * c
+    num = 5 * (67 * 9.81 * 0.2 + 10 * 9.81 * 0.34 + a * 0.34) - b * 0.34
+    w = math.sqrt(num / (10 * 0.2 * 0.34 * math.sqrt(26)))
+    assert info["level"] == (0, 0)
+    assert info["omega_walk_paper_rpm"] == pytest.approx(w * 30 / math.pi, rel=1e-9)
+    assert 113 < info["omega_walk_paper_rpm"] < 127  # about 120 rpm at level 0
+    env.close()
+
+
+def test_rgb_array_render_returns_a_frame():
+    env = make(render_mode="rgb_array")
+    env.reset(seed=0)
+    frame = env.render()
+    assert frame.shape == (240, 320, 3) and frame.dtype == np.uint8 and frame.std() > 1.0
+    env.close()
+
+
+def test_async_vector_env_and_subproc_vec_env():
+    vec = gym.vector.AsyncVectorEnv([lambda: make() for _ in range(2)])
+    obs, _ = vec.reset(seed=[0, 1])
+    obs, rew, term, trunc, _ = vec.step(np.array([0, 11]))
+    assert obs.shape == (2, 16) and np.all(np.isfinite(rew))
+    vec.close()
+    from stable_baselines3.common.vec_env import SubprocVecEnv
+
+    sb = SubprocVecEnv([lambda: SpinCycleEnv(profile=SHORT) for _ in range(2)])
+    sb.seed(0)
+    obs = sb.reset()
+    obs, rew, done, infos = sb.step(np.array([3, 4]))
+    assert obs.shape == (2, 16) and len(infos) == 2
+    sb.close()
+
+
+def test_reset_option_fixes_the_load_and_rewards_are_selectable():
+    env = make(reward={"j_v": 1.0, "walk": 2.0})
+    load = LoadSpec(lumps=(UnbalanceLump(mass=0.9),), name="heavy")
+    env.reset(seed=0, options={"load": load})
+    _, r, _, _, info = env.step(0)
+    terms = info["reward_terms"]
+    assert r == pytest.approx(terms["j_v"] + 2 * terms["walk"])
+    assert info["load"] == "heavy"
+    env.close()

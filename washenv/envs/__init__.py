@@ -1,0 +1,1 @@
+"""Gymnasium environments of washenv, one file per version."""

@@ -1,0 +1,450 @@
+"""washenv/SpinCycle-v0: semi-active damper control of a washing machine's spin cycle."""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import pybullet as pb
+from gymnasium import spaces
+
+from washenv import metrics
+from washenv.loads import LoadSpec
+from washenv.params import N_LEVELS, MachineParams
+from washenv.plant import Plant, PlantUnstable
+from washenv.profiles import SpinProfile
+from washenv.rewards import j_v_term, resolve_weights, walk_term
+
+# Physical value = observation * scale. Measured on the default machine's 60 s ramp at
+# level 0: mean |theta| 0.02-0.8 deg (gyro-bias drift dominates), mean |alpha|
+# 0.03-0.15 deg/s^2, peaks about 4x the means; these scales put them at O(0.1-1).
+SIGNAL_SCALES: dict[str, float] = {
+    "theta_x": 2.0, "theta_y": 2.0, "theta_z": 2.0,
+    "alpha_x": 0.5, "alpha_y": 0.5, "alpha_z": 0.5,
+}
+RATE_SCALE = 5.0  # deg/s
+ACCEL_SCALE = 0.05  # g, after removing 1 g on z
+OBS_CLIP = 10.0
+
+
+@dataclass(frozen=True)
+class SpinCycleConfig:
+    """Everything the env was made with, resolved (``env.unwrapped.config``)."""
+
+    preset: str = "realistic"
+    load: LoadSpec | str = "default"
+    profile: SpinProfile = field(default_factory=SpinProfile.ramp)
+    control_period: float = 0.6
+    imu_period: float = 0.3
+    reward: dict[str, float] = field(default_factory=lambda: {"j_v": 1.0})
+    per_side: bool = False
+    history: int = 2
+    raw_imu: bool = False
+    max_walk: float = 0.05  # m of cabinet drift
+    max_lift_off: float = 0.5  # s of continuous lift-off
+    overrides: Mapping[str, Any] = field(default_factory=dict)
+
+
+class SpinCycleEnv(gym.Env):
+    """
+    ## Description
+    A front-loading washing machine runs its spin cycle: the drum follows a speed profile
+    (by default a ramp from 200 to 900 rpm in 60 s) while an unbalanced laundry load shakes
+    the suspended tub. The tub hangs from two preloaded springs and stands on two
+    semi-active friction dampers; the cabinet stands on four feet on a floor with Coulomb
+    friction, so it can slide ("walk") and lift a foot. The agent sets the dampers'
+    friction force level each control step, as in Yalcin & Erol, "Semiactive Vibration
+    Control for Horizontal Axis Washing Machine" (Shock and Vibration, 2015). It sees only
+    what the paper's controller sees: an MPU-6050-like IMU on the top-front panel, read
+    every ``imu_period`` seconds. The plant is a PyBullet multibody validated against
+    analysis (see the README).
+
+    ## Action Space
+    ``Discrete(12)``: the level of Table 1, 0 = stiffest (120 N left / 112 N right) to
+    11 = softest (16 N / 11 N). With ``per_side=True``, ``MultiDiscrete([12, 12])``
+    (left, right). A commanded level is reached through the step motor: after the
+    actuator's latency (0.3 s), one level per pulse at 20 levels/s.
+
+    ## Observation Space
+    ``Box(-10, 10, (n,), float32)``; names in ``env.unwrapped.observation_names``. For each
+    of the last ``history`` IMU samples (oldest first): ``theta_x, theta_y, theta_z``
+    (deg / 2) and ``alpha_x, alpha_y, alpha_z`` (deg/s^2 / 0.5); with ``raw_imu=True`` also
+    the gyro rates (deg/s / 5) and accelerations (g / 0.05, 1 g removed on z). Then
+    ``drum_rpm`` (rpm / 1000), ``level_left``, ``level_right`` (the actual level / 11)
+    and ``phase`` (fraction of the profile elapsed). Values are clipped to +-10. The
+    unscaled physical values are in ``info``.
+
+    ## Rewards
+    A weighted sum of terms (``reward``; see washenv.rewards): ``"j_v"`` (default, minus
+    the normalised |theta| and |alpha|), ``"j_omega"`` (the paper's walking margin with
+    commanded forces, krpm), ``"j_omega_measured"`` (the same from simulated forces),
+    ``"walk"`` (minus ground-truth slip in mm and lift-off time), ``"combined"``
+    (j_v + walk), or a mapping of weights. The terms of each step are in
+    ``info["reward_terms"]``.
+
+    ## Starting State
+    The machine at rest, the tub at its static equilibrium, the drum at the profile's
+    first speed at a random angle, the dampers at level 0, fresh IMU biases. Reset
+    restores a saved PyBullet state; a different load rebuilds the world.
+
+    ## Episode End
+    Truncated at the end of the spin profile. Terminated when the cabinet has walked
+    more than ``max_walk`` (m), a foot stays off the floor longer than ``max_lift_off``
+    (s), the tub strikes the cabinet (excursion beyond ``tub.clearance``) or the
+    simulation goes unstable (``info["unstable"] = True``; the observation stays finite).
+    The last step's info holds an ``episode`` summary: J_omega (paper and measured), J_v
+    per signal, slip, lift-off, maximum excursion.
+
+    ## Arguments
+    ``preset`` ("realistic" | "paper"), ``load`` (a LoadSpec, a mapping, a load-set name
+    from ``configs/loads/`` drawn per reset, or "default"), ``profile`` (a SpinProfile, a
+    mapping such as ``{"ramp": {"end_rpm": 1000}}``, or None), ``control_period`` (0.6 s;
+    0.1 s for RL), ``imu_period`` (0.3 s), ``reward``, ``per_side``, ``history`` (IMU
+    samples in the observation, default 2), ``raw_imu``, ``max_walk``, ``max_lift_off``,
+    ``overrides`` (any plant parameter, nested or dotted keys), ``render_mode``
+    ("rgb_array" | "human"). ``reset(options={"load": spec})`` fixes the next load.
+
+    ## Version History
+    * v0: initial release.
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
+
+    def __init__(self, *, preset: str = "realistic", load: LoadSpec | Mapping | str = "default",
+                 profile: SpinProfile | Mapping | None = None, control_period: float = 0.6,
+                 imu_period: float = 0.3, reward: str | Mapping[str, float] = "j_v",
+                 per_side: bool = False, history: int = 2, raw_imu: bool = False,
+                 max_walk: float = 0.05, max_lift_off: float = 0.5,
+                 overrides: Mapping[str, Any] | None = None, render_mode: str | None = None,
+                 **unknown: Any) -> None:
+        if unknown:
+            raise TypeError(f"SpinCycleEnv got unknown argument(s) {sorted(unknown)}; allowed: "
+                            "preset, load, profile, control_period, imu_period, reward, per_side, "
+                            "history, raw_imu, max_walk, max_lift_off, overrides, render_mode")
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(f"render_mode = {render_mode!r}: must be one of "
+                             f"{self.metadata['render_modes']} or None")
+        if render_mode == "human" and not os.environ.get("DISPLAY"):
+            raise RuntimeError("render_mode = 'human' opens PyBullet's GUI and needs a display "
+                               "(DISPLAY is unset); use render_mode = 'rgb_array' instead")
+        self.render_mode = render_mode
+        all_overrides = dict(overrides or {})
+        all_overrides["imu.sample_period"] = imu_period
+        if per_side:
+            all_overrides["actuator.per_side"] = True
+        self.params = MachineParams.from_preset(preset, all_overrides)
+        dt = self.params.sim.dt
+        steps = control_period / dt
+        if not (control_period >= imu_period and abs(steps - round(steps)) < 1e-6):
+            raise ValueError(f"control_period = {control_period!r}: must be a whole number of "
+                             f"physics steps (sim.dt = {dt}) and at least imu_period = "
+                             f"{imu_period}")
+        if isinstance(history, bool) or not isinstance(history, int) or not 1 <= history <= 64:
+            raise ValueError(f"history = {history!r}: must be an integer in [1, 64]")
+        for name, v, hi in (("max_walk", max_walk, 10.0), ("max_lift_off", max_lift_off, 3600.0)):
+            if isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v <= hi:
+                raise ValueError(f"{name} = {v!r}: must be a number in (0, {hi}]")
+        self.profile = SpinProfile.from_spec(profile)
+        self._load_source = self._resolve_load_source(load)
+        self.config = SpinCycleConfig(
+            preset=preset,
+            load=load if isinstance(load, LoadSpec | str) else LoadSpec.from_dict(load),
+            profile=self.profile, control_period=control_period, imu_period=imu_period,
+            reward=resolve_weights(reward), per_side=per_side, history=history, raw_imu=raw_imu,
+            max_walk=float(max_walk), max_lift_off=float(max_lift_off), overrides=all_overrides)
+
+        self.action_space: spaces.Space = (spaces.MultiDiscrete([N_LEVELS, N_LEVELS])
+                                           if per_side else spaces.Discrete(N_LEVELS))
+        self.observation_names = self._build_observation_names()
+        n = len(self.observation_names)
+        self.observation_space = spaces.Box(-OBS_CLIP, OBS_CLIP, (n,), np.float32)
+        self.plant: Plant | None = None
+        self.load: LoadSpec | None = None
+        self._needs_reset = True
+
+    # ------------------------------------------------------------------ set-up helpers
+    @staticmethod
+    def _resolve_load_source(load: Any) -> Any:
+        if isinstance(load, LoadSpec):
+            return load
+        if isinstance(load, Mapping):
+            return LoadSpec.from_dict(load)
+        if isinstance(load, str):
+            if load == "default":
+                return LoadSpec()
+            from washenv.loads import load_set  # the load sets module part
+
+            return load_set(load)
+        raise ValueError(f"load = {load!r}: must be a LoadSpec, a mapping, 'default' or the "
+                         "name of a load set in configs/loads/")
+
+    def _build_observation_names(self) -> list[str]:
+        names = []
+        per_sample = list(SIGNAL_SCALES)
+        if self.config.raw_imu:
+            per_sample += ["rate_x", "rate_y", "rate_z", "accel_x", "accel_y", "accel_z"]
+        for k in range(self.config.history):
+            lag = self.config.history - 1 - k
+            names += [f"{s}[t-{lag}]" if lag else s for s in per_sample]
+        return names + ["drum_rpm", "level_left", "level_right", "phase"]
+
+    def _draw_load(self, options: Mapping[str, Any] | None) -> LoadSpec:
+        if options and "load" in options:
+            spec = options["load"]
+            return spec if isinstance(spec, LoadSpec) else LoadSpec.from_dict(spec)
+        src = self._load_source
+        if isinstance(src, LoadSpec):
+            return src
+        seed = int(self.np_random.integers(2**31))
+        return src.loads_for(1, seed)[0]
+
+    # ------------------------------------------------------------------ gym API
+    def reset(self, *, seed: int | None = None,
+              options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
+        super().reset(seed=seed)
+        if options and set(options) - {"load"}:
+            raise ValueError(f"reset options {sorted(set(options) - {'load'})}: only 'load' "
+                             "is allowed")
+        load = self._draw_load(options)
+        if self.plant is None or load != self.load:
+            if self.plant is not None:
+                self.plant.close()
+            self.plant = Plant(self.params, load, self.profile, gui=self.render_mode == "human")
+            self.load = load
+        plant_rng = np.random.default_rng(self.np_random.integers(2**63))
+        state = self.plant.reset(plant_rng)
+        self._samples = [state.imu_samples[-1]] * self.config.history
+        self._ep_omega_paper: list[float] = []
+        self._ep_omega_measured: list[float] = []
+        self._ep_theta: list[np.ndarray] = []
+        self._ep_alpha: list[np.ndarray] = []
+        self._prev_slip = 0.0
+        self._prev_lift = 0.0
+        self._prev_j = metrics.vibration_j(self._samples[-1].theta_deg,
+                                           self._samples[-1].alpha_dps2)
+        self._last_obs = self._observation()
+        self._needs_reset = False
+        self._geometry = self._walk_geometry()
+        info = self._base_info(state.suspension, j=self._prev_j, g=0.0,
+                               omega_paper=float("nan"), omega_measured=float("nan"))
+        info.pop("omega_walk_paper_rpm")
+        info.pop("omega_walk_measured_rpm")
+        return self._last_obs, info
+
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        if self._needs_reset or self.plant is None:
+            raise RuntimeError("step() called before reset() or after the episode ended; "
+                               "call reset() first")
+        left, right = self._validate_action(action)
+        plant = self.plant
+        plant.command(left, right if self.config.per_side else None)
+        n_steps = int(round(self.config.control_period / plant.dt))
+        block = plant.imu.block_length
+        omegas_p, omegas_m, thetas, alphas = [], [], [], []
+        unstable = False
+        done_steps = 0
+        try:
+            while done_steps < n_steps:
+                chunk = min(block - plant._buf_i, n_steps - done_steps)
+                st = plant.advance(chunk * plant.dt)
+                done_steps += chunk
+                for smp in st.imu_samples:
+                    self._samples = (self._samples + [smp])[-self.config.history:]
+                    thetas.append(np.asarray(smp.theta_deg))
+                    alphas.append(np.asarray(smp.alpha_dps2))
+                    omegas_p.append(self._omega_paper(smp.t))
+                    omegas_m.append(self._omega_measured(st.suspension))
+        except PlantUnstable as exc:
+            unstable = True
+            message = str(exc)
+        if unstable:
+            self._needs_reset = True
+            info = {"unstable": True, "unstable_reason": message, "t": plant.t,
+                    "episode": self._episode_summary(unstable=True)}
+            return self._last_obs.copy(), 0.0, True, False, info
+
+        self._ep_omega_paper += omegas_p
+        self._ep_omega_measured += omegas_m
+        self._ep_theta += thetas
+        self._ep_alpha += alphas
+        latest = self._samples[-1]
+        j_now = metrics.vibration_j(latest.theta_deg, latest.alpha_dps2)
+        prev = self._samples[-2] if len(self._samples) >= 2 else None
+        j_prev = (metrics.vibration_j(prev.theta_deg, prev.alpha_dps2) if prev is not None
+                  else self._prev_j)
+        g = metrics.gradient_g(j_now, j_prev, self.config.imu_period)
+        self._prev_j = j_now
+
+        truth = plant.truth
+        terms = self._reward_terms(omegas_p, omegas_m, thetas, alphas, truth)
+        reward = float(sum(w * terms[k] for k, w in self.config.reward.items()))
+        obs = self._observation()
+        self._last_obs = obs
+        truncated = plant.t >= self.profile.duration - 1e-9
+        reasons = []
+        if truth.drift > self.config.max_walk:
+            reasons.append("walked")
+        if truth.max_lift_off_run > self.config.max_lift_off:
+            reasons.append("lift_off")
+        if truth.max_excursion > self.params.tub.clearance:
+            reasons.append("tub_strike")
+        terminated = bool(reasons)
+        info = self._base_info(plant.last_output, j=j_now, g=g,
+                               omega_paper=omegas_p[-1] if omegas_p else float("nan"),
+                               omega_measured=omegas_m[-1] if omegas_m else float("nan"))
+        info["reward_terms"] = terms
+        info["termination"] = reasons
+        if terminated or truncated:
+            self._needs_reset = True
+            info["episode"] = self._episode_summary(unstable=False)
+        return obs, reward, terminated, bool(truncated and not terminated), info
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode != "rgb_array" or self.plant is None:
+            return None
+        kw = {"physicsClientId": self.plant.client}
+        view = pb.computeViewMatrixFromYawPitchRoll((0, 0, 0.45), 2.2, 35, -20, 0, 2, **kw)
+        proj = pb.computeProjectionMatrixFOV(50, 4 / 3, 0.1, 10, **kw)
+        w, h, rgba, _, _ = pb.getCameraImage(320, 240, view, proj, renderer=pb.ER_TINY_RENDERER,
+                                             **kw)
+        return np.asarray(rgba, dtype=np.uint8).reshape(h, w, 4)[:, :, :3]
+
+    def close(self) -> None:
+        if self.plant is not None:
+            self.plant.close()
+            self.plant = None
+        self._needs_reset = True
+
+    # ------------------------------------------------------------------ internals
+    def _validate_action(self, action: Any) -> tuple[int, int]:
+        if self.config.per_side:
+            arr = np.asarray(action)
+            if arr.shape != (2,) or not np.issubdtype(arr.dtype, np.integer):
+                raise ValueError(f"action = {action!r}: must be 2 integer levels (left, right) "
+                                 f"in [0, {N_LEVELS - 1}]")
+            left, right = int(arr[0]), int(arr[1])
+        else:
+            arr = np.asarray(action)
+            if arr.shape not in ((), (1,)) or not np.issubdtype(arr.dtype, np.integer) \
+                    or isinstance(action, bool):
+                raise ValueError(f"action = {action!r}: must be one integer level in "
+                                 f"[0, {N_LEVELS - 1}] (got dtype {arr.dtype}, shape {arr.shape})")
+            left = right = int(arr.reshape(-1)[0])
+        for v in (left, right):
+            if not 0 <= v < N_LEVELS:
+                raise ValueError(f"action = {action!r}: levels must be in [0, {N_LEVELS - 1}]")
+        return left, right
+
+    def _observation(self) -> np.ndarray:
+        vals: list[float] = []
+        for smp in self._samples:
+            vals += [v / SIGNAL_SCALES["theta_x"] for v in smp.theta_deg]
+            vals += [v / SIGNAL_SCALES["alpha_x"] for v in smp.alpha_dps2]
+            if self.config.raw_imu:
+                vals += [v / RATE_SCALE for v in smp.rate_dps]
+                a = smp.accel_g
+                vals += [a[0] / ACCEL_SCALE, a[1] / ACCEL_SCALE, (a[2] - 1.0) / ACCEL_SCALE]
+        plant = self.plant
+        assert plant is not None
+        lvl = plant.levels
+        vals += [plant.drum_rpm() / 1000.0, lvl[0] / (N_LEVELS - 1), lvl[1] / (N_LEVELS - 1),
+                 self.profile.phase(plant.t)]
+        obs = np.clip(np.asarray(vals, dtype=np.float32), -OBS_CLIP, OBS_CLIP)
+        return np.nan_to_num(obs, nan=0.0, posinf=OBS_CLIP, neginf=-OBS_CLIP)
+
+    def _walk_geometry(self) -> metrics.WalkGeometry:
+        plant = self.plant
+        assert plant is not None and self.load is not None
+        p = plant.params
+        lumps = self.load.lumps
+        m_u = sum(lp.mass for lp in lumps)
+        x_lump = sum(lp.mass * lp.axial * p.drum.length / 2 for lp in lumps) / m_u
+        r_lump = sum(lp.mass * lp.radius for lp in lumps) / m_u
+        back = p.cabinet.foot_half_spacing_x  # depths are measured from the back feet
+        return metrics.WalkGeometry(
+            machine_mass=plant.total_mass, x1=back + 0.0, x2=back + p.tub.center_x + x_lump,
+            friction_n=plant.foot_mu, unbalance_mass=m_u, unbalance_radius=r_lump)
+
+    def _omega_paper(self, t: float) -> float:
+        plant = self.plant
+        assert plant is not None
+        f_left, f_right = plant.params.damper.force_limits(*plant.levels)
+        return metrics.omega_walk_paper(t, f_left, f_right, plant.params.paper_index,
+                                        plant.params.sim.gravity)
+
+    def _omega_measured(self, out: Any) -> float:
+        # eq. 15-16 with the simulated elements: each damper's actual force magnitude and
+        # each spring's change of tension from its preload, at their actual angles.
+        plant = self.plant
+        assert plant is not None
+        a = b = 0.0
+        for f, ang in zip(out.damper_force, out.damper_angle, strict=True):
+            a -= abs(f) * math.sin(ang)
+            b -= abs(f) * math.cos(ang)
+        t0 = plant.suspension.design_spring_tension
+        for f, ang in zip(out.spring_tension, out.spring_angle, strict=True):
+            a -= (f - t0) * math.sin(abs(ang))
+            b -= (f - t0) * math.cos(abs(ang))
+        return metrics.omega_walk_measured(a, b, self._geometry, plant.params.sim.gravity)
+
+    def _reward_terms(self, omegas_p, omegas_m, thetas, alphas, truth) -> dict[str, float]:
+        terms = {"j_omega": float(np.mean(omegas_p)) / 1000.0 if omegas_p else 0.0,
+                 "j_omega_measured": float(np.mean(omegas_m)) / 1000.0 if omegas_m else 0.0}
+        if thetas:
+            th = np.abs(np.array(thetas)).mean(axis=0)
+            al = np.abs(np.array(alphas)).mean(axis=0)
+            means = dict(zip(metrics.SIGNALS, [*th, *al], strict=True))
+            terms["j_v"] = j_v_term(means, SIGNAL_SCALES)
+        else:
+            terms["j_v"] = 0.0
+        terms["walk"] = walk_term(truth.slip - self._prev_slip,
+                                  truth.lift_off_time - self._prev_lift)
+        self._prev_slip, self._prev_lift = truth.slip, truth.lift_off_time
+        return terms
+
+    def _base_info(self, out: Any, *, j: float, g: float, omega_paper: float,
+                   omega_measured: float) -> dict[str, Any]:
+        plant = self.plant
+        assert plant is not None
+        truth = plant.truth
+        smp = self._samples[-1]
+        return {
+            "t": plant.t, "level": plant.levels, "drum_rpm": plant.drum_rpm(),
+            "target_rpm": self.profile.rpm_at(plant.t), "J": j, "G": g,
+            "omega_walk_paper_rpm": omega_paper, "omega_walk_measured_rpm": omega_measured,
+            "theta_deg": np.asarray(smp.theta_deg, dtype=float),
+            "alpha_dps2": np.asarray(smp.alpha_dps2, dtype=float),
+            "rate_dps": np.asarray(smp.rate_dps, dtype=float),
+            "accel_g": np.asarray(smp.accel_g, dtype=float),
+            "damper_force_n": out.damper_force, "damper_stroke_m": out.damper_stroke,
+            "slip_mm": 1e3 * truth.slip, "drift_mm": 1e3 * truth.drift,
+            "lift_off_s": truth.lift_off_time, "excursion_mm": 1e3 * truth.excursion,
+            "foot_normal_n": tuple(truth.foot_normal), "unstable": False,
+            "load": self.load.name if self.load is not None else None,
+        }
+
+    def _episode_summary(self, *, unstable: bool) -> dict[str, Any]:
+        plant = self.plant
+        assert plant is not None
+        summary: dict[str, Any] = {"unstable": unstable, "duration_s": plant.t}
+        if self._ep_theta and not unstable:
+            jv = metrics.j_v_per_signal(np.array(self._ep_theta), np.array(self._ep_alpha))
+            summary.update({f"J_v_{k}": v for k, v in jv.items()})
+            summary["J_omega_paper_rpm"] = metrics.j_omega(self._ep_omega_paper)
+            summary["J_omega_measured_rpm"] = metrics.j_omega(self._ep_omega_measured)
+            summary["n_samples"] = len(self._ep_theta)
+        summary.update(plant.truth.summary())
+        return summary
+
+    def resolved_config(self) -> dict[str, Any]:
+        """Every resolved parameter of the machine and the env, as plain data."""
+        cfg = asdict(self.config)
+        cfg["load"] = self.config.load.to_dict() if isinstance(self.config.load, LoadSpec) \
+            else self.config.load
+        cfg["params"] = self.params.to_dict()
+        return cfg

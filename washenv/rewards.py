@@ -1,0 +1,54 @@
+"""Reward terms for SpinCycle, built on washenv.metrics; selectable and weightable.
+
+Each term is a per-control-step number; the env's reward is a weighted sum of terms.
+- ``j_omega``: the paper-style walking margin, mean omega_walk (eq. 19, commanded
+  forces, Table 2 geometry) over the step's IMU samples, in krpm. Maximising it learns
+  "always the softest level" (see metrics.py): kept as the paper's objective.
+- ``j_omega_measured``: the same index from the simulated suspension forces and the
+  simulated machine's geometry, in krpm.
+- ``j_v``: minus the sum over the six signals of |K| / scale_K, averaged over the step's
+  samples (eq. 23 per step, normalised so that each signal weighs about the same).
+- ``walk``: minus the ground truth: foot sliding (mm) plus lift-off time (s, times 10)
+  during the step.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+REWARD_TERMS = ("j_omega", "j_omega_measured", "j_v", "walk")
+PRESETS: dict[str, dict[str, float]] = {
+    "j_omega": {"j_omega": 1.0},
+    "j_omega_measured": {"j_omega_measured": 1.0},
+    "j_v": {"j_v": 1.0},
+    "walk": {"walk": 1.0},
+    "combined": {"j_v": 1.0, "walk": 1.0},
+}
+LIFT_OFF_WEIGHT = 10.0  # reward units per second of lift-off, against 1 per mm of slip
+
+
+def resolve_weights(reward: str | Mapping[str, float]) -> dict[str, float]:
+    """A preset name or a mapping term -> weight; ValueError naming what is allowed."""
+    if isinstance(reward, str):
+        if reward not in PRESETS:
+            raise ValueError(f"reward = {reward!r}: must be one of {sorted(PRESETS)} or a "
+                             f"mapping of weights over {list(REWARD_TERMS)}")
+        return dict(PRESETS[reward])
+    if not isinstance(reward, Mapping) or not reward:
+        raise ValueError(f"reward = {reward!r}: must be a preset name or a non-empty mapping")
+    weights = {}
+    for k, w in reward.items():
+        if k not in REWARD_TERMS:
+            raise ValueError(f"reward term {k!r}: must be one of {list(REWARD_TERMS)}")
+        if isinstance(w, bool) or not isinstance(w, int | float) or w != w:
+            raise ValueError(f"reward weight {k} = {w!r}: must be a number")
+        weights[k] = float(w)
+    return weights
+
+
+def j_v_term(abs_means: Mapping[str, float], scales: Mapping[str, float]) -> float:
+    return -sum(abs_means[k] / scales[k] for k in abs_means)
+
+
+def walk_term(slip_increment_m: float, lift_off_increment_s: float) -> float:
+    return -(1e3 * slip_increment_m + LIFT_OFF_WEIGHT * lift_off_increment_s)
