@@ -42,6 +42,104 @@ def _spin(args: argparse.Namespace) -> int:
     return 0
 
 
+def _env_kwargs(args: argparse.Namespace) -> dict:
+    kw: dict = {"preset": args.preset, "control_period": args.control_period}
+    if args.profile_duration is not None:
+        kw["profile"] = {"ramp": {"duration": args.profile_duration}}
+    return kw
+
+
+def _evaluate(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from tqdm import tqdm
+
+    from washenv.evaluation.harness import EvalConfig, evaluate
+
+    config = EvalConfig(policies=tuple(args.policy or DEFAULT_POLICIES), loads=args.loads,
+                        episodes=args.episodes, seed=args.seed, env_kwargs=_env_kwargs(args),
+                        workers=args.workers, trust_model=args.trust_model)
+    bar = tqdm(total=None, unit="episode", desc="evaluate", disable=args.quiet)
+
+    def progress(done: int, total: int) -> None:
+        bar.total = total
+        bar.n = done
+        bar.refresh()
+
+    t0 = time.perf_counter()
+    try:
+        evaluate(config, Path(args.out), overwrite=args.overwrite, resume=args.resume,
+                 progress=progress)
+    except KeyboardInterrupt:
+        bar.close()
+        print(f"interrupted: finished episodes are kept in {args.out}/episodes.csv; "
+              "rerun with --resume to continue", file=sys.stderr)
+        return 130
+    bar.close()
+    out = Path(args.out)
+    try:
+        from washenv.evaluation.figures import write_figures
+        from washenv.evaluation.report import format_table, write_report
+
+        write_figures(out)
+        report = write_report(out)
+        import json
+
+        print(format_table(json.loads((out / "summary.json").read_text())))
+        print(f"report: {report}")
+    except ImportError:  # report module not installed in this build
+        print((out / "summary.json").read_text())
+    print(f"{time.perf_counter() - t0:.0f} s wall, results in {out}/")
+    return 0
+
+
+def _rollout(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from washenv.evaluation.harness import Job, atomic_write_npz, run_episode, slug
+    from washenv.loads import LoadSpec, load_set
+
+    try:
+        loads = load_set(args.loads)
+        matches = [spec for spec in loads.loads_for(len(loads) if loads.kind == "fixed" else 1,
+                                                    args.seed)
+                   if args.load in (None, spec.name)]
+    except ValueError:
+        matches = []
+    if args.load == "default" or (args.load is None and not matches):
+        matches = [LoadSpec()]
+    if not matches:
+        raise ValueError(f"--load {args.load!r}: no such load in load set {args.loads!r}")
+    job = Job(args.policy, matches[0].to_dict(), args.seed, record_trace=True)
+    row, trace = run_episode(job, _env_kwargs(args), args.trust_model)
+    for k in ("J_omega_paper_rpm", "J_omega_measured_rpm", "slip_mm", "lift_off_s",
+              "max_excursion_mm", *(c for c in row if c.startswith("J_v_"))):
+        print(f"  {k:22s} {row[k]}")
+    if args.plot and trace is not None:
+        from washenv.evaluation.figures import plot_trace
+
+        out = Path(args.out)
+        npz = out / f"{slug(args.policy)}__{row['load']}__{args.seed}.npz"
+        atomic_write_npz(npz, trace)
+        png = out / f"{slug(args.policy)}__{row['load']}__{args.seed}.png"
+        plot_trace([npz], png)
+        print(f"  plot: {png}")
+    return 0
+
+
+DEFAULT_POLICIES = ("uncontrolled", "rule", "resonance")
+
+
+def _add_env_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--preset", default="realistic")
+    p.add_argument("--control-period", type=float, default=0.6)
+    p.add_argument("--profile-duration", type=float, default=None,
+                   help="length of the 200 -> 900 rpm ramp (s); default 60")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--trust-model", action="store_true",
+                   help="allow loading pickled SB3 model files (they can run code)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="washenv", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -53,6 +151,30 @@ def build_parser() -> argparse.ArgumentParser:
     spin.add_argument("--duration", type=float, default=60.0)
     spin.add_argument("--seed", type=int, default=0)
     spin.set_defaults(func=_spin)
+
+    ev = sub.add_parser("evaluate", help="evaluate policies on a load set (CSV, JSON, report)")
+    ev.add_argument("--policy", action="append",
+                    help="repeatable: uncontrolled, rule, rule:bin=W, resonance, fixed:K, "
+                         f"random, ppo:PATH (default: {', '.join(DEFAULT_POLICIES)})")
+    ev.add_argument("--loads", default="test", help="load set name or YAML path")
+    ev.add_argument("--episodes", type=int, default=None,
+                    help="episodes per policy (default: one per load of a fixed set)")
+    ev.add_argument("--workers", type=int, default=2, help="worker processes")
+    ev.add_argument("--out", default="results/evaluate")
+    ev.add_argument("--overwrite", action="store_true")
+    ev.add_argument("--resume", action="store_true")
+    ev.add_argument("--quiet", action="store_true")
+    _add_env_args(ev)
+    ev.set_defaults(func=_evaluate)
+
+    ro = sub.add_parser("rollout", help="run one episode of one policy and show its trace")
+    ro.add_argument("--policy", default="rule")
+    ro.add_argument("--loads", default="test")
+    ro.add_argument("--load", default=None, help="a load name of the set, or 'default'")
+    ro.add_argument("--plot", action="store_true")
+    ro.add_argument("--out", default="results/rollout")
+    _add_env_args(ro)
+    ro.set_defaults(func=_rollout)
     return parser
 
 

@@ -1,0 +1,1 @@
+"""Policies for washenv: the paper's rule, classical baselines and learned agents."""

@@ -1,0 +1,291 @@
+"""Load distributions and load sets: the train/validation/test split and bad YAML."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from washenv.loads import (
+    DEFAULT_FOOT_MU,
+    ChoiceFeature,
+    LoadDistribution,
+    LoadSet,
+    LoadSpec,
+    UnbalanceLump,
+    UniformFeature,
+    available_load_sets,
+    load_set,
+)
+from washenv.params import CONFIG_DIR, DrumParams
+
+TRAIN = load_set("train")
+TEST = load_set("test")
+VALIDATION = load_set("validation")
+PAPER = load_set("paper")
+
+
+# ---- the split ------------------------------------------------------------------------
+
+def test_shipped_load_sets_are_available():
+    assert {"train", "validation", "test", "paper"} <= set(available_load_sets())
+    assert TRAIN.kind == "distribution"
+    assert [s.kind for s in (VALIDATION, TEST, PAPER)] == ["fixed"] * 3
+
+
+@pytest.mark.parametrize("spec", TEST.loads, ids=lambda s: s.name)
+def test_no_test_load_lies_inside_the_training_support(spec):
+    assert not TRAIN.contains(spec)
+    assert TRAIN.distribution.outside_features(spec), spec.name
+
+
+def test_test_set_covers_every_kind_of_extrapolation():
+    outside = {f for spec in TEST.loads for f in TRAIN.distribution.outside_features(spec)}
+    assert {"lump_mass", "lump_axial", "n_lumps", "laundry_mass", "foot_mu"} <= outside
+    masses = [lp.mass for spec in TEST.loads for lp in spec.lumps]
+    assert max(masses) >= 1.0 and min(masses) <= 0.2
+    axials = [lp.axial for spec in TEST.loads for lp in spec.lumps]
+    assert min(axials) <= -0.85 and max(axials) >= 0.85
+    mus = [DEFAULT_FOOT_MU if s.foot_mu is None else s.foot_mu for s in TEST.loads]
+    assert min(mus) <= 0.3 and max(mus) >= 0.85
+
+
+def test_test_loads_are_plausible_and_uniquely_named():
+    names = [s.name for s in TEST.loads]
+    assert len(names) == len(set(names)) and 10 <= len(TEST) <= 12
+    drum_radius = DrumParams().radius
+    for spec in TEST.loads:
+        assert all(lp.radius <= drum_radius for lp in spec.lumps), spec.name
+        assert 0.1 <= spec.unbalance_mass <= 1.5, spec.name
+        assert spec.laundry_mass <= 7.0, spec.name
+
+
+@pytest.mark.parametrize("spec", VALIDATION.loads, ids=lambda s: s.name)
+def test_every_validation_load_lies_inside_the_training_support(spec):
+    assert TRAIN.contains(spec)
+
+
+def test_validation_set_is_the_documented_draw_from_train():
+    """Regenerate validation.yaml's loads as its header says and compare."""
+    drawn = TRAIN.loads_for(8, seed=692570)
+    assert len(VALIDATION) == 8
+    for got, want in zip(VALIDATION.loads, drawn, strict=True):
+        lp, wp = got.lumps[0], want.lumps[0]
+        assert got.laundry_mass == pytest.approx(want.laundry_mass, abs=5e-4)
+        assert got.foot_mu == pytest.approx(want.foot_mu, abs=5e-4)
+        assert (lp.mass, lp.radius, lp.axial) == pytest.approx(
+            (wp.mass, wp.radius, wp.axial), abs=5e-4)
+        assert lp.angle_deg == pytest.approx(wp.angle_deg, abs=0.05)
+
+
+def test_validation_and_test_share_no_load():
+    for spec in TEST.loads:
+        assert not VALIDATION.contains(spec)
+
+
+def test_every_training_sample_lies_inside_the_support_and_the_bounds():
+    dist = TRAIN.distribution
+    loads = TRAIN.loads_for(500, seed=3)
+    assert all(TRAIN.contains(s) for s in loads)
+    laundry = np.array([s.laundry_mass for s in loads])
+    masses = np.array([s.lumps[0].mass for s in loads])
+    angles = np.array([s.lumps[0].angle_deg for s in loads])
+    assert all(len(s.lumps) == 1 for s in loads)
+    assert dist.laundry_mass.lower <= laundry.min() and laundry.max() <= dist.laundry_mass.upper
+    assert 0.3 <= masses.min() and masses.max() <= 0.8
+    # the angle covers the full circle, not a default value
+    assert angles.min() < 30 and angles.max() > 330
+    assert loads[17].name == "train-000017"
+
+
+def test_paper_set_has_one_load_at_the_papers_radius():
+    assert len(PAPER) == 1
+    (spec,) = PAPER.loads
+    assert spec.laundry_mass == 7.0 and spec.lumps[0].radius == 0.2
+    assert spec.foot_mu is None
+
+
+def test_foot_mu_none_counts_as_the_machine_default():
+    dist = TRAIN.distribution
+    spec = dist.default()
+    assert dist.contains(spec)
+    assert dist.contains(LoadSpec(spec.laundry_mass, spec.lumps, None, "x"))
+    narrow = LoadDistribution.from_dict("narrow", {**dist.to_dict(),
+                                                   "foot_mu": {"lower": 0.6, "upper": 0.7}})
+    assert not narrow.contains(LoadSpec(spec.laundry_mass, spec.lumps, None, "x"))
+
+
+def test_angle_support_wraps_around_the_circle():
+    dist = TRAIN.distribution
+    base = dist.default()
+    for angle in (-90.0, 0.0, 359.9, 360.0):
+        lump = UnbalanceLump(0.5, 0.2, 0.0, angle)
+        assert dist.contains(LoadSpec(base.laundry_mass, (lump,), 0.5, "a"))
+    arc = UniformFeature("lump_angle_deg", -45.0, 45.0, 0.0, period=360.0)
+    assert arc.contains(350.0) and arc.contains(-360.0) and not arc.contains(90.0)
+
+
+def test_contains_is_tight_at_each_bound():
+    dist = TRAIN.distribution
+    base = dist.default()
+    lump = base.lumps[0]
+
+    def with_lump(**kw):
+        return LoadSpec(base.laundry_mass, (UnbalanceLump(**{**lump.__dict__, **kw}),),
+                        base.foot_mu, "b")
+
+    assert dist.contains(with_lump(mass=0.8)) and not dist.contains(with_lump(mass=0.8001))
+    assert dist.contains(with_lump(axial=-0.5)) and not dist.contains(with_lump(axial=-0.51))
+    assert not dist.contains(with_lump(radius=0.15))
+    assert not dist.contains(LoadSpec(5.01, base.lumps, 0.5, "c"))
+    assert not dist.contains(LoadSpec(4.0, (lump, lump), 0.5, "d"))
+
+
+# ---- reproducibility ------------------------------------------------------------------
+
+def test_sampling_is_reproducible_and_seed_dependent():
+    a = TRAIN.loads_for(20, seed=7)
+    assert a == TRAIN.loads_for(20, seed=7)
+    assert a != TRAIN.loads_for(20, seed=8)
+    assert a[:5] == TRAIN.loads_for(5, seed=7)
+
+
+def test_sampling_never_touches_the_global_rng():
+    np.random.seed(123)
+    state = np.random.get_state()
+    np.random.seed(1)
+    a = TRAIN.loads_for(10, seed=4)
+    np.random.seed(2)
+    b = TRAIN.loads_for(10, seed=4)
+    assert a == b
+    np.random.seed(123)
+    TRAIN.loads_for(10, seed=4)
+    after = np.random.get_state()
+    assert state[0] == after[0] and np.array_equal(state[1], after[1]) and state[2] == after[2]
+
+
+def test_sampling_is_the_same_in_another_process():
+    code = ("from washenv.loads import load_set\n"
+            "print(repr([s.to_dict() for s in load_set('train').loads_for(3, seed=11)]))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, cwd=Path(__file__).resolve().parent.parent).stdout
+    assert out.strip() == repr([s.to_dict() for s in TRAIN.loads_for(3, seed=11)])
+
+
+def test_fixed_sets_cycle_their_loads_in_order_whatever_the_seed():
+    loads = TEST.loads_for(len(TEST) + 3, seed=0)
+    assert loads[:len(TEST)] == list(TEST.loads)
+    assert loads[len(TEST):] == list(TEST.loads[:3])
+    assert TEST.loads_for(5, seed=99) == loads[:5]
+    with pytest.raises(TypeError):
+        len(TRAIN)
+
+
+@pytest.mark.parametrize(("n", "seed"), [(-1, 0), (2, -1), (2, 1.5), (True, 0)])
+def test_loads_for_rejects_bad_arguments(n, seed):
+    with pytest.raises(ValueError):
+        TRAIN.loads_for(n, seed)
+
+
+def test_features_sample_within_bounds():
+    rng = np.random.default_rng(0)
+    f = UniformFeature("lump_radius", 0.16, 0.24, 0.2)
+    xs = [f.sample(rng) for _ in range(300)]
+    assert all(f.contains(x) for x in xs) and min(xs) >= 0.16 and max(xs) <= 0.24
+    c = ChoiceFeature("n_lumps", (1, 2, 3), 1)
+    ks = {c.sample(rng) for _ in range(100)}
+    assert ks == {1, 2, 3}
+    assert UniformFeature("x", 2.0, 2.0, 2.0).sample(rng) == 2.0
+    with pytest.raises(TypeError):
+        f.sample(None)  # type: ignore[arg-type]
+
+
+# ---- bad features and bad files -------------------------------------------------------
+
+@pytest.mark.parametrize(("kwargs", "needle"), [
+    ({"name": "lump_mass", "lower": 0.8, "upper": 0.3, "default": 0.5}, "lower"),
+    ({"name": "lump_mass", "lower": 0.3, "upper": 0.8, "default": 0.9}, "default"),
+    ({"name": "lump_mass", "lower": 0.0, "upper": 0.8, "default": 0.5}, "lump_mass.lower"),
+    ({"name": "lump_axial", "lower": -0.5, "upper": 1.5, "default": 0.0}, "lump_axial.upper"),
+    ({"name": "foot_mu", "lower": 0.4, "upper": float("nan"), "default": 0.5}, "foot_mu"),
+])
+def test_bad_feature_bounds_raise_naming_the_feature(kwargs, needle):
+    with pytest.raises(ValueError, match=needle):
+        UniformFeature(**kwargs)
+
+
+def test_bad_choice_features_raise():
+    with pytest.raises(ValueError, match="n_lumps"):
+        ChoiceFeature("n_lumps", (1, 2), 3)
+    dist = TRAIN.distribution.to_dict()
+    with pytest.raises(ValueError, match="n_lumps"):
+        LoadDistribution.from_dict("x", {**dist, "n_lumps": {"choices": [1, 5]}})
+
+
+def _write(tmp_path: Path, text: str) -> Path:
+    p = tmp_path / "bad.yaml"
+    p.write_text(text)
+    return p
+
+
+TRAIN_TEXT = (CONFIG_DIR / "loads" / "train.yaml").read_text()
+TEST_TEXT = (CONFIG_DIR / "loads" / "test.yaml").read_text()
+
+
+@pytest.mark.parametrize(("text", "needle"), [
+    ("- 1\n- 2\n", "mapping"),
+    ("kind: mixture\nfeatures: {}\n", "kind"),
+    (TRAIN_TEXT + "seed: 3\n", "seed"),
+    (TRAIN_TEXT.replace("  foot_mu:", "  floor_mu:"), "floor_mu"),
+    (TRAIN_TEXT.replace("  foot_mu:        {lower: 0.4, upper: 0.7, default: 0.5}\n", ""),
+     "foot_mu"),
+    (TRAIN_TEXT.replace("{lower: 0.3, upper: 0.8, default: 0.5}",
+                        "{lower: 0.8, upper: 0.3, default: 0.5}"), "lump_mass"),
+    (TRAIN_TEXT.replace("{lower: 2.0, upper: 5.0, default: 4.0}",
+                        "{lower: 2.0, upper: 12.0, default: 4.0}"), "laundry_mass"),
+    (TRAIN_TEXT.replace("default: 0.22}", "default: 0.22, sigma: 0.1}"), "sigma"),
+    (TRAIN_TEXT.replace("{choices: [1], default: 1}", "{default: 1}"), "choices"),
+    ("kind: distribution\n", "features"),
+    (TEST_TEXT.replace("mass: 1.4,", "mass: 4.0,"), "lump.mass"),
+    (TEST_TEXT.replace("laundry_mass: 6.5", "laundry_mass: 16.5"), "laundry_mass"),
+    (TEST_TEXT.replace("name: rear-0.9", "name: front-0.9"), "unique"),
+    (TEST_TEXT.replace("    laundry_mass: 0.5\n", ""), "laundry_mass"),
+    (TEST_TEXT.replace("axial: -0.9, ", ""), "axial"),
+    (TEST_TEXT.replace("foot_mu: 0.85", "foot_mu: 0.85\n    colour: red"), "colour"),
+    ("kind: fixed\nloads: []\n", "loads"),
+    ("kind: fixed\nfeatures: {}\nloads: []\n", "features"),
+])
+def test_bad_yaml_raises_naming_the_file_and_the_key(tmp_path, text, needle):
+    path = _write(tmp_path, text)
+    with pytest.raises(ValueError) as info:
+        load_set(path)
+    msg = str(info.value)
+    assert str(path) in msg and needle in msg, msg
+
+
+def test_missing_files_and_names_raise_naming_them(tmp_path):
+    with pytest.raises(ValueError, match="no-such-set"):
+        load_set("no-such-set")
+    with pytest.raises(ValueError, match="nothing.yaml"):
+        load_set(tmp_path / "nothing.yaml")
+    with pytest.raises(ValueError, match="known load sets"):
+        load_set(str(tmp_path / "nothing.yaml"))
+
+
+def test_a_yaml_path_loads_the_same_set_as_its_name():
+    assert load_set(CONFIG_DIR / "loads" / "test.yaml") == TEST
+    assert load_set(str(CONFIG_DIR / "loads" / "train.yaml")).distribution == TRAIN.distribution
+
+
+def test_load_set_objects_validate_themselves():
+    spec = TEST.loads[0]
+    with pytest.raises(ValueError, match="unique"):
+        LoadSet.fixed("dup", [spec, spec])
+    with pytest.raises(ValueError, match="kind"):
+        LoadSet("x", "mixture", loads=(spec,))
+    with pytest.raises(ValueError):
+        LoadSet.fixed("empty", [])
+    assert LoadSet.fixed("one", [spec]).contains(LoadSpec(**{**spec.__dict__, "name": "y"}))

@@ -1,0 +1,1 @@
+"""Evaluation harness: load sets, rollouts, statistics and reports."""
