@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml constraints.txt
 setup: $(STAMP)
 
 evaluate: $(STAMP)
-	$(BIN)/washenv spin
+	$(BIN)/washenv evaluate --loads test --out results/default --overwrite
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

@@ -226,3 +226,16 @@ def test_reset_option_fixes_the_load_and_rewards_are_selectable():
     assert r == pytest.approx(terms["j_v"] + 2 * terms["walk"])
     assert info["load"] == "heavy"
     env.close()
+
+
+def test_rl_config_sets_a_fast_loop():
+    env = make(config="rl")
+    cfg = env.unwrapped.config
+    assert (cfg.control_period, cfg.imu_period, cfg.history) == (0.1, 0.1, 3)
+    env.reset(seed=0)
+    _, _, _, _, info = env.step(0)
+    assert info["t"] == pytest.approx(0.1)
+    env.close()
+    assert make(config="rl", history=1).unwrapped.config.history == 1  # kwargs win
+    with pytest.raises(ValueError, match="known configs"):
+        make(config="fastest")

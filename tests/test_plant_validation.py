@@ -9,7 +9,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pybullet as pb
 import pytest
 
 from washenv.loads import LoadSpec, UnbalanceLump
@@ -99,20 +98,6 @@ def _free_plant(**extra) -> Plant:
                  SpinProfile.constant(0.0, 20.0))
 
 
-def _displace_tub(plant: Plant, q: np.ndarray) -> None:
-    """Move the tub by q = (dx, dy, dz, rx, ry, rz) about its COM, at rest."""
-    kw = {"physicsClientId": plant.client}
-    cab, tub = plant.body_states()
-    angle = float(np.linalg.norm(q[3:]))
-    axis = q[3:] / angle if angle > 0 else np.array([1.0, 0.0, 0.0])
-    dq = pb.getQuaternionFromAxisAngle(axis.tolist(), angle)
-    _, q0 = pb.getBasePositionAndOrientation(plant.ids.tub, **kw)
-    _, q_new = pb.multiplyTransforms((0, 0, 0), dq, (0, 0, 0), q0)
-    pos = tuple(float(a + b) for a, b in zip(tub.pos, q[:3], strict=True))
-    pb.resetBasePositionAndOrientation(plant.ids.tub, pos, q_new, **kw)
-    pb.resetBaseVelocity(plant.ids.tub, (0, 0, 0), (0, 0, 0), **kw)
-
-
 def _zero_crossing_frequency(t: np.ndarray, x: np.ndarray) -> float:
     x = x - x.mean()
     s = np.signbit(x)
@@ -136,7 +121,7 @@ def test_free_vibration_frequencies_match_linear_model():
         plant.reset(np.random.default_rng(0))
         phi = modes.shapes[:, j]
         scale = 1e-3 / max(np.max(np.abs(phi[:3])), 0.3 * np.max(np.abs(phi[3:])))
-        _displace_tub(plant, phi * scale)
+        plant.displace_tub(phi * scale)
         ts, eta = [], []
         for _ in range(2000):  # 2 s at 1 ms
             plant.advance(plant.dt)
@@ -157,7 +142,7 @@ def _energy_deviation(dt: float) -> tuple[float, float, float]:
                            "gasket.rotational_damping": 0.0, "sim.dt": dt})
     f_max = float(plant_modes(plant).frequencies_hz.max())
     e_rest = plant.mechanical_energy()
-    _displace_tub(plant, np.array([0.004, -0.006, 0.005, 0.01, -0.008, 0.012]))
+    plant.displace_tub([0.004, -0.006, 0.005, 0.01, -0.008, 0.012])
     e0 = plant.mechanical_energy()
     swing = e0 - e_rest
     energies = []

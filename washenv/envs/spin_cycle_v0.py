@@ -6,16 +6,18 @@ import math
 import os
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 import pybullet as pb
+import yaml
 from gymnasium import spaces
 
 from washenv import metrics
 from washenv.loads import LoadSpec
-from washenv.params import N_LEVELS, MachineParams
+from washenv.params import CONFIG_DIR, N_LEVELS, MachineParams
 from washenv.plant import Plant, PlantUnstable
 from washenv.profiles import SpinProfile
 from washenv.rewards import j_v_term, resolve_weights, walk_term
@@ -48,6 +50,23 @@ class SpinCycleConfig:
     max_walk: float = 0.05  # m of cabinet drift
     max_lift_off: float = 0.5  # s of continuous lift-off
     overrides: Mapping[str, Any] = field(default_factory=dict)
+
+
+ENV_CONFIG_DIR = CONFIG_DIR / "env"
+
+
+def load_env_config(name_or_path: str) -> dict[str, Any]:
+    """Keyword defaults from ``configs/env/<name>.yaml`` (or a YAML path)."""
+    path = Path(name_or_path)
+    if not path.suffix:
+        path = ENV_CONFIG_DIR / f"{name_or_path}.yaml"
+    if not path.is_file():
+        known = sorted(p.stem for p in ENV_CONFIG_DIR.glob("*.yaml"))
+        raise ValueError(f"config = {name_or_path!r}: no such file; known configs: {known}")
+    data = yaml.safe_load(path.read_text()) or {}
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: must hold a mapping of env arguments")
+    return data
 
 
 class SpinCycleEnv(gym.Env):
@@ -101,11 +120,13 @@ class SpinCycleEnv(gym.Env):
     per signal, slip, lift-off, maximum excursion.
 
     ## Arguments
-    ``preset`` ("realistic" | "paper"), ``load`` (a LoadSpec, a mapping, a load-set name
-    from ``configs/loads/`` drawn per reset, or "default"), ``profile`` (a SpinProfile, a
-    mapping such as ``{"ramp": {"end_rpm": 1000}}``, or None), ``control_period`` (0.6 s;
-    0.1 s for RL), ``imu_period`` (0.3 s), ``reward``, ``per_side``, ``history`` (IMU
-    samples in the observation, default 2), ``raw_imu``, ``max_walk``, ``max_lift_off``,
+    ``config`` (a file of defaults in ``configs/env/``: "paper", or "rl" for a 0.1 s
+    control and IMU period), ``preset`` ("realistic" | "paper"), ``load`` (a LoadSpec,
+    a mapping, a load-set name from ``configs/loads/`` drawn per reset, or "default"),
+    ``profile`` (a SpinProfile, a mapping such as ``{"ramp": {"end_rpm": 1000}}``, or
+    None), ``control_period`` (0.6 s; 0.1 s for RL), ``imu_period`` (0.3 s), ``reward``,
+    ``per_side``, ``history`` (IMU samples in the observation, default 2), ``raw_imu``,
+    ``max_walk``, ``max_lift_off``,
     ``overrides`` (any plant parameter, nested or dotted keys), ``render_mode``
     ("rgb_array" | "human"). ``reset(options={"load": spec})`` fixes the next load.
 
@@ -115,7 +136,12 @@ class SpinCycleEnv(gym.Env):
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
 
-    def __init__(self, *, preset: str = "realistic", load: LoadSpec | Mapping | str = "default",
+    def __init__(self, *, config: str | None = None, **kwargs: Any) -> None:
+        if config is not None:
+            kwargs = {**load_env_config(config), **kwargs}
+        self._init(**kwargs)
+
+    def _init(self, *, preset: str = "realistic", load: LoadSpec | Mapping | str = "default",
                  profile: SpinProfile | Mapping | None = None, control_period: float = 0.6,
                  imu_period: float = 0.3, reward: str | Mapping[str, float] = "j_v",
                  per_side: bool = False, history: int = 2, raw_imu: bool = False,
@@ -124,8 +150,9 @@ class SpinCycleEnv(gym.Env):
                  **unknown: Any) -> None:
         if unknown:
             raise TypeError(f"SpinCycleEnv got unknown argument(s) {sorted(unknown)}; allowed: "
-                            "preset, load, profile, control_period, imu_period, reward, per_side, "
-                            "history, raw_imu, max_walk, max_lift_off, overrides, render_mode")
+                            "config, preset, load, profile, control_period, imu_period, "
+                            "reward, per_side, history, raw_imu, max_walk, max_lift_off, "
+                            "overrides, render_mode")
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode = {render_mode!r}: must be one of "
                              f"{self.metadata['render_modes']} or None")

@@ -10,6 +10,7 @@ and the IMU's biases).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -111,6 +112,7 @@ class Plant:
         self.motor.reset(initial_level)
         self.levels = self.motor.update(0.0)
         cab, tub = self._read_bodies()
+        self._bodies = (cab, tub)
         self.truth = GroundTruth(self.ids, cab)
         first = self.imu.reset(rng)
         n = self.imu.block_length
@@ -146,9 +148,9 @@ class Plant:
         dt = self.dt
         torque = self.params.drum.motor_torque_limit
         max_speed = self.params.sim.max_body_speed
+        cab, tub = self._bodies
         for _ in range(n):
             self.levels = self.motor.update(self.t)
-            cab, tub = self._read_bodies()
             out = self.suspension.compute(cab, tub, *self._force_limits())
             self._apply(cab, tub, out)
             pb.setJointMotorControl2(ids.tub, ids.drum_joint, pb.VELOCITY_CONTROL,
@@ -167,6 +169,9 @@ class Plant:
             self.last_output = out
             self.truth.update(cab, out, dt)
             self._record_imu(cab, new_samples)
+        # Nothing moves between a step's end and the next step's start: the bodies read
+        # after this step are the next call's starting state.
+        self._bodies = (cab, tub)
         self.imu_samples.extend(new_samples)
         return self.snapshot(new_samples)
 
@@ -263,3 +268,19 @@ class Plant:
 
     def body_states(self) -> tuple[BodyState, BodyState]:
         return self._read_bodies()
+
+    def displace_tub(self, q: Sequence[float]) -> None:
+        """Move the tub by q = (dx, dy, dz, rx, ry, rz) (m, rotation vector in rad, world
+        frame, about its COM) and stop it: the initial condition of a free vibration."""
+        kw = {"physicsClientId": self.client}
+        _, tub = self._read_bodies()
+        r = q[3:]
+        angle = math.sqrt(sum(v * v for v in r))
+        axis = [v / angle for v in r] if angle > 0 else [1.0, 0.0, 0.0]
+        dq = pb.getQuaternionFromAxisAngle(axis, angle)
+        _, q0 = pb.getBasePositionAndOrientation(self.ids.tub, **kw)
+        _, q_new = pb.multiplyTransforms((0, 0, 0), dq, (0, 0, 0), q0)
+        pos = tuple(float(a + b) for a, b in zip(tub.pos, q[:3], strict=True))
+        pb.resetBasePositionAndOrientation(self.ids.tub, pos, q_new, **kw)
+        pb.resetBaseVelocity(self.ids.tub, (0, 0, 0), (0, 0, 0), **kw)
+        self._bodies = self._read_bodies()

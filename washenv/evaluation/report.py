@@ -1,0 +1,459 @@
+"""The evaluation report: ``DIR/report.md`` from the harness's ``summary.json``.
+
+:func:`write_report` reads ``DIR/summary.json`` (and ``DIR/episodes.csv`` for the
+unstable count and termination reasons when the summary lacks them) and writes
+``DIR/report.md`` atomically (a temporary file in ``DIR``, then :func:`os.replace`):
+
+* the configuration (loads, episodes, seeds);
+* the paper's **Table 3** layout: J_v (eq. 23) per signal, one column per policy as
+  ``mean [ci_low, ci_high]``, beside the paper's controlled and uncontrolled columns;
+* the paper's **Table 4** layout: the improvement of J_v over ``uncontrolled`` (%);
+* **J_omega** (eq. 22), paper-style and measured, beside the printed 1080.2 rpm;
+* the **ground truth** the paper could not measure (slip, drift, yaw, lift-off, tub
+  excursion);
+* the unstable episodes per policy (excluded from every statistic, never averaged);
+* links to ``DIR/figures/*.png`` when they exist.
+
+:func:`format_table` gives the Table 3 layout alone (the CLI prints it). Pure standard
+library; no numpy, no matplotlib.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import tempfile
+from collections import Counter
+from collections.abc import Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from washenv.metrics import PAPER_J_OMEGA_RPM, PAPER_TABLE3, PAPER_TABLE4, SIGNALS
+
+__all__ = [
+    "GROUND_TRUTH_METRICS",
+    "format_ci",
+    "format_table",
+    "load_summary",
+    "read_episodes",
+    "write_report",
+]
+
+#: Units of the six J_v signals (the paper's IMU pipeline: deg and deg/s^2).
+SIGNAL_UNITS: dict[str, str] = {
+    "theta_x": "deg", "theta_y": "deg", "theta_z": "deg",
+    "alpha_x": "deg/s^2", "alpha_y": "deg/s^2", "alpha_z": "deg/s^2",
+}
+
+#: Ground-truth columns of episodes.csv -> their label in the report.
+GROUND_TRUTH_METRICS: dict[str, str] = {
+    "slip_mm": "slip (mm)",
+    "drift_mm": "drift (mm)",
+    "yaw_deg": "yaw (deg)",
+    "lift_off_s": "lift-off (s)",
+    "max_excursion_mm": "max excursion (mm)",
+}
+
+J_OMEGA_METRICS: dict[str, str] = {
+    "J_omega_paper_rpm": "J_omega paper-style (rpm)",
+    "J_omega_measured_rpm": "J_omega measured (rpm)",
+}
+
+#: Figures written by :mod:`washenv.evaluation.figures`, in the order the report shows them.
+FIGURE_CAPTIONS: dict[str, str] = {
+    "theta_x.png": "theta_x over time (cf. paper Fig. 7-8)",
+    "theta_y.png": "theta_y over time (cf. paper Fig. 9-10)",
+    "theta_z.png": "theta_z over time (cf. paper Fig. 11-12)",
+    "alpha_x.png": "alpha_x over time (cf. paper Fig. 13-14)",
+    "alpha_y.png": "alpha_y over time (cf. paper Fig. 15-16)",
+    "alpha_z.png": "alpha_z over time (cf. paper Fig. 17-18)",
+    "omega_walk.png": "omega_walk over time, paper-style and measured (cf. paper Fig. 19)",
+    "levels.png": "damper level over time",
+    "boxplots.png": "per-episode metrics across episodes",
+}
+
+_NA = "n/a"
+
+
+# --------------------------------------------------------------------------- inputs
+
+
+def load_summary(out_dir: Path | str) -> dict[str, Any]:
+    """Read and check ``out_dir/summary.json``.
+
+    Raises FileNotFoundError (naming the path) when it does not exist, and ValueError
+    (naming the path) when it is not JSON or lacks a ``policies`` mapping.
+    """
+    path = Path(out_dir) / "summary.json"
+    if not path.is_file():
+        raise FileNotFoundError(
+            f"{path}: no summary.json here; run the evaluation harness "
+            "(washenv evaluate) with this output directory first")
+    try:
+        with path.open(encoding="utf-8") as fh:
+            summary = json.load(fh)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path}: not valid JSON ({exc})") from None
+    if not isinstance(summary, dict) or not isinstance(summary.get("policies"), dict):
+        raise ValueError(f"{path}: expected a JSON object with a 'policies' mapping "
+                         "(policy -> metric -> statistics)")
+    return summary
+
+
+def read_episodes(out_dir: Path | str) -> list[dict[str, str]]:
+    """The rows of ``out_dir/episodes.csv`` as dicts of strings; [] when it is absent."""
+    path = Path(out_dir) / "episodes.csv"
+    if not path.is_file():
+        return []
+    with path.open(encoding="utf-8", newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def _is_unstable(row: Mapping[str, str]) -> bool:
+    return str(row.get("unstable", "")).strip().lower() in ("true", "1", "yes")
+
+
+# --------------------------------------------------------------------------- formatting
+
+
+def _num(x: Any) -> float | None:
+    """A finite float, or None for missing / non-numeric / NaN / inf."""
+    if x is None or isinstance(x, bool):
+        return None
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        return None
+    return v if math.isfinite(v) else None
+
+
+def _decimals(v: float, default: int = 2) -> int:
+    """``default`` decimals, more for small magnitudes (3 significant digits), fewer
+    for large ones (one decimal from 100 up)."""
+    a = abs(v)
+    if a == 0.0:
+        return default
+    if a >= 100.0:
+        return min(default, 1)
+    if a < 10.0 ** (-(default - 1)):
+        return min(8, -math.floor(math.log10(a)) + 2)
+    return default
+
+
+def format_ci(stat: Mapping[str, Any] | None, decimals: int = 2) -> str:
+    """``mean [ci_low, ci_high]`` of a statistics dict, e.g. ``0.31 [0.25, 0.40]``.
+
+    All three numbers share the number of decimals the mean's magnitude calls for.
+    Returns ``n/a`` when the mean is missing (e.g. every episode was unstable), and the
+    mean alone when the interval is missing.
+    """
+    if not isinstance(stat, Mapping):
+        return _NA
+    mean = _num(stat.get("mean"))
+    if mean is None:
+        return _NA
+    d = _decimals(mean, decimals)
+    lo, hi = _num(stat.get("ci_low")), _num(stat.get("ci_high"))
+    if lo is None or hi is None:
+        return f"{mean:.{d}f}"
+    return f"{mean:.{d}f} [{lo:.{d}f}, {hi:.{d}f}]"
+
+
+def _cell(text: str) -> str:
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def _md_table(headers: Sequence[str], rows: Iterable[Sequence[str]],
+              align: Sequence[str] | None = None) -> str:
+    """A markdown table padded to aligned columns (readable as plain text too).
+
+    ``align`` holds ``"l"`` or ``"r"`` per column (default: first left, rest right).
+    """
+    body = [[_cell(c) for c in r] for r in rows]
+    head = [_cell(h) for h in headers]
+    ncol = len(head)
+    if align is None:
+        align = ["l"] + ["r"] * (ncol - 1)
+    widths = [max([len(head[i]), 3] + [len(r[i]) for r in body]) for i in range(ncol)]
+
+    def line(cells: Sequence[str]) -> str:
+        out = []
+        for i, c in enumerate(cells):
+            out.append(c.ljust(widths[i]) if align[i] == "l" else c.rjust(widths[i]))
+        return "| " + " | ".join(out) + " |"
+
+    sep = []
+    for i in range(ncol):
+        dash = "-" * widths[i]
+        sep.append(":" + dash[1:] if align[i] == "l" else dash[:-1] + ":")
+    lines = [line(head), "| " + " | ".join(sep) + " |"]
+    lines += [line(r) for r in body]
+    return "\n".join(lines)
+
+
+def _policies(summary: Mapping[str, Any]) -> list[str]:
+    return list(summary.get("policies", {}).keys())
+
+
+def _stat(summary: Mapping[str, Any], policy: str, metric: str) -> Mapping[str, Any] | None:
+    stats = summary.get("policies", {}).get(policy)
+    if not isinstance(stats, Mapping):
+        return None
+    s = stats.get(metric)
+    return s if isinstance(s, Mapping) else None
+
+
+def _signal_label(sig: str) -> str:
+    return f"{sig} ({SIGNAL_UNITS[sig]})"
+
+
+# --------------------------------------------------------------------------- tables
+
+
+def format_table(summary: Mapping[str, Any]) -> str:
+    """The paper's Table 3 layout: J_v per signal (rows), each policy's
+    ``mean [95 % CI]`` (columns), then the paper's controlled and uncontrolled values.
+
+    A plain markdown table, aligned so it also reads in a terminal.
+    """
+    policies = _policies(summary)
+    headers = ["signal (unit)", *policies, "paper controlled", "paper uncontrolled"]
+    rows = []
+    for sig in SIGNALS:
+        cells = [_signal_label(sig)]
+        cells += [format_ci(_stat(summary, p, f"J_v_{sig}")) for p in policies]
+        controlled, uncontrolled = PAPER_TABLE3[sig]
+        cells += [f"{controlled:.2f}", f"{uncontrolled:.2f}"]
+        rows.append(cells)
+    return _md_table(headers, rows)
+
+
+def format_improvement_table(summary: Mapping[str, Any]) -> str | None:
+    """The paper's Table 4 layout: improvement of J_v over ``uncontrolled`` (%) per
+    signal, each policy's ``mean [95 % CI]``, beside the paper's column.
+
+    None when the summary has no ``improvement_vs_uncontrolled`` (uncontrolled was not
+    evaluated).
+    """
+    imp = summary.get("improvement_vs_uncontrolled")
+    if not isinstance(imp, Mapping) or not imp:
+        return None
+    policies = [p for p in imp if p != "uncontrolled"]
+    headers = ["signal", *[f"{p} (%)" for p in policies], "paper (%)"]
+    rows = []
+    for sig in SIGNALS:
+        cells = [sig]
+        for p in policies:
+            by_sig = imp.get(p)
+            cells.append(format_ci(by_sig.get(sig) if isinstance(by_sig, Mapping) else None))
+        cells.append(f"{PAPER_TABLE4[sig]:.2f}")
+        rows.append(cells)
+    return _md_table(headers, rows)
+
+
+def format_j_omega_table(summary: Mapping[str, Any]) -> str:
+    """J_omega (eq. 22) per policy, paper-style and measured, with the paper's value."""
+    headers = ["policy", *J_OMEGA_METRICS.values(), "paper (controlled, printed)"]
+    rows = []
+    for p in _policies(summary):
+        rows.append([p, *[format_ci(_stat(summary, p, m)) for m in J_OMEGA_METRICS], ""])
+    rows.append(["paper", "", "", f"{PAPER_J_OMEGA_RPM:.1f}"])
+    return _md_table(headers, rows)
+
+
+def format_ground_truth_table(summary: Mapping[str, Any]) -> str:
+    """The simulator's ground truth per policy, ``mean [95 % CI]``."""
+    metrics = list(GROUND_TRUTH_METRICS)
+    listed = summary.get("metrics")
+    if isinstance(listed, list) and listed:
+        present = [m for m in metrics if m in listed]
+        metrics = present or metrics
+    headers = ["policy", *[GROUND_TRUTH_METRICS[m] for m in metrics]]
+    rows = [[p, *[format_ci(_stat(summary, p, m)) for m in metrics]]
+            for p in _policies(summary)]
+    return _md_table(headers, rows)
+
+
+def _unstable_counts(summary: Mapping[str, Any],
+                     episodes: Sequence[Mapping[str, str]]) -> dict[str, int | None]:
+    from_summary = summary.get("unstable")
+    from_csv: Counter[str] = Counter(r.get("policy", "") for r in episodes if _is_unstable(r))
+    out: dict[str, int | None] = {}
+    for p in _policies(summary):
+        n = from_summary.get(p) if isinstance(from_summary, Mapping) else None
+        if isinstance(n, int | float) and not isinstance(n, bool):
+            out[p] = int(n)
+        elif episodes:
+            out[p] = from_csv.get(p, 0)
+        else:
+            out[p] = None
+    return out
+
+
+def format_unstable_table(summary: Mapping[str, Any],
+                          episodes: Sequence[Mapping[str, str]]) -> str:
+    """Unstable episodes per policy, stable episodes and seeds counted in the
+    statistics, and the termination reasons seen in episodes.csv."""
+    counts = _unstable_counts(summary, episodes)
+    reasons: dict[str, Counter[str]] = {}
+    totals: Counter[str] = Counter()
+    for r in episodes:
+        p = r.get("policy", "")
+        totals[p] += 1
+        for reason in str(r.get("termination", "") or "").split(";"):
+            reason = reason.strip()
+            if reason:
+                reasons.setdefault(p, Counter())[reason] += 1
+    headers = ["policy", "unstable episodes", "episodes in statistics", "seeds",
+               "termination reasons"]
+    rows = []
+    for p in _policies(summary):
+        n_unst = counts[p]
+        n_ep, n_seeds = _NA, _NA
+        stats = summary["policies"].get(p)
+        if isinstance(stats, Mapping):
+            for s in stats.values():
+                if isinstance(s, Mapping) and "n_episodes" in s:
+                    n_ep = str(s.get("n_episodes"))
+                    n_seeds = str(s.get("n_seeds", _NA))
+                    break
+        if totals.get(p):
+            n_unst_txt = f"{n_unst} of {totals[p]}" if n_unst is not None else _NA
+        else:
+            n_unst_txt = str(n_unst) if n_unst is not None else _NA
+        why = ", ".join(f"{k} x{v}" for k, v in sorted(reasons.get(p, Counter()).items()))
+        rows.append([p, n_unst_txt, n_ep, n_seeds, why or "-"])
+    return _md_table(headers, rows)
+
+
+def _config_lines(summary: Mapping[str, Any]) -> list[str]:
+    cfg = summary.get("config")
+    cfg = cfg if isinstance(cfg, Mapping) else {}
+
+    def show(x: Any) -> str:
+        if x is None:
+            return _NA
+        if isinstance(x, list | tuple):
+            return ", ".join(str(v) for v in x)
+        return str(x)
+
+    lines = [
+        f"- loads: {show(cfg.get('loads'))}",
+        f"- episodes: {show(cfg.get('episodes'))}",
+        f"- seeds: {show(cfg.get('seeds'))}",
+        f"- policies: {', '.join(_policies(summary)) or _NA}",
+    ]
+    env = cfg.get("env")
+    if isinstance(env, Mapping) and env:
+        lines.append("- env: " + ", ".join(f"{k}={v}" for k, v in env.items()))
+    return lines
+
+
+def _figure_links(out_dir: Path) -> list[str]:
+    fig_dir = out_dir / "figures"
+    if not fig_dir.is_dir():
+        return []
+    pngs = {p.name: p for p in fig_dir.glob("*.png") if p.is_file()}
+    order = [n for n in FIGURE_CAPTIONS if n in pngs]
+    order += sorted(n for n in pngs if n not in FIGURE_CAPTIONS)
+    lines = []
+    for name in order:
+        caption = FIGURE_CAPTIONS.get(name, Path(name).stem)
+        lines.append(f"![{caption}](figures/{name})")
+        lines.append("")
+    return lines
+
+
+# --------------------------------------------------------------------------- report
+
+
+def render_report(out_dir: Path | str) -> str:
+    """The text of ``report.md`` for ``out_dir`` (see :func:`write_report`)."""
+    out_dir = Path(out_dir)
+    summary = load_summary(out_dir)
+    episodes = read_episodes(out_dir)
+    md: list[str] = ["# washenv evaluation report", ""]
+    md += [f"Output directory: `{out_dir.name}`", ""]
+    md += ["## Configuration", ""] + _config_lines(summary) + [""]
+    md += [
+        "Every statistic is over stable episodes only, with seeds as the replication "
+        "unit (`washenv.evaluation.stats`: each seed's episodes are averaged first, then "
+        "the seeds' means are bootstrapped); `mean [low, high]` is the mean with its "
+        "95 % bootstrap confidence interval.",
+        "",
+    ]
+
+    md += ["## J_v per signal (paper Table 3 layout)", ""]
+    md += ["J_v = mean |K| over the run (eq. 23; lower is better). The paper's columns "
+           "are its printed Table 3 (one run each).", ""]
+    md += [format_table(summary), ""]
+
+    md += ["## Improvement of J_v over uncontrolled (paper Table 4 layout)", ""]
+    imp = format_improvement_table(summary)
+    if imp is None:
+        md += ["Not available: `uncontrolled` (level 0 held) was not evaluated, so there "
+               "is no baseline for the improvement 100 (1 - J_v / J_v,uncontrolled).", ""]
+    else:
+        md += ["Improvement = 100 (1 - J_v / J_v,uncontrolled) in %, higher is better. "
+               "The paper prints its Table 4 truncated to two decimals.", ""]
+        md += [imp, ""]
+
+    md += ["## J_omega (eq. 22)", ""]
+    md += ["Mean walking threshold omega_walk over the run (rpm; higher is better). "
+           "Paper-style: eq. 19 with Table 2 parameters and each element's commanded "
+           "Table 1 force; measured: eq. 19 with the simulated suspension's actual forces.",
+           ""]
+    md += [format_j_omega_table(summary), ""]
+    md += [f"Note: the paper's {PAPER_J_OMEGA_RPM:.1f} rpm cannot come from eq. 19 with "
+           "Table 2 parameters, which give about 120 rpm (level 0) to 144 rpm (level 11); "
+           "see the `washenv.metrics` docstring.", ""]
+
+    md += ["## Ground truth (what the paper could not measure)", ""]
+    md += ["From the simulator: slip = path length of the feet sliding on the floor, "
+           "drift = net horizontal displacement of the cabinet, yaw = its rotation about "
+           "the vertical, lift-off = time with at least one foot unloaded, max excursion "
+           "= largest radial tub offset relative to the cabinet.", ""]
+    md += [format_ground_truth_table(summary), ""]
+
+    md += ["## Unstable episodes", ""]
+    md += ["Unstable episodes (flagged by the harness: the simulation did not give "
+           "meaningful metric values) are excluded from all statistics above, never "
+           "averaged; they are counted here. Termination reasons are counted over all "
+           "episodes of episodes.csv.", ""]
+    md += [format_unstable_table(summary, episodes), ""]
+
+    figs = _figure_links(out_dir)
+    if figs:
+        md += ["## Figures", ""] + figs
+    return "\n".join(md).rstrip("\n") + "\n"
+
+
+def write_report(out_dir: Path | str) -> Path:
+    """Write ``out_dir/report.md`` atomically and return its path.
+
+    Reads ``out_dir/summary.json`` (FileNotFoundError naming it when missing, ValueError
+    when malformed) and ``out_dir/episodes.csv`` if present. The text goes to a
+    temporary file in ``out_dir`` that replaces ``report.md`` in one
+    :func:`os.replace`, so a reader never sees a half-written report and no temporary
+    file is left behind, even on error.
+    """
+    out_dir = Path(out_dir)
+    text = render_report(out_dir)
+    target = out_dir / "report.md"
+    fd, tmp_name = tempfile.mkstemp(prefix=".report.", suffix=".md.tmp", dir=out_dir)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.chmod(tmp_name, 0o644)
+        os.replace(tmp_name, target)
+    except BaseException:
+        try:
+            os.unlink(tmp_name)
+        except FileNotFoundError:
+            pass
+        raise
+    return target
