@@ -22,6 +22,7 @@ import numpy as np
 import yaml
 
 from washenv.params import CONFIG_DIR, CabinetParams, check_range
+from washenv.rng import as_rng
 
 MAX_LUMPS = 4
 
@@ -141,13 +142,7 @@ PHYSICAL_BOUNDS: dict[str, tuple[float, float, bool, str]] = {
 
 
 def _as_rng(rng: np.random.Generator | int) -> np.random.Generator:
-    """A numpy Generator from a Generator or an int seed; never the global RNG."""
-    if isinstance(rng, np.random.Generator):
-        return rng
-    if isinstance(rng, int | np.integer) and not isinstance(rng, bool):
-        return np.random.default_rng(int(rng))
-    raise TypeError(f"rng = {rng!r}: must be a numpy.random.Generator or an int seed "
-                    "(the global numpy RNG is never used)")
+    return as_rng(rng)
 
 
 def _is_number(value: Any) -> bool:

@@ -44,6 +44,17 @@ def check_range(name: str, value: float, lo: float, hi: float, *, lo_open: bool 
         raise ValueError(f"{name} = {value!r}: must be a number in {bracket}{lo}, {hi}]{suffix}")
 
 
+def read_yaml_mapping(path: Path, what: str) -> dict[str, Any]:
+    """The mapping a YAML file holds (empty file: {}); ValueError naming the file."""
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise ValueError(f"{path}: not valid YAML ({exc})") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: must hold a mapping of {what}")
+    return data
+
+
 def check_choice(name: str, value: Any, allowed: tuple[Any, ...]) -> None:
     if value not in allowed:
         raise ValueError(f"{name} = {value!r}: must be one of {list(allowed)}")
@@ -376,9 +387,7 @@ class MachineParams:
         if not path.is_file():
             known = sorted(p.stem for p in PRESET_DIR.glob("*.yaml"))
             raise ValueError(f"preset = {preset!r}: must be one of {known}")
-        data = yaml.safe_load(path.read_text()) or {}
-        if not isinstance(data, dict):
-            raise ValueError(f"{path}: must hold a mapping of sections")
+        data = read_yaml_mapping(path, "parameter sections")
         params = apply_overrides(cls(preset=preset), data, source=str(path))
         if overrides:
             params = apply_overrides(params, overrides, source="overrides")
@@ -389,9 +398,7 @@ class MachineParams:
         p = Path(path)
         if not p.is_file():
             raise ValueError(f"params file {str(p)!r}: no such file")
-        data = yaml.safe_load(p.read_text()) or {}
-        if not isinstance(data, dict):
-            raise ValueError(f"{p}: must hold a mapping of sections")
+        data = read_yaml_mapping(p, "parameter sections")
         return cls.from_preset(preset, data)
 
     def to_dict(self) -> dict[str, Any]:

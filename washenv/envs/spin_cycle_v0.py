@@ -12,12 +12,11 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 import pybullet as pb
-import yaml
 from gymnasium import spaces
 
 from washenv import metrics
 from washenv.loads import LoadSpec
-from washenv.params import CONFIG_DIR, N_LEVELS, MachineParams
+from washenv.params import CONFIG_DIR, N_LEVELS, MachineParams, read_yaml_mapping
 from washenv.plant import Plant, PlantUnstable
 from washenv.profiles import SpinProfile
 from washenv.rewards import j_v_term, resolve_weights, walk_term
@@ -63,10 +62,7 @@ def load_env_config(name_or_path: str) -> dict[str, Any]:
     if not path.is_file():
         known = sorted(p.stem for p in ENV_CONFIG_DIR.glob("*.yaml"))
         raise ValueError(f"config = {name_or_path!r}: no such file; known configs: {known}")
-    data = yaml.safe_load(path.read_text()) or {}
-    if not isinstance(data, dict):
-        raise ValueError(f"{path}: must hold a mapping of env arguments")
-    return data
+    return read_yaml_mapping(path, "env arguments")
 
 
 class SpinCycleEnv(gym.Env):

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from washenv.metrics import improvement_percent
+from washenv.rng import as_rng
 
 __all__ = ["bootstrap_ci", "improvement_percent", "iqm", "per_seed_means", "summarize"]
 
@@ -48,14 +49,7 @@ def _finite_array(x: Any, what: str) -> np.ndarray:
 
 
 def _as_rng(rng: np.random.Generator | int | None) -> np.random.Generator:
-    if rng is None:
-        return np.random.default_rng(0)
-    if isinstance(rng, np.random.Generator):
-        return rng
-    if isinstance(rng, int | np.integer) and not isinstance(rng, bool):
-        return np.random.default_rng(int(rng))
-    raise TypeError(f"rng = {rng!r}: must be a numpy.random.Generator, an int seed or None "
-                    "(seed 0); the global numpy RNG is never used")
+    return as_rng(rng, default_seed=0)
 
 
 def iqm(x: Any) -> float:
