@@ -98,3 +98,12 @@ def test_bad_loads_name_the_field():
         LoadSpec.from_dict({"laundry": 3})
     spec = LoadSpec.from_dict({"laundry_mass": 3, "lumps": [{"mass": 0.4, "axial": 0.5}]})
     assert spec.lumps[0].mass == 0.4 and LoadSpec.from_dict(spec.to_dict()) == spec
+
+
+def test_static_unbalance_of_opposed_lumps_cancels():
+    one = LoadSpec(lumps=(UnbalanceLump(mass=0.5, radius=0.2),))
+    opposed = LoadSpec(lumps=(UnbalanceLump(mass=0.5, radius=0.2, axial=0.4, angle_deg=0),
+                              UnbalanceLump(mass=0.5, radius=0.2, axial=-0.4, angle_deg=180)))
+    assert one.unbalance_moment() == pytest.approx(0.1)
+    assert opposed.unbalance_moment() == pytest.approx(0.0, abs=1e-12)
+    assert opposed.unbalance_mass == pytest.approx(1.0)

@@ -23,7 +23,7 @@ import pybullet as pb
 
 from washenv.loads import LoadSpec
 from washenv.params import MachineParams
-from washenv.plant.kinematics import Mat, Vec
+from washenv.plant.kinematics import Vec
 
 # Laundry spread over the drum wall region: radius of gyration as a fraction of the drum
 # radius (an annulus from 0.5 r to r has k^2 = 0.625 r^2).
@@ -185,6 +185,3 @@ def _check_inertia(client: int, body: int, link: int, expected) -> None:
         raise RuntimeError(f"PyBullet holds inertia {got} for body {body} link {link}, "
                            f"expected {tuple(expected)}")
 
-
-def identity_mat() -> Mat:
-    return (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
