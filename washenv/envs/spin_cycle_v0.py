@@ -267,13 +267,12 @@ class SpinCycleEnv(gym.Env):
         plant = self.plant
         plant.command(left, right if self.config.per_side else None)
         n_steps = int(round(self.config.control_period / plant.dt))
-        block = plant.imu.block_length
         omegas_p, omegas_m, thetas, alphas = [], [], [], []
         unstable = False
         done_steps = 0
         try:
             while done_steps < n_steps:
-                chunk = min(block - plant._buf_i, n_steps - done_steps)
+                chunk = min(plant.steps_to_next_imu_sample, n_steps - done_steps)
                 st = plant.advance(chunk * plant.dt)
                 done_steps += chunk
                 for smp in st.imu_samples:

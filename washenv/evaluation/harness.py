@@ -214,12 +214,13 @@ def evaluate(config: EvalConfig, out: Path, *, overwrite: bool = False, resume: 
     env_kwargs = dict(config.env_kwargs)
     atomic_write_text(out / "config.json", json.dumps(_config_dict(config), indent=2))
 
+    order = {j.key: i for i, j in enumerate(jobs)}
+
     def finish(job: Job, row: dict[str, Any], trace: dict[str, np.ndarray] | None) -> None:
         if trace is not None:
             atomic_write_npz(out / "traces" / f"{slug(job.policy)}__{row['load']}__{job.seed}.npz",
                              trace)
         rows.append(row)
-        order = {j.key: i for i, j in enumerate(jobs)}
         rows.sort(key=lambda r: order.get((r["policy"], r["load"], r["seed"]), len(order)))
         atomic_write_text(csv_path, rows_to_csv(rows))
         if progress is not None:

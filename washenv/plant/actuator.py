@@ -10,18 +10,15 @@ from __future__ import annotations
 
 from collections import deque
 
+import numpy as np
+
 from washenv.params import N_LEVELS, ActuatorParams
 
 
 def validate_level(value: object, name: str = "level") -> int:
     """Return ``value`` as an int level, or raise ValueError naming what is allowed."""
-    try:
-        import numpy as np  # local: numpy integer types arrive from gymnasium spaces
-
-        if isinstance(value, np.integer):
-            value = int(value)
-    except ImportError:  # pragma: no cover
-        pass
+    if isinstance(value, np.integer):  # gymnasium spaces sample numpy integers
+        value = int(value)
     if isinstance(value, bool) or not isinstance(value, int):
         raise ValueError(f"{name} = {value!r}: must be an integer level in [0, {N_LEVELS - 1}]")
     if not 0 <= value < N_LEVELS:

@@ -179,6 +179,11 @@ class Plant:
         return PlantState(self.t, self.levels, self.drum_rpm(), self.last_output, self.truth,
                           samples)
 
+    @property
+    def steps_to_next_imu_sample(self) -> int:
+        """Physics steps until the IMU's next host sample completes."""
+        return self.imu.block_length - self._buf_i
+
     def drum_rpm(self) -> float:
         w = pb.getJointState(self.ids.tub, self.ids.drum_joint, physicsClientId=self.client)[1]
         return w * 30.0 / math.pi
