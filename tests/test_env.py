@@ -239,3 +239,15 @@ def test_rl_config_sets_a_fast_loop():
     assert make(config="rl", history=1).unwrapped.config.history == 1  # kwargs win
     with pytest.raises(ValueError, match="known configs"):
         make(config="fastest")
+
+
+def test_g_is_over_one_sampling_period_even_with_history_one():
+    env = make(history=1)
+    env.reset(seed=0)
+    for _ in range(2):
+        _, _, _, _, info = env.step(0)
+    samples = env.unwrapped.plant.imu_samples
+    j = [metrics.vibration_j(s.theta_deg, s.alpha_dps2) for s in samples[-2:]]
+    assert info["G"] == pytest.approx((j[1] - j[0]) / 0.3)
+    assert env.observation_space.shape == (10,)
+    env.close()

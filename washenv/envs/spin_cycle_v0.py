@@ -186,6 +186,8 @@ class SpinCycleEnv(gym.Env):
         self.observation_names = self._build_observation_names()
         n = len(self.observation_names)
         self.observation_space = spaces.Box(-OBS_CLIP, OBS_CLIP, (n,), np.float32)
+        # G needs the last two samples even when the observation shows only one.
+        self._kept_samples = max(history, 2)
         self.plant: Plant | None = None
         self.load: LoadSpec | None = None
         self._needs_reset = True
@@ -241,19 +243,18 @@ class SpinCycleEnv(gym.Env):
             self.load = load
         plant_rng = np.random.default_rng(self.np_random.integers(2**63))
         state = self.plant.reset(plant_rng)
-        self._samples = [state.imu_samples[-1]] * self.config.history
+        self._samples = [state.imu_samples[-1]] * self._kept_samples
         self._ep_omega_paper: list[float] = []
         self._ep_omega_measured: list[float] = []
         self._ep_theta: list[np.ndarray] = []
         self._ep_alpha: list[np.ndarray] = []
         self._prev_slip = 0.0
         self._prev_lift = 0.0
-        self._prev_j = metrics.vibration_j(self._samples[-1].theta_deg,
-                                           self._samples[-1].alpha_dps2)
         self._last_obs = self._observation()
         self._needs_reset = False
         self._geometry = self._walk_geometry()
-        info = self._base_info(state.suspension, j=self._prev_j, g=0.0,
+        j0 = metrics.vibration_j(self._samples[-1].theta_deg, self._samples[-1].alpha_dps2)
+        info = self._base_info(state.suspension, j=j0, g=0.0,
                                omega_paper=float("nan"), omega_measured=float("nan"))
         info.pop("omega_walk_paper_rpm")
         info.pop("omega_walk_measured_rpm")
@@ -268,7 +269,6 @@ class SpinCycleEnv(gym.Env):
         plant.command(left, right if self.config.per_side else None)
         n_steps = int(round(self.config.control_period / plant.dt))
         omegas_p, omegas_m, thetas, alphas = [], [], [], []
-        unstable = False
         done_steps = 0
         try:
             while done_steps < n_steps:
@@ -276,17 +276,14 @@ class SpinCycleEnv(gym.Env):
                 st = plant.advance(chunk * plant.dt)
                 done_steps += chunk
                 for smp in st.imu_samples:
-                    self._samples = (self._samples + [smp])[-self.config.history:]
+                    self._samples = (self._samples + [smp])[-self._kept_samples:]
                     thetas.append(np.asarray(smp.theta_deg))
                     alphas.append(np.asarray(smp.alpha_dps2))
                     omegas_p.append(self._omega_paper(smp.t))
                     omegas_m.append(self._omega_measured(st.suspension))
         except PlantUnstable as exc:
-            unstable = True
-            message = str(exc)
-        if unstable:
             self._needs_reset = True
-            info = {"unstable": True, "unstable_reason": message, "t": plant.t,
+            info = {"unstable": True, "unstable_reason": str(exc), "t": plant.t,
                     "episode": self._episode_summary(unstable=True)}
             return self._last_obs.copy(), 0.0, True, False, info
 
@@ -294,13 +291,12 @@ class SpinCycleEnv(gym.Env):
         self._ep_omega_measured += omegas_m
         self._ep_theta += thetas
         self._ep_alpha += alphas
-        latest = self._samples[-1]
+        # G over one sampling period T_s (eq. 21): the last two IMU samples, whatever the
+        # observation's history length.
+        prev, latest = self._samples[-2], self._samples[-1]
         j_now = metrics.vibration_j(latest.theta_deg, latest.alpha_dps2)
-        prev = self._samples[-2] if len(self._samples) >= 2 else None
-        j_prev = (metrics.vibration_j(prev.theta_deg, prev.alpha_dps2) if prev is not None
-                  else self._prev_j)
+        j_prev = metrics.vibration_j(prev.theta_deg, prev.alpha_dps2)
         g = metrics.gradient_g(j_now, j_prev, self.config.imu_period)
-        self._prev_j = j_now
 
         truth = plant.truth
         terms = self._reward_terms(omegas_p, omegas_m, thetas, alphas, truth)
@@ -364,7 +360,7 @@ class SpinCycleEnv(gym.Env):
 
     def _observation(self) -> np.ndarray:
         vals: list[float] = []
-        for smp in self._samples:
+        for smp in self._samples[-self.config.history:]:
             vals += [v / SIGNAL_SCALES["theta_x"] for v in smp.theta_deg]
             vals += [v / SIGNAL_SCALES["alpha_x"] for v in smp.alpha_dps2]
             if self.config.raw_imu:
