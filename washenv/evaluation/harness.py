@@ -116,7 +116,7 @@ def run_episode(job: Job, env_kwargs: Mapping[str, Any], trust_model: bool = Fal
         steps += 1
         if job.record_trace and not info.get("unstable"):
             for k in trace:
-                trace[k].append(info[k] if k != "t" else info["t"])
+                trace[k].append(info[k])
         if term or trunc:
             break
     env.close()
