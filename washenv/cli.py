@@ -58,7 +58,8 @@ def _evaluate(args: argparse.Namespace) -> int:
 
     config = EvalConfig(policies=tuple(args.policy or DEFAULT_POLICIES), loads=args.loads,
                         episodes=args.episodes, seed=args.seed, env_kwargs=_env_kwargs(args),
-                        workers=args.workers, trust_model=args.trust_model)
+                        workers=args.workers, trust_model=args.trust_model,
+                        backend=args.backend, ray_address=args.ray_address)
     bar = tqdm(total=None, unit="episode", desc="evaluate", disable=args.quiet)
 
     def progress(done: int, total: int) -> None:
@@ -130,6 +131,21 @@ def _rollout(args: argparse.Namespace) -> int:
 DEFAULT_POLICIES = ("uncontrolled", "rule", "resonance")
 
 
+def _bench(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from washenv.bench import BenchConfig, format_figures, run_benchmark, write_json
+
+    config = BenchConfig(sim_seconds=args.seconds, resets=args.resets, workers=args.workers)
+    log = (lambda _msg: None) if args.quiet else (lambda msg: print(msg, file=sys.stderr))
+    figures = run_benchmark(config, log=log)
+    print(format_figures(figures))
+    if args.json:
+        write_json(figures, Path(args.json))
+        print(f"figures written to {args.json}")
+    return 0
+
+
 def _add_env_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--preset", default="realistic")
     p.add_argument("--control-period", type=float, default=0.6)
@@ -159,7 +175,12 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--loads", default="test", help="load set name or YAML path")
     ev.add_argument("--episodes", type=int, default=None,
                     help="episodes per policy (default: one per load of a fixed set)")
-    ev.add_argument("--workers", type=int, default=2, help="worker processes")
+    ev.add_argument("--workers", type=int, default=2,
+                    help="worker processes (with a new local Ray instance: its CPUs)")
+    ev.add_argument("--backend", default="process", choices=("process", "ray"),
+                    help="where episodes run: local worker processes, or Ray tasks")
+    ev.add_argument("--ray-address", default=None,
+                    help="Ray cluster address (default: $RAY_ADDRESS, else a local instance)")
     ev.add_argument("--out", default="results/evaluate")
     ev.add_argument("--overwrite", action="store_true")
     ev.add_argument("--resume", action="store_true")
@@ -175,6 +196,15 @@ def build_parser() -> argparse.ArgumentParser:
     ro.add_argument("--out", default="results/rollout")
     _add_env_args(ro)
     ro.set_defaults(func=_rollout)
+
+    be = sub.add_parser("bench", help="measure env throughput against bare PyBullet stepping")
+    be.add_argument("--seconds", type=float, default=20.0,
+                    help="simulated seconds per throughput measurement")
+    be.add_argument("--resets", type=int, default=1000)
+    be.add_argument("--workers", type=int, default=2)
+    be.add_argument("--json", default=None, help="also write the figures to this JSON file")
+    be.add_argument("--quiet", action="store_true")
+    be.set_defaults(func=_bench)
     return parser
 
 

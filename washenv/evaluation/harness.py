@@ -17,7 +17,7 @@ import os
 import shutil
 import tempfile
 import time
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from multiprocessing import get_context
@@ -34,6 +34,7 @@ EPISODE_COLUMNS = (
     "slip_mm", "drift_mm", "yaw_deg", "lift_off_s", "max_excursion_mm",
     "unstable", "termination", "steps", "wall_s")
 METRIC_COLUMNS = EPISODE_COLUMNS[3:16]
+BACKENDS = ("process", "ray")
 
 
 @dataclass(frozen=True)
@@ -58,10 +59,14 @@ class EvalConfig:
     workers: int = 1
     trace_seeds: int = 1  # record traces for the first N episodes' seeds of each load
     trust_model: bool = False
+    backend: str = "process"  # "process" (local worker processes) or "ray"
+    ray_address: str | None = None  # None: $RAY_ADDRESS, else a local Ray instance
 
     def __post_init__(self) -> None:
         if not self.policies:
             raise ValueError("policies: give at least one --policy")
+        if self.backend not in BACKENDS:
+            raise ValueError(f"backend = {self.backend!r}: allowed {', '.join(BACKENDS)}")
         if self.episodes is not None and not 1 <= self.episodes <= 100000:
             raise ValueError(f"episodes = {self.episodes}: must be in [1, 100000]")
         if not 1 <= self.workers <= 256:
@@ -226,25 +231,74 @@ def evaluate(config: EvalConfig, out: Path, *, overwrite: bool = False, resume: 
         if progress is not None:
             progress(len(rows), len(jobs))
 
-    if config.workers == 1:
-        for job in todo:
-            finish(job, *run_episode(job, env_kwargs, config.trust_model))
+    for job, (row, trace) in run_jobs(todo, env_kwargs, config):
+        finish(job, row, trace)
+    write_summary(out, rows, _config_dict(config))
+    return rows
+
+
+Result = tuple[dict[str, Any], dict[str, np.ndarray] | None]
+
+
+def run_jobs(jobs: list[Job], env_kwargs: Mapping[str, Any], config: EvalConfig
+             ) -> Iterator[tuple[Job, Result]]:
+    """Run the jobs on the configured backend, yielding each as it finishes.
+
+    Results do not depend on the backend: a job's seed fixes its episode whichever
+    process or machine runs it.
+    """
+    if config.backend == "ray":
+        yield from _run_on_ray(jobs, env_kwargs, config)
+    elif config.workers == 1:
+        for job in jobs:
+            yield job, run_episode(job, env_kwargs, config.trust_model)
     else:
         with ProcessPoolExecutor(config.workers, mp_context=get_context("spawn")) as pool:
             futures = {pool.submit(run_episode, job, env_kwargs, config.trust_model): job
-                       for job in todo}
+                       for job in jobs}
             try:
                 for fut in as_completed(futures):
-                    finish(futures[fut], *fut.result())
+                    yield futures[fut], fut.result()
             except BaseException:
                 for f in futures:
                     f.cancel()
                 raise
-    write_summary(out, rows, _config_dict(config))
-    return rows
+
+
+def connect_ray(address: str | None, num_cpus: int | None = None) -> Any:
+    """The ``ray`` module, connected: an existing connection, ``address``, $RAY_ADDRESS, or
+    a new local instance with ``num_cpus`` CPUs."""
+    try:
+        import ray
+    except ImportError as exc:
+        raise ValueError("backend 'ray' needs Ray: pip install -c constraints.txt "
+                         "'washenv[ray]'") from exc
+    if not ray.is_initialized():
+        address = address or os.environ.get("RAY_ADDRESS") or None
+        if address is None:
+            ray.init(num_cpus=num_cpus, include_dashboard=False, log_to_driver=False)
+        else:
+            ray.init(address=address, log_to_driver=False)
+    return ray
+
+
+def _run_on_ray(jobs: list[Job], env_kwargs: Mapping[str, Any], config: EvalConfig
+                ) -> Iterator[tuple[Job, Result]]:
+    ray = connect_ray(config.ray_address, config.workers)
+    remote = ray.remote(num_cpus=1, max_retries=0)(run_episode)
+    pending = {remote.remote(job, dict(env_kwargs), config.trust_model): job for job in jobs}
+    try:
+        while pending:
+            done, _ = ray.wait(list(pending), num_returns=1)
+            for ref in done:
+                yield pending.pop(ref), ray.get(ref)
+    except BaseException:
+        for ref in pending:
+            ray.cancel(ref, force=True)
+        raise
 
 
 def _config_dict(config: EvalConfig) -> dict[str, Any]:
     return {"policies": list(config.policies), "loads": config.loads,
             "episodes": config.episodes, "seed": config.seed, "env": dict(config.env_kwargs),
-            "workers": config.workers}
+            "workers": config.workers, "backend": config.backend}

@@ -10,6 +10,7 @@ import math
 
 Vec = tuple[float, float, float]
 Mat = tuple[float, float, float, float, float, float, float, float, float]  # row-major
+Quat = tuple[float, float, float, float]  # PyBullet order (x, y, z, w)
 
 
 def quat_to_mat(q: tuple[float, float, float, float]) -> Mat:
@@ -55,22 +56,3 @@ def rot_t(m: Mat, v: Vec) -> Vec:
 
 def cross(a: Vec, b: Vec) -> Vec:
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-def relative_rotation_vector(m_parent: Mat, m_child: Mat) -> Vec:
-    """Rotation vector (axis * angle, parent frame) of the child relative to the parent."""
-    # R_rel = R_parent^T R_child, expressed in the parent frame.
-    r = [0.0] * 9
-    for i in range(3):
-        for j in range(3):
-            r[3 * i + j] = (m_parent[i] * m_child[j] + m_parent[3 + i] * m_child[3 + j]
-                            + m_parent[6 + i] * m_child[6 + j])
-    x, y, z, w = mat_to_quat(tuple(r))  # type: ignore[arg-type]
-    if w < 0:
-        x, y, z, w = -x, -y, -z, -w
-    s = math.sqrt(x * x + y * y + z * z)
-    if s < 1e-12:
-        return (2 * x, 2 * y, 2 * z)
-    angle = 2 * math.atan2(s, w)
-    k = angle / s
-    return (x * k, y * k, z * k)

@@ -18,9 +18,10 @@ import pybullet as pb
 
 from washenv.loads import LoadSpec
 from washenv.params import MachineParams
+from washenv.plant import kernel
 from washenv.plant.actuator import StepMotor
-from washenv.plant.kinematics import Vec, cross, quat_to_mat, rot, rot_t
-from washenv.plant.suspension import BodyState, Suspension, SuspensionOutput
+from washenv.plant.kinematics import Quat, Vec, cross, quat_to_mat, rot, rot_t
+from washenv.plant.suspension import BodyState, Suspension, SuspensionOutput, output_from_array
 from washenv.plant.truth import GroundTruth
 from washenv.plant.world import WorldIds, build_world
 from washenv.profiles import SpinProfile
@@ -63,6 +64,9 @@ class Plant:
                                          self.suspended_mass * params.sim.gravity)
             self.motor = StepMotor(params.actuator)
             self.imu = Imu(params.imu, self.dt, np.random.default_rng(0))
+            self._geometry = np.array([*self.ids.imu_local,
+                                       *(v for foot in self.ids.feet_local for v in foot)])
+            self._out = kernel.new_output()
             self._settle()
             self._saved_state = pb.saveState(physicsClientId=self.client)
         except Exception:
@@ -112,16 +116,18 @@ class Plant:
         self.motor.reset(initial_level)
         self.levels = self.motor.update(0.0)
         cab, tub = self._read_bodies()
-        self._bodies = (cab, tub)
-        self.truth = GroundTruth(self.ids, cab)
+        self._raw = (cab.pos, cab.quat, cab.vel, cab.omega, tub.pos, tub.quat, tub.vel,
+                     tub.omega)
+        self.truth = GroundTruth(cab)
+        self.truth.acc[kernel.IMU_PREV_VEL:kernel.IMU_PREV_VEL + 3] = \
+            self._imu_point_velocity(cab)
         first = self.imu.reset(rng)
         n = self.imu.block_length
         self._gyro_buf = np.zeros((n, 3))
         self._accel_buf = np.zeros((n, 3))
         self._buf_i = 0
-        self._prev_imu_vel = self._imu_point_velocity(cab)
         self.imu_samples: list[ImuSample] = [first]
-        self.last_output = self.suspension.compute(cab, tub, *self._force_limits())
+        self.suspension.compute_into(self._out, cab, tub, *self._force_limits())
         return self.snapshot([first])
 
     def close(self) -> None:
@@ -143,37 +149,73 @@ class Plant:
         """Run ``duration`` seconds of physics (rounded to whole steps)."""
         n = max(1, int(round(duration / self.dt)))
         new_samples: list[ImuSample] = []
-        kw = {"physicsClientId": self.client}
+        client = self.client
         ids = self.ids
+        cab_id, tub_id, joint, floor = ids.cabinet, ids.tub, ids.drum_joint, ids.floor
         dt = self.dt
+        gravity = self.params.sim.gravity
         torque = self.params.drum.motor_torque_limit
-        max_speed = self.params.sim.max_body_speed
-        cab, tub = self._bodies
+        sim = self.params.sim
+        max_speed2 = sim.max_body_speed ** 2
+        apply_tub = not sim.suspension_locked
+        apply_cab = apply_tub and not sim.cabinet_fixed
+        constants, geometry, out = self.suspension.constants, self._geometry, self._out
+        acc, gyro, accel = self.truth.acc, self._gyro_buf, self._accel_buf
+        block, row = len(gyro), self._buf_i
+        suspension_kernel, post_step_kernel = kernel.suspension_kernel, kernel.post_step_kernel
+        apply_force, apply_torque = pb.applyExternalForce, pb.applyExternalTorque
+        get_pose, get_velocity = pb.getBasePositionAndOrientation, pb.getBaseVelocity
+        get_contacts, motor_control, step = (pb.getContactPoints, pb.setJointMotorControl2,
+                                             pb.stepSimulation)
+        world, velocity_control = pb.WORLD_FRAME, pb.VELOCITY_CONTROL
+        motor_update, force_limits = self.motor.update, self._force_limits
+        rad_s_at = self.profile.rad_s_at
+        cp, cq, cv, cw, tp, tq, tv, tw = self._raw
+        t = self.t
         for _ in range(n):
-            self.levels = self.motor.update(self.t)
-            out = self.suspension.compute(cab, tub, *self._force_limits())
-            self._apply(cab, tub, out)
-            pb.setJointMotorControl2(ids.tub, ids.drum_joint, pb.VELOCITY_CONTROL,
-                                     targetVelocity=self.profile.rad_s_at(self.t + dt),
-                                     force=torque, **kw)
-            pb.stepSimulation(**kw)
-            self.t += dt
-            self.step_count += 1
-            cab, tub = self._read_bodies()
-            for v in (cab.vel, tub.vel):
-                s = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
-                if not s < max_speed * max_speed:  # also catches NaN
-                    raise PlantUnstable(
-                        f"body speed {math.sqrt(s) if s == s else s} m/s exceeds "
-                        f"sim.max_body_speed = {max_speed} m/s at t = {self.t:.3f} s")
-            self.last_output = out
-            self.truth.update(cab, out, dt)
-            self._record_imu(cab, new_samples)
+            self.levels = levels = motor_update(t)
+            f_left, f_right = force_limits(levels)
+            suspension_kernel(constants, cp, cq, cv, cw, tp, tq, tv, tw, f_left, f_right, out)
+            if apply_tub:
+                f = out[:kernel.CAB_TORQUE + 3].tolist()
+                apply_force(tub_id, -1, f[0:3], tp, world, physicsClientId=client)
+                apply_torque(tub_id, -1, f[3:6], world, physicsClientId=client)
+                if apply_cab:
+                    apply_force(cab_id, -1, f[6:9], cp, world, physicsClientId=client)
+                    apply_torque(cab_id, -1, f[9:12], world, physicsClientId=client)
+            motor_control(tub_id, joint, velocity_control, targetVelocity=rad_s_at(t + dt),
+                          force=torque, physicsClientId=client)
+            step(physicsClientId=client)
+            t += dt
+            cp, cq = get_pose(cab_id, physicsClientId=client)
+            cv, cw = get_velocity(cab_id, physicsClientId=client)
+            tp, tq = get_pose(tub_id, physicsClientId=client)
+            tv, tw = get_velocity(tub_id, physicsClientId=client)
+            normals = _foot_normals(get_contacts(cab_id, floor, physicsClientId=client), cp, cq)
+            speed2 = post_step_kernel(geometry, cp, cq, cv, cw, tv, normals, out, acc, gyro,
+                                      accel, row, dt, gravity)
+            if not speed2 < max_speed2:  # also catches NaN
+                self.t = t
+                raise PlantUnstable(
+                    f"body speed {math.sqrt(speed2) if speed2 == speed2 else speed2} m/s "
+                    f"exceeds sim.max_body_speed = {sim.max_body_speed} m/s at t = {t:.3f} s")
+            row += 1
+            if row == block:
+                new_samples.append(self.imu.process(gyro, accel))
+                row = 0
+        self.t = t
+        self.step_count += n
         # Nothing moves between a step's end and the next step's start: the bodies read
         # after this step are the next call's starting state.
-        self._bodies = (cab, tub)
+        self._raw = (cp, cq, cv, cw, tp, tq, tv, tw)
+        self._buf_i = row
         self.imu_samples.extend(new_samples)
         return self.snapshot(new_samples)
+
+    @property
+    def last_output(self) -> SuspensionOutput:
+        """The suspension forces and element states the last physics step was taken with."""
+        return output_from_array(self._out)
 
     def snapshot(self, samples: list[ImuSample]) -> PlantState:
         return PlantState(self.t, self.levels, self.drum_rpm(), self.last_output, self.truth,
@@ -189,10 +231,10 @@ class Plant:
         return w * 30.0 / math.pi
 
     # ------------------------------------------------------------------ internals
-    def _force_limits(self) -> tuple[float, float]:
+    def _force_limits(self, levels: tuple[int, int] | None = None) -> tuple[float, float]:
         if self.params.sim.suspension_locked:
             return 0.0, 0.0
-        return self.params.damper.force_limits(*self.levels)
+        return self.params.damper.force_limits(*(self.levels if levels is None else levels))
 
     def _read_bodies(self) -> tuple[BodyState, BodyState]:
         kw = {"physicsClientId": self.client}
@@ -201,7 +243,7 @@ class Plant:
         cv, cw = pb.getBaseVelocity(ids.cabinet, **kw)
         tp, tq = pb.getBasePositionAndOrientation(ids.tub, **kw)
         tv, tw = pb.getBaseVelocity(ids.tub, **kw)
-        return (BodyState(cp, quat_to_mat(cq), cv, cw), BodyState(tp, quat_to_mat(tq), tv, tw))
+        return BodyState(cp, cq, cv, cw), BodyState(tp, tq, tv, tw)
 
     def _apply(self, cab: BodyState, tub: BodyState, out: SuspensionOutput) -> None:
         if self.params.sim.suspension_locked:
@@ -218,23 +260,6 @@ class Plant:
         r = rot(cab.mat, self.ids.imu_local)
         w = cross(cab.omega, r)
         return (cab.vel[0] + w[0], cab.vel[1] + w[1], cab.vel[2] + w[2])
-
-    def _record_imu(self, cab: BodyState, new_samples: list[ImuSample]) -> None:
-        v = self._imu_point_velocity(cab)
-        pv = self._prev_imu_vel
-        inv_dt = 1.0 / self.dt
-        g = self.params.sim.gravity
-        # Specific force: acceleration minus gravity, so a sensor at rest reads +1 g on z.
-        a = ((v[0] - pv[0]) * inv_dt, (v[1] - pv[1]) * inv_dt, (v[2] - pv[2]) * inv_dt + g)
-        self._prev_imu_vel = v
-        i = self._buf_i
-        self._gyro_buf[i] = rot_t(cab.mat, cab.omega)
-        self._accel_buf[i] = rot_t(cab.mat, a)
-        i += 1
-        if i == len(self._gyro_buf):
-            new_samples.append(self.imu.process(self._gyro_buf, self._accel_buf))
-            i = 0
-        self._buf_i = i
 
     # ------------------------------------------------------------------ analysis helpers
     def mechanical_energy(self) -> float:
@@ -288,4 +313,25 @@ class Plant:
         pos = tuple(float(a + b) for a, b in zip(tub.pos, q[:3], strict=True))
         pb.resetBasePositionAndOrientation(self.ids.tub, pos, q_new, **kw)
         pb.resetBaseVelocity(self.ids.tub, (0, 0, 0), (0, 0, 0), **kw)
-        self._bodies = self._read_bodies()
+        cab, tub = self._read_bodies()
+        self._raw = (cab.pos, cab.quat, cab.vel, cab.omega, tub.pos, tub.quat, tub.vel,
+                     tub.omega)
+
+
+def _foot_normals(contacts: Sequence, cp: Vec, cq: Quat) -> tuple[float, float, float, float]:
+    """Contact normal force per foot, FOOT_NAMES order, from PyBullet's contact points.
+
+    A point belongs to the foot on its side of the cabinet COM in the cabinet frame (x to
+    the front, y to the left); both axes are columns of the cabinet's rotation matrix.
+    """
+    x, y, z, w = cq
+    ax0, ax1, ax2 = 1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)
+    ay0, ay1, ay2 = 2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)
+    normal = [0.0, 0.0, 0.0, 0.0]
+    for c in contacts:
+        p = c[5]
+        d0, d1, d2 = p[0] - cp[0], p[1] - cp[1], p[2] - cp[2]
+        front = d0 * ax0 + d1 * ax1 + d2 * ax2 > 0.0
+        left = d0 * ay0 + d1 * ay1 + d2 * ay2 > 0.0
+        normal[(0 if front else 2) + (0 if left else 1)] += c[9]
+    return normal[0], normal[1], normal[2], normal[3]

@@ -1,8 +1,9 @@
 """Force laws of the suspension: top springs, semi-active friction dampers, door gasket.
 
 The tub and the cabinet are separate free bodies in PyBullet; every suspension element
-is an explicit force between an anchor on each. The laws are evaluated in plain Python
-floats (see kinematics.py for why) and summed into one force and one torque per body.
+is an explicit force between an anchor on each. The laws are evaluated in the compiled
+kernel (kernel.py) and summed into one force and one torque per body; this module
+resolves the anchors and names the outputs.
 
 - Springs: linear, preloaded: their free length is chosen at build time so that, at the
   design pose, their tension carries the whole suspended weight.
@@ -18,8 +19,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from washenv.params import MachineParams
-from washenv.plant.kinematics import Mat, Vec, cross, relative_rotation_vector, rot, rot_t
+from washenv.plant import kernel
+from washenv.plant.kinematics import Mat, Quat, Vec, quat_to_mat, rot
 
 
 @dataclass(frozen=True)
@@ -27,9 +31,13 @@ class BodyState:
     """Pose and velocity of a body's centre-of-mass frame, world frame."""
 
     pos: Vec
-    mat: Mat
+    quat: Quat  # PyBullet order (x, y, z, w)
     vel: Vec
     omega: Vec
+
+    @property
+    def mat(self) -> Mat:
+        return quat_to_mat(self.quat)
 
 
 @dataclass(frozen=True)
@@ -61,6 +69,25 @@ class SuspensionOutput:
     # Tub centre relative to its design position, cabinet frame (m); rotation vector (rad).
     tub_offset: Vec
     tub_rotation: Vec
+
+
+def output_from_array(out: np.ndarray) -> SuspensionOutput:
+    v = out.tolist()
+
+    def vec(i: int) -> Vec:
+        return (v[i], v[i + 1], v[i + 2])
+
+    def pair(i: int) -> tuple[float, float]:
+        return (v[i], v[i + 1])
+
+    k = kernel
+    return SuspensionOutput(
+        cab_force=vec(k.CAB_FORCE), cab_torque=vec(k.CAB_TORQUE),
+        tub_force=vec(k.TUB_FORCE), tub_torque=vec(k.TUB_TORQUE),
+        damper_force=pair(k.DAMPER_FORCE), damper_friction=pair(k.DAMPER_FRICTION),
+        damper_stroke=pair(k.DAMPER_STROKE), damper_angle=pair(k.DAMPER_ANGLE),
+        spring_tension=pair(k.SPRING_TENSION), spring_angle=pair(k.SPRING_ANGLE),
+        tub_offset=vec(k.TUB_OFFSET), tub_rotation=vec(k.TUB_ROTATION))
 
 
 class Suspension:
@@ -116,101 +143,32 @@ class Suspension:
         self.gasket_c = float(g.translational_damping)
         self.gasket_cr = float(g.rotational_damping)
         self.tub_design = cab_local(tub_com)  # tub COM in the cabinet frame at design
+        self.constants = self._pack_constants()
 
-    # The per-step hot path: plain floats only.
+    def _pack_constants(self) -> np.ndarray:
+        c = np.zeros(kernel.N_CONSTANTS)
+        for i, e in enumerate(self.springs + self.dampers):
+            b = i * kernel.ELEMENT_SIZE
+            c[b:b + 8] = (*e.cab_anchor, *e.tub_anchor, e.stiffness, e.rest_length)
+        c[kernel.STICK_VELOCITY] = self.stick_velocity
+        c[kernel.GASKET_K:kernel.GASKET_K + 3] = self.gasket_k
+        c[kernel.GASKET_KR:kernel.GASKET_KR + 3] = self.gasket_kr
+        c[kernel.GASKET_C] = self.gasket_c
+        c[kernel.GASKET_CR] = self.gasket_cr
+        c[kernel.TUB_DESIGN:kernel.TUB_DESIGN + 3] = self.tub_design
+        return c
+
+    def compute_into(self, out: np.ndarray, cab: BodyState, tub: BodyState, f_left: float,
+                     f_right: float) -> None:
+        """The forces into a flat array (``kernel`` layout): the per-step path."""
+        kernel.suspension_kernel(self.constants, cab.pos, cab.quat, cab.vel, cab.omega,
+                                 tub.pos, tub.quat, tub.vel, tub.omega, f_left, f_right, out)
+
     def compute(self, cab: BodyState, tub: BodyState, f_left: float,
                 f_right: float) -> SuspensionOutput:
-        cf = [0.0, 0.0, 0.0]
-        ct = [0.0, 0.0, 0.0]
-        tf = [0.0, 0.0, 0.0]
-        tt = [0.0, 0.0, 0.0]
-
-        def apply(ra: Vec, rb: Vec, f: Vec) -> None:
-            # f acts on the tub at rb, -f on the cabinet at ra (both arms from the COMs).
-            tq = cross(rb, f)
-            ta = cross(ra, f)
-            for i in range(3):
-                tf[i] += f[i]
-                tt[i] += tq[i]
-                cf[i] -= f[i]
-                ct[i] -= ta[i]
-
-        def element_geometry(e: Element) -> tuple[Vec, Vec, Vec, float, float]:
-            ra = rot(cab.mat, e.cab_anchor)
-            rb = rot(tub.mat, e.tub_anchor)
-            d = (tub.pos[0] + rb[0] - cab.pos[0] - ra[0],
-                 tub.pos[1] + rb[1] - cab.pos[1] - ra[1],
-                 tub.pos[2] + rb[2] - cab.pos[2] - ra[2])
-            length = math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
-            n = (d[0] / length, d[1] / length, d[2] / length)  # cabinet -> tub
-            va = cross(cab.omega, ra)
-            vb = cross(tub.omega, rb)
-            rate = ((tub.vel[0] + vb[0] - cab.vel[0] - va[0]) * n[0]
-                    + (tub.vel[1] + vb[1] - cab.vel[1] - va[1]) * n[1]
-                    + (tub.vel[2] + vb[2] - cab.vel[2] - va[2]) * n[2])
-            return ra, rb, n, length, rate
-
-        spring_tension = []
-        spring_angle = []
-        for e in self.springs:
-            ra, rb, n, length, _ = element_geometry(e)
-            tension = e.stiffness * (length - e.rest_length)
-            apply(ra, rb, (-tension * n[0], -tension * n[1], -tension * n[2]))
-            spring_tension.append(tension)
-            spring_angle.append(math.asin(max(-1.0, min(1.0, -n[2]))))
-
-        damper_force = []
-        damper_friction = []
-        damper_stroke = []
-        damper_angle = []
-        v0 = self.stick_velocity
-        for e, fmax in zip(self.dampers, (f_left, f_right), strict=True):
-            ra, rb, n, length, rate = element_geometry(e)
-            stroke = length - e.rest_length
-            friction = -fmax * math.tanh(rate / v0) if fmax > 0.0 else 0.0
-            axial = friction - e.stiffness * stroke
-            apply(ra, rb, (axial * n[0], axial * n[1], axial * n[2]))
-            damper_force.append(axial)
-            damper_friction.append(friction)
-            damper_stroke.append(stroke)
-            damper_angle.append(math.asin(max(-1.0, min(1.0, n[2]))))
-
-        # Gasket: tub pose relative to design, in the cabinet frame.
-        rel = rot_t(cab.mat, (tub.pos[0] - cab.pos[0], tub.pos[1] - cab.pos[1],
-                              tub.pos[2] - cab.pos[2]))
-        off = (rel[0] - self.tub_design[0], rel[1] - self.tub_design[1],
-               rel[2] - self.tub_design[2])
-        r_tub = (tub.pos[0] - cab.pos[0], tub.pos[1] - cab.pos[1], tub.pos[2] - cab.pos[2])
-        # Velocity of the tub COM relative to the cabinet point under it, cabinet frame.
-        vc = cross(cab.omega, r_tub)
-        dv = rot_t(cab.mat, (tub.vel[0] - cab.vel[0] - vc[0], tub.vel[1] - cab.vel[1] - vc[1],
-                             tub.vel[2] - cab.vel[2] - vc[2]))
-        k, c = self.gasket_k, self.gasket_c
-        f_local = (-k[0] * off[0] - c * dv[0], -k[1] * off[1] - c * dv[1],
-                   -k[2] * off[2] - c * dv[2])
-        f_world = rot(cab.mat, f_local)
-        apply(r_tub, (0.0, 0.0, 0.0), f_world)
-        theta = relative_rotation_vector(cab.mat, tub.mat)
-        dw = rot_t(cab.mat, (tub.omega[0] - cab.omega[0], tub.omega[1] - cab.omega[1],
-                             tub.omega[2] - cab.omega[2]))
-        kr, cr = self.gasket_kr, self.gasket_cr
-        t_local = (-kr[0] * theta[0] - cr * dw[0], -kr[1] * theta[1] - cr * dw[1],
-                   -kr[2] * theta[2] - cr * dw[2])
-        t_world = rot(cab.mat, t_local)
-        for i in range(3):
-            tt[i] += t_world[i]
-            ct[i] -= t_world[i]
-
-        return SuspensionOutput(
-            cab_force=(cf[0], cf[1], cf[2]), cab_torque=(ct[0], ct[1], ct[2]),
-            tub_force=(tf[0], tf[1], tf[2]), tub_torque=(tt[0], tt[1], tt[2]),
-            damper_force=(damper_force[0], damper_force[1]),
-            damper_friction=(damper_friction[0], damper_friction[1]),
-            damper_stroke=(damper_stroke[0], damper_stroke[1]),
-            damper_angle=(damper_angle[0], damper_angle[1]),
-            spring_tension=(spring_tension[0], spring_tension[1]),
-            spring_angle=(spring_angle[0], spring_angle[1]),
-            tub_offset=off, tub_rotation=theta)
+        out = kernel.new_output()
+        self.compute_into(out, cab, tub, f_left, f_right)
+        return output_from_array(out)
 
     def elastic_energy(self, cab: BodyState, tub: BodyState) -> float:
         """Potential energy stored in springs, damper elements and gasket (J)."""

@@ -1,0 +1,44 @@
+"""The benchmark runs end to end and reports every figure the performance issue names."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from washenv.bench import (
+    TARGETS,
+    BenchConfig,
+    format_figures,
+    import_time,
+    run_benchmark,
+    write_json,
+)
+
+
+def test_import_washenv_pulls_neither_torch_nor_pybullet():
+    figures = import_time()
+    assert not figures["import_pulls_torch"]
+    assert not figures["import_pulls_pybullet"]
+
+
+def test_benchmark_reports_every_figure(tmp_path):
+    figures = run_benchmark(BenchConfig(sim_seconds=1.0, resets=10, workers=2),
+                            log=lambda _m: None)
+    for key in ("bare_step_us", "full_step_us", "in_loop_step_simulation_us",
+                "real_time_factor", "agent_steps_per_s_paper_0.6s", "agent_steps_per_s_rl_0.1s",
+                "reset_same_load_ms", "reset_new_load_ms", "rss_env_mb", "workers_1_steps_per_s",
+                "workers_2_steps_per_s", *TARGETS):
+        assert figures[key] > 0 or key == "rss_growth_mb", key
+    # The full step contains a stepSimulation, so it can never be cheaper than one.
+    assert figures["full_step_us"] > figures["in_loop_step_simulation_us"]
+    text = format_figures(figures)
+    assert "real-time factor" in text and "targets" in text
+    write_json(figures, tmp_path / "b.json")
+    assert json.loads((tmp_path / "b.json").read_text())["bare_step_us"] == figures["bare_step_us"]
+
+
+@pytest.mark.parametrize("field,value", [("sim_seconds", 0.1), ("resets", 1), ("workers", 0)])
+def test_bench_config_is_checked(field, value):
+    with pytest.raises(ValueError, match=field):
+        BenchConfig(**{field: value})

@@ -1,0 +1,263 @@
+"""The compiled per-step hot path: suspension force laws, ground truth and IMU buffering.
+
+Every physics step runs these two functions, so they are compiled with numba: in
+interpreted Python the same arithmetic cost about 90 us a step against PyBullet's own
+15 us ``stepSimulation``. They take raw PyBullet tuples (position, (x, y, z, w)
+quaternion, velocity, angular velocity) and flat float64 arrays, so a call costs about
+2 us of dispatch. ``suspension_kernel.py_func`` is the same code, interpreted; a test
+checks that both agree.
+
+Layouts are fixed by the index constants below; ``Suspension`` (suspension.py) packs the
+constants and unpacks the outputs, ``GroundTruth`` (truth.py) names the accumulators.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# --- constants array: per element (2 springs, then 2 dampers) 8 values --------------
+ELEMENT_SIZE = 8  # cab anchor (3), tub anchor (3), stiffness, rest length
+SPRINGS = 0
+DAMPERS = 2 * ELEMENT_SIZE
+STICK_VELOCITY = 4 * ELEMENT_SIZE
+GASKET_K = STICK_VELOCITY + 1  # 3 translational stiffnesses
+GASKET_KR = GASKET_K + 3  # 3 rotational stiffnesses
+GASKET_C = GASKET_KR + 3
+GASKET_CR = GASKET_C + 1
+TUB_DESIGN = GASKET_CR + 1  # tub COM in the cabinet COM frame at the design pose
+N_CONSTANTS = TUB_DESIGN + 3
+
+# --- output array --------------------------------------------------------------------
+TUB_FORCE = 0
+TUB_TORQUE = 3
+CAB_FORCE = 6
+CAB_TORQUE = 9
+DAMPER_FORCE = 12  # axial force on the tub, + pushes it away from the cabinet anchor
+DAMPER_FRICTION = 14
+DAMPER_STROKE = 16
+DAMPER_ANGLE = 18  # to the floor
+SPRING_TENSION = 20
+SPRING_ANGLE = 22  # to the horizontal
+TUB_OFFSET = 24  # cabinet frame, from the design position
+TUB_ROTATION = 27  # rotation vector, cabinet frame
+N_OUTPUTS = 30
+
+# --- ground-truth accumulators ---------------------------------------------------------
+FOOT_NORMAL = 0  # 4, last step (N)
+FOOT_SLIP = 4  # 4, sliding path of each foot (m)
+LIFT_OFF_TIME = 8  # time with at least one foot unloaded (s)
+LIFT_OFF_RUN = 9  # current continuous lift-off duration (s)
+MAX_LIFT_OFF_RUN = 10
+EXCURSION = 11  # radial tub offset in the cabinet's y-z plane, last step (m)
+MAX_EXCURSION = 12
+MAX_EXCURSION_3D = 13
+MAX_DAMPER_FORCE = 14  # 2
+DRIFT = 16  # horizontal distance of the cabinet COM from its start (m)
+YAW = 17  # heading change, wrapped to [-pi, pi)
+START_X = 18
+START_Y = 19
+START_YAW = 20
+IMU_PREV_VEL = 21  # 3, IMU point velocity at the previous step (world frame)
+N_TRUTH = 24
+
+# --- truth geometry array: the IMU point, then the four foot contact points -----------
+IMU_LOCAL = 0
+FEET_LOCAL = 3
+N_GEOMETRY = 15
+
+
+@njit(cache=True)
+def quat_to_mat(q):  # pragma: no cover - compiled
+    x, y, z, w = q[0], q[1], q[2], q[3]
+    xx, yy, zz = x * x, y * y, z * z
+    xy, xz, yz = x * y, x * z, y * z
+    wx, wy, wz = w * x, w * y, w * z
+    return (1 - 2 * (yy + zz), 2 * (xy - wz), 2 * (xz + wy),
+            2 * (xy + wz), 1 - 2 * (xx + zz), 2 * (yz - wx),
+            2 * (xz - wy), 2 * (yz + wx), 1 - 2 * (xx + yy))
+
+
+@njit(cache=True)
+def _rot(m, x, y, z):  # pragma: no cover - compiled
+    return (m[0] * x + m[1] * y + m[2] * z,
+            m[3] * x + m[4] * y + m[5] * z,
+            m[6] * x + m[7] * y + m[8] * z)
+
+
+@njit(cache=True)
+def _rot_t(m, x, y, z):  # pragma: no cover - compiled
+    return (m[0] * x + m[3] * y + m[6] * z,
+            m[1] * x + m[4] * y + m[7] * z,
+            m[2] * x + m[5] * y + m[8] * z)
+
+
+@njit(cache=True)
+def _add_element_force(out, ra0, ra1, ra2, rb0, rb1, rb2, f0, f1, f2):  # pragma: no cover
+    # f acts on the tub at arm rb, -f on the cabinet at arm ra (arms from the COMs).
+    out[TUB_FORCE] += f0
+    out[TUB_FORCE + 1] += f1
+    out[TUB_FORCE + 2] += f2
+    out[TUB_TORQUE] += rb1 * f2 - rb2 * f1
+    out[TUB_TORQUE + 1] += rb2 * f0 - rb0 * f2
+    out[TUB_TORQUE + 2] += rb0 * f1 - rb1 * f0
+    out[CAB_FORCE] -= f0
+    out[CAB_FORCE + 1] -= f1
+    out[CAB_FORCE + 2] -= f2
+    out[CAB_TORQUE] -= ra1 * f2 - ra2 * f1
+    out[CAB_TORQUE + 1] -= ra2 * f0 - ra0 * f2
+    out[CAB_TORQUE + 2] -= ra0 * f1 - ra1 * f0
+
+
+@njit(cache=True)
+def suspension_kernel(c, cp, cq, cv, cw, tp, tq, tv, tw, f_left, f_right,
+                      out):  # pragma: no cover - compiled
+    """All suspension forces for one state; fills ``out`` (layout above)."""
+    for i in range(N_OUTPUTS):
+        out[i] = 0.0
+    mc = quat_to_mat(cq)
+    mt = quat_to_mat(tq)
+    for e in range(4):
+        b = e * ELEMENT_SIZE
+        ra0, ra1, ra2 = _rot(mc, c[b], c[b + 1], c[b + 2])
+        rb0, rb1, rb2 = _rot(mt, c[b + 3], c[b + 4], c[b + 5])
+        d0 = tp[0] + rb0 - cp[0] - ra0
+        d1 = tp[1] + rb1 - cp[1] - ra1
+        d2 = tp[2] + rb2 - cp[2] - ra2
+        length = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+        n0, n1, n2 = d0 / length, d1 / length, d2 / length  # cabinet -> tub
+        stretch = length - c[b + 7]
+        if e < 2:  # spring: tension pulls the tub towards the cabinet anchor
+            tension = c[b + 6] * stretch
+            _add_element_force(out, ra0, ra1, ra2, rb0, rb1, rb2,
+                               -tension * n0, -tension * n1, -tension * n2)
+            out[SPRING_TENSION + e] = tension
+            out[SPRING_ANGLE + e] = math.asin(max(-1.0, min(1.0, -n2)))
+        else:  # damper: regularised Coulomb friction on the stroke rate + element stiffness
+            j = e - 2
+            # Relative velocity of the anchors along the element.
+            rate = ((tv[0] + tw[1] * rb2 - tw[2] * rb1 - cv[0] - cw[1] * ra2 + cw[2] * ra1) * n0
+                    + (tv[1] + tw[2] * rb0 - tw[0] * rb2 - cv[1] - cw[2] * ra0 + cw[0] * ra2)
+                    * n1
+                    + (tv[2] + tw[0] * rb1 - tw[1] * rb0 - cv[2] - cw[0] * ra1 + cw[1] * ra0)
+                    * n2)
+            fmax = f_left if j == 0 else f_right
+            friction = -fmax * math.tanh(rate / c[STICK_VELOCITY]) if fmax > 0.0 else 0.0
+            axial = friction - c[b + 6] * stretch
+            _add_element_force(out, ra0, ra1, ra2, rb0, rb1, rb2,
+                               axial * n0, axial * n1, axial * n2)
+            out[DAMPER_FORCE + j] = axial
+            out[DAMPER_FRICTION + j] = friction
+            out[DAMPER_STROKE + j] = stretch
+            out[DAMPER_ANGLE + j] = math.asin(max(-1.0, min(1.0, n2)))
+
+    # Gasket: a linear 6-axis bushing on the tub's pose relative to its design pose in
+    # the cabinet frame, acting at the tub COM.
+    r0, r1, r2 = tp[0] - cp[0], tp[1] - cp[1], tp[2] - cp[2]
+    l0, l1, l2 = _rot_t(mc, r0, r1, r2)
+    off0 = l0 - c[TUB_DESIGN]
+    off1 = l1 - c[TUB_DESIGN + 1]
+    off2 = l2 - c[TUB_DESIGN + 2]
+    # Velocity of the tub COM relative to the cabinet point under it, cabinet frame.
+    dv0, dv1, dv2 = _rot_t(mc, tv[0] - cv[0] - (cw[1] * r2 - cw[2] * r1),
+                           tv[1] - cv[1] - (cw[2] * r0 - cw[0] * r2),
+                           tv[2] - cv[2] - (cw[0] * r1 - cw[1] * r0))
+    gc = c[GASKET_C]
+    f0, f1, f2 = _rot(mc, -c[GASKET_K] * off0 - gc * dv0, -c[GASKET_K + 1] * off1 - gc * dv1,
+                      -c[GASKET_K + 2] * off2 - gc * dv2)
+    _add_element_force(out, r0, r1, r2, 0.0, 0.0, 0.0, f0, f1, f2)
+    # Relative rotation q_rel = conj(q_cab) q_tub, a rotation vector in the cabinet frame.
+    ax, ay, az, aw = -cq[0], -cq[1], -cq[2], cq[3]
+    bx, by, bz, bw = tq[0], tq[1], tq[2], tq[3]
+    qx = aw * bx + ax * bw + ay * bz - az * by
+    qy = aw * by - ax * bz + ay * bw + az * bx
+    qz = aw * bz + ax * by - ay * bx + az * bw
+    qw = aw * bw - ax * bx - ay * by - az * bz
+    if qw < 0.0:
+        qx, qy, qz, qw = -qx, -qy, -qz, -qw
+    s = math.sqrt(qx * qx + qy * qy + qz * qz)
+    k = 2.0 if s < 1e-12 else 2.0 * math.atan2(s, qw) / s
+    th0, th1, th2 = qx * k, qy * k, qz * k
+    dw0, dw1, dw2 = _rot_t(mc, tw[0] - cw[0], tw[1] - cw[1], tw[2] - cw[2])
+    gcr = c[GASKET_CR]
+    t0, t1, t2 = _rot(mc, -c[GASKET_KR] * th0 - gcr * dw0, -c[GASKET_KR + 1] * th1 - gcr * dw1,
+                      -c[GASKET_KR + 2] * th2 - gcr * dw2)
+    out[TUB_TORQUE] += t0
+    out[TUB_TORQUE + 1] += t1
+    out[TUB_TORQUE + 2] += t2
+    out[CAB_TORQUE] -= t0
+    out[CAB_TORQUE + 1] -= t1
+    out[CAB_TORQUE + 2] -= t2
+    out[TUB_OFFSET] = off0
+    out[TUB_OFFSET + 1] = off1
+    out[TUB_OFFSET + 2] = off2
+    out[TUB_ROTATION] = th0
+    out[TUB_ROTATION + 1] = th1
+    out[TUB_ROTATION + 2] = th2
+
+
+@njit(cache=True)
+def post_step_kernel(geometry, cp, cq, cv, cw, tv, normals, forces, acc, gyro_buf,
+                     accel_buf, row, dt, gravity):  # pragma: no cover - compiled
+    """Ground truth and the IMU's raw sample after one physics step.
+
+    ``normals`` are the four feet's contact normal forces, ``forces`` the suspension
+    output the step was taken with. Updates ``acc`` (layout above) and writes row ``row``
+    of the IMU buffers: body-frame angular rate and specific force at the IMU point.
+    Returns the larger squared speed of the two bodies (NaN if a state is not finite),
+    for the instability check.
+    """
+    m = quat_to_mat(cq)
+    unloaded = False
+    for i in range(4):
+        n = normals[i]
+        acc[FOOT_NORMAL + i] = n
+        if n > 0.0:
+            g = FEET_LOCAL + 3 * i
+            r0, r1, r2 = _rot(m, geometry[g], geometry[g + 1], geometry[g + 2])
+            vx = cv[0] + cw[1] * r2 - cw[2] * r1
+            vy = cv[1] + cw[2] * r0 - cw[0] * r2
+            acc[FOOT_SLIP + i] += math.sqrt(vx * vx + vy * vy) * dt
+        else:
+            unloaded = True
+    if unloaded:
+        acc[LIFT_OFF_TIME] += dt
+        acc[LIFT_OFF_RUN] += dt
+        if acc[LIFT_OFF_RUN] > acc[MAX_LIFT_OFF_RUN]:
+            acc[MAX_LIFT_OFF_RUN] = acc[LIFT_OFF_RUN]
+    else:
+        acc[LIFT_OFF_RUN] = 0.0
+    o0, o1, o2 = forces[TUB_OFFSET], forces[TUB_OFFSET + 1], forces[TUB_OFFSET + 2]
+    acc[EXCURSION] = math.sqrt(o1 * o1 + o2 * o2)
+    acc[MAX_EXCURSION] = max(acc[MAX_EXCURSION], acc[EXCURSION])
+    acc[MAX_EXCURSION_3D] = max(acc[MAX_EXCURSION_3D], math.sqrt(o0 * o0 + o1 * o1 + o2 * o2))
+    for j in range(2):
+        acc[MAX_DAMPER_FORCE + j] = max(acc[MAX_DAMPER_FORCE + j], abs(forces[DAMPER_FORCE + j]))
+    acc[DRIFT] = math.hypot(cp[0] - acc[START_X], cp[1] - acc[START_Y])
+    yaw = math.atan2(m[3], m[0]) - acc[START_YAW]
+    acc[YAW] = (yaw + math.pi) % (2 * math.pi) - math.pi
+
+    # IMU: velocity of the sensor point, differenced into the specific force (a sensor at
+    # rest reads +1 g on z), both rotated into the cabinet (sensor) frame.
+    r0, r1, r2 = _rot(m, geometry[IMU_LOCAL], geometry[IMU_LOCAL + 1], geometry[IMU_LOCAL + 2])
+    v0 = cv[0] + cw[1] * r2 - cw[2] * r1
+    v1 = cv[1] + cw[2] * r0 - cw[0] * r2
+    v2 = cv[2] + cw[0] * r1 - cw[1] * r0
+    p = IMU_PREV_VEL
+    a0 = (v0 - acc[p]) / dt
+    a1 = (v1 - acc[p + 1]) / dt
+    a2 = (v2 - acc[p + 2]) / dt + gravity
+    acc[p], acc[p + 1], acc[p + 2] = v0, v1, v2
+    gyro_buf[row, 0], gyro_buf[row, 1], gyro_buf[row, 2] = _rot_t(m, cw[0], cw[1], cw[2])
+    accel_buf[row, 0], accel_buf[row, 1], accel_buf[row, 2] = _rot_t(m, a0, a1, a2)
+    sc = cv[0] * cv[0] + cv[1] * cv[1] + cv[2] * cv[2]
+    st = tv[0] * tv[0] + tv[1] * tv[1] + tv[2] * tv[2]
+    if sc != sc or st != st:
+        return math.nan
+    return max(sc, st)
+
+
+def new_output() -> np.ndarray:
+    return np.zeros(N_OUTPUTS)
