@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: evaluate test setup lint bench clean
+.PHONY: evaluate test setup lint typecheck ci bench clean
 
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
@@ -21,7 +21,13 @@ test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
 lint: $(STAMP)
-	$(BIN)/ruff check washenv agents tests benchmarks
+	$(BIN)/ruff check washenv agents tests
+
+typecheck: $(STAMP)
+	$(BIN)/mypy
+
+# What CI runs: lint, type-check, then the README's test command.
+ci: lint typecheck test
 
 bench: $(STAMP)
 	$(BIN)/washenv bench

@@ -251,3 +251,20 @@ def test_g_is_over_one_sampling_period_even_with_history_one():
     assert info["G"] == pytest.approx((j[1] - j[0]) / 0.3)
     assert env.observation_space.shape == (10,)
     env.close()
+
+
+def test_j_v_paper_reward_averages_to_the_episode_j_v_sum():
+    """The reward term's episode mean is minus eq. 23 summed over the six signals."""
+    env = make(reward="j_v_paper", profile={"ramp": {"duration": 3.0}})
+    env.reset(seed=3)
+    rewards = []
+    while True:
+        _, r, term, trunc, info = env.step(4)
+        rewards.append(r)
+        if term or trunc:
+            break
+    ep = info["episode"]
+    j_v_sum = sum(v for k, v in ep.items() if k.startswith("J_v_"))
+    assert len(rewards) == 5 and j_v_sum > 0
+    assert np.mean(rewards) == pytest.approx(-j_v_sum, rel=1e-9)
+    env.close()

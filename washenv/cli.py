@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 import time
 from collections.abc import Sequence
@@ -131,6 +132,40 @@ def _rollout(args: argparse.Namespace) -> int:
 DEFAULT_POLICIES = ("uncontrolled", "rule", "resonance")
 
 
+def _train(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from agents.train import StopFlag, TrainConfig, run_dir, train, train_sweep_on_ray
+
+    config = TrainConfig.from_yaml(args.config)
+    seeds = args.seed or [0]
+    base = Path(args.out)
+    if args.backend == "ray":
+        summaries = train_sweep_on_ray(config, seeds, base, ray_address=args.ray_address,
+                                       resume=args.resume, total_timesteps=args.timesteps)
+        for s in summaries:
+            print(f"{config.name} seed {s['seed']}: {s['timesteps']} steps in {s['wall_s']} s")
+        return 0
+    stop = StopFlag()
+    previous = stop.install()
+    try:
+        for seed in seeds:
+            out = run_dir(base, config, seed)
+            s = train(config, seed, out, resume=args.resume, total_timesteps=args.timesteps,
+                      progress=not args.quiet, stop=stop)
+            if s["interrupted"]:
+                print(f"interrupted at {s['timesteps']} of {s['total_timesteps']} steps: "
+                      f"checkpoint saved in {out}; rerun with --resume to finish",
+                      file=sys.stderr)
+                return 130
+            print(f"{config.name} seed {seed}: {s['timesteps']} steps in {s['wall_s']} s; "
+                  f"best model {out / 'best'}")
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    return 0
+
+
 def _bench(args: argparse.Namespace) -> int:
     from pathlib import Path
 
@@ -196,6 +231,21 @@ def build_parser() -> argparse.ArgumentParser:
     ro.add_argument("--out", default="results/rollout")
     _add_env_args(ro)
     ro.set_defaults(func=_rollout)
+
+    tr = sub.add_parser("train", help="train PPO agents (stable-baselines3) from configs/ppo/")
+    tr.add_argument("--config", default="j_v", help="a name in configs/ppo/ or a YAML path")
+    tr.add_argument("--seed", type=int, action="append",
+                    help="repeatable: one run per seed (default 0)")
+    tr.add_argument("--out", default="runs", help="runs go to OUT/CONFIG/seedN")
+    tr.add_argument("--timesteps", type=int, default=None,
+                    help="override the config's total_timesteps")
+    tr.add_argument("--resume", action="store_true",
+                    help="continue each run from its checkpoint to the same total")
+    tr.add_argument("--backend", default="process", choices=("process", "ray"),
+                    help="process: seeds one after another here; ray: one Ray task per seed")
+    tr.add_argument("--ray-address", default=None)
+    tr.add_argument("--quiet", action="store_true")
+    tr.set_defaults(func=_train)
 
     be = sub.add_parser("bench", help="measure env throughput against bare PyBullet stepping")
     be.add_argument("--seconds", type=float, default=20.0,

@@ -117,7 +117,7 @@ class SpinProfile:
                              f"{sorted(kinds)}")
         (kind, args), = spec.items()
         if kind == "breakpoints":
-            return cls(tuple(tuple(bp) for bp in args))  # type: ignore[arg-type]
+            return cls(tuple(tuple(bp) for bp in args))
         if not isinstance(args, Mapping):
             raise ValueError(f"profile.{kind}: must be a mapping of arguments")
         try:

@@ -8,6 +8,8 @@ Each term is a per-control-step number; the env's reward is a weighted sum of te
   simulated machine's geometry, in krpm.
 - ``j_v``: minus the sum over the six signals of |K| / scale_K, averaged over the step's
   samples (eq. 23 per step, normalised so that each signal weighs about the same).
+- ``j_v_paper``: minus the plain sum over the six signals of |K| in the paper's units
+  (deg, deg/s^2): its episode mean is minus J_v summed over the signals (Tables 3-4).
 - ``walk``: minus the ground truth: foot sliding (mm) plus lift-off time (s, times 10)
   during the step.
 """
@@ -16,11 +18,12 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-REWARD_TERMS = ("j_omega", "j_omega_measured", "j_v", "walk")
+REWARD_TERMS = ("j_omega", "j_omega_measured", "j_v", "j_v_paper", "walk")
 PRESETS: dict[str, dict[str, float]] = {
     "j_omega": {"j_omega": 1.0},
     "j_omega_measured": {"j_omega_measured": 1.0},
     "j_v": {"j_v": 1.0},
+    "j_v_paper": {"j_v_paper": 1.0},
     "walk": {"walk": 1.0},
     "combined": {"j_v": 1.0, "walk": 1.0},
 }

@@ -28,6 +28,8 @@ SIGNAL_SCALES: dict[str, float] = {
     "theta_x": 2.0, "theta_y": 2.0, "theta_z": 2.0,
     "alpha_x": 0.5, "alpha_y": 0.5, "alpha_z": 0.5,
 }
+# eq. 23 summed over the signals as the paper reports them: deg and deg/s^2, unweighted.
+PAPER_UNITS: dict[str, float] = dict.fromkeys(SIGNAL_SCALES, 1.0)
 RATE_SCALE = 5.0  # deg/s
 ACCEL_SCALE = 0.05  # g, after removing 1 g on z
 OBS_CLIP = 10.0
@@ -96,10 +98,11 @@ class SpinCycleEnv(gym.Env):
 
     ## Rewards
     A weighted sum of terms (``reward``; see washenv.rewards): ``"j_v"`` (default, minus
-    the normalised |theta| and |alpha|), ``"j_omega"`` (the paper's walking margin with
-    commanded forces, krpm), ``"j_omega_measured"`` (the same from simulated forces),
-    ``"walk"`` (minus ground-truth slip in mm and lift-off time), ``"combined"``
-    (j_v + walk), or a mapping of weights. The terms of each step are in
+    the normalised |theta| and |alpha|), ``"j_v_paper"`` (minus the plain sum of |theta| in
+    deg and |alpha| in deg/s^2: eq. 23 summed over the six signals), ``"j_omega"`` (the
+    paper's walking margin with commanded forces, krpm), ``"j_omega_measured"`` (the
+    same from simulated forces), ``"walk"`` (minus ground-truth slip in mm and lift-off
+    time), ``"combined"`` (j_v + walk), or a mapping of weights. The terms of each step are in
     ``info["reward_terms"]``.
 
     ## Starting State
@@ -418,8 +421,9 @@ class SpinCycleEnv(gym.Env):
             al = np.abs(np.array(alphas)).mean(axis=0)
             means = dict(zip(metrics.SIGNALS, [*th, *al], strict=True))
             terms["j_v"] = j_v_term(means, SIGNAL_SCALES)
+            terms["j_v_paper"] = j_v_term(means, PAPER_UNITS)
         else:
-            terms["j_v"] = 0.0
+            terms["j_v"] = terms["j_v_paper"] = 0.0
         terms["walk"] = walk_term(truth.slip - self._prev_slip,
                                   truth.lift_off_time - self._prev_lift)
         self._prev_slip, self._prev_lift = truth.slip, truth.lift_off_time

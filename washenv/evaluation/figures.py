@@ -155,7 +155,7 @@ def _select_traces(traces: Sequence[dict[str, Any]],
 # --------------------------------------------------------------------------- drawing
 
 
-def _new_figure(figsize: tuple[float, float], nrows: int = 1, ncols: int = 1,
+def new_figure(figsize: tuple[float, float], nrows: int = 1, ncols: int = 1,
                 **kw: Any) -> tuple[Any, Any]:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -166,12 +166,18 @@ def _new_figure(figsize: tuple[float, float], nrows: int = 1, ncols: int = 1,
     return fig, axes
 
 
-def _save(fig: Any, path: Path) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
+def save_figure(fig: Any, path: Path) -> Path:
+    """A PNG written atomically: a reader never sees half an image."""
+    import io
+
+    from washenv.evaluation.harness import atomic_write_bytes
+
+    buf = io.BytesIO()
     try:
-        fig.savefig(path, dpi=110)
+        fig.savefig(buf, format="png", dpi=110)
     finally:
         fig.clear()
+    atomic_write_bytes(path, buf.getvalue())
     return path
 
 
@@ -198,7 +204,7 @@ def _signal_figure(sel: Sequence[dict[str, Any]], load: str, key: str, col: int,
     have = [tr for tr in sel if key in tr and tr[key].shape[-1] > col]
     if not have:
         return None
-    fig, axes = _new_figure((8.0, 3.6))
+    fig, axes = new_figure((8.0, 3.6))
     ax = axes[0, 0]
     for i, tr in _indexed(have):
         ax.plot(tr["t"][: len(tr[key])], tr[key][:, col], label=tr["policy"],
@@ -210,7 +216,7 @@ def _signal_figure(sel: Sequence[dict[str, Any]], load: str, key: str, col: int,
     ax.set_ylabel(f"{signal} ({unit})")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper right", fontsize="small")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _omega_figure(sel: Sequence[dict[str, Any]], load: str, path: Path) -> Path | None:
@@ -218,7 +224,7 @@ def _omega_figure(sel: Sequence[dict[str, Any]], load: str, path: Path) -> Path 
             ("omega_walk_measured_rpm", "measured (eq. 19, simulated forces)"))
     if not any(k in tr for tr in sel for k, _ in keys):
         return None
-    fig, axes = _new_figure((8.0, 5.6), 2, 1, sharex=True)
+    fig, axes = new_figure((8.0, 5.6), 2, 1, sharex=True)
     for ax, (key, label) in zip(axes[:, 0], keys, strict=True):
         for i, tr in _indexed(sel):
             if key in tr:
@@ -230,14 +236,14 @@ def _omega_figure(sel: Sequence[dict[str, Any]], load: str, path: Path) -> Path 
         if ax.lines:
             ax.legend(loc="upper right", fontsize="small")
     axes[-1, 0].set_xlabel("time (s)")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _levels_figure(sel: Sequence[dict[str, Any]], load: str, path: Path) -> Path | None:
     have = [tr for tr in sel if "level" in tr]
     if not have:
         return None
-    fig, axes = _new_figure((8.0, 3.6))
+    fig, axes = new_figure((8.0, 3.6))
     ax = axes[0, 0]
     for i, tr in _indexed(have):
         lv, t = tr["level"], tr["t"][: len(tr["level"])]
@@ -252,7 +258,7 @@ def _levels_figure(sel: Sequence[dict[str, Any]], load: str, path: Path) -> Path
     ax.set_ylim(-0.5, 11.5)
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper right", fontsize="small")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _boxplots_figure(episodes: Sequence[dict[str, str]], path: Path) -> Path | None:
@@ -283,7 +289,7 @@ def _boxplots_figure(episodes: Sequence[dict[str, str]], path: Path) -> Path | N
     ncols = min(4, len(panels))
     nrows = math.ceil(len(panels) / ncols)
     width = max(2.4, 0.45 * len(policies) + 1.2)
-    fig, axes = _new_figure((width * ncols, 2.9 * nrows), nrows, ncols)
+    fig, axes = new_figure((width * ncols, 2.9 * nrows), nrows, ncols)
     flat = list(axes.ravel())
     positions = np.arange(1, len(policies) + 1)
     for ax, (title, data) in zip(flat, panels, strict=False):
@@ -299,7 +305,7 @@ def _boxplots_figure(episodes: Sequence[dict[str, str]], path: Path) -> Path | N
         ax.set_visible(False)
     fig.suptitle(f"per-episode metrics, stable episodes ({len(stable)} of {len(episodes)})",
                  fontsize="medium")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 # --------------------------------------------------------------------------- public
@@ -348,7 +354,7 @@ def plot_trace(trace_npz_paths: Path | str | Sequence[Path | str],
         raise ValueError("plot_trace: no trace file given")
     traces = [load_trace(p) for p in paths]
     out_png = Path(out_png)
-    fig, axes = _new_figure((9.0, 10.0), 4, 1, sharex=True)
+    fig, axes = new_figure((9.0, 10.0), 4, 1, sharex=True)
     ax_th, ax_al, ax_lv, ax_om = axes[:, 0]
     axis_ls = ("-", "--", ":")
     multi = len(traces) > 1
@@ -391,4 +397,4 @@ def plot_trace(trace_npz_paths: Path | str | Sequence[Path | str],
         ax.grid(True, alpha=0.3)
         if ax.lines:
             ax.legend(loc="upper right", fontsize="x-small", ncol=2 if multi else 1)
-    return _save(fig, out_png)
+    return save_figure(fig, out_png)

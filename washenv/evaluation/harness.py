@@ -81,8 +81,8 @@ def plan_jobs(config: EvalConfig) -> list[Job]:
     from agents.registry import make_policy
     from washenv.loads import load_set
 
-    for spec in config.policies:  # fail fast, in the parent, on a bad policy spec
-        make_policy(spec, trust_model=config.trust_model)
+    for policy_spec in config.policies:  # fail fast, in the parent, on a bad policy spec
+        make_policy(policy_spec, trust_model=config.trust_model)
     ls = load_set(config.loads)
     n = config.episodes if config.episodes is not None else (
         len(ls) if ls.kind == "fixed" else 10)
@@ -142,36 +142,42 @@ def run_episode(job: Job, env_kwargs: Mapping[str, Any], trust_model: bool = Fal
 
 
 # ---------------------------------------------------------------- files
-def atomic_write_text(path: Path, text: str) -> None:
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write a file so that readers see the old content or the new, never a part."""
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
+        os.fchmod(fd, 0o666 & ~_UMASK)  # mkstemp's 0600 would hide results from others
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    atomic_write_bytes(path, text.encode())
 
 
 def atomic_write_npz(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            np.savez(f, **arrays)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    buf = io.BytesIO()
+    np.savez(buf, **arrays)  # type: ignore[arg-type]  # the stub mistypes **kwds
+    atomic_write_bytes(path, buf.getvalue())
 
 
-def rows_to_csv(rows: Iterable[Mapping[str, Any]]) -> str:
+def rows_to_csv(rows: Iterable[Mapping[str, Any]],
+                columns: Iterable[str] = EPISODE_COLUMNS) -> str:
+    columns = list(columns)
     buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=EPISODE_COLUMNS, lineterminator="\n")
+    w = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")
     w.writeheader()
     for r in rows:
-        w.writerow({k: r[k] for k in EPISODE_COLUMNS})
+        w.writerow({k: r[k] for k in columns})
     return buf.getvalue()
 
 

@@ -80,7 +80,7 @@ def stiffness_matrix(susp: Suspension, cab: BodyState, tub: BodyState, parts: li
         rq = _rotvec_mat(q[3:])
         pos = p0 + q[:3]
         mat = rq @ r0
-        state = BodyState(tuple(pos), mat_to_quat(tuple(mat.reshape(-1))), zero, zero)  # type: ignore[arg-type]
+        state = BodyState(tuple(pos), mat_to_quat(tuple(mat.reshape(-1))), zero, zero)
         out = susp.compute(cab, state, f_left, f_right)
         w = np.concatenate([out.tub_force, out.tub_torque])
         for part in parts:  # gravity moment about the displaced tub COM

@@ -85,19 +85,19 @@ class Plant:
         # cabinet: the tub then converges to its elastic equilibrium (with friction it would
         # stick wherever it happened to stop, and without damping it would still ring).
         c_lin, c_rot = SETTLE_DAMPING
+        out = self._out
+        k = kernel
         for _ in range(int(round(SETTLE_SECONDS / self.dt))):
             cab, tub = self._read_bodies()
-            out = self.suspension.compute(cab, tub, 0.0, 0.0)
-            r = (tub.pos[0] - cab.pos[0], tub.pos[1] - cab.pos[1], tub.pos[2] - cab.pos[2])
-            vc = cross(cab.omega, r)
-            f = tuple(-c_lin * (tub.vel[i] - cab.vel[i] - vc[i]) for i in range(3))
-            tq = tuple(-c_rot * (tub.omega[i] - cab.omega[i]) for i in range(3))
-            arm = cross(r, f)
-            out.tub_force = tuple(out.tub_force[i] + f[i] for i in range(3))
-            out.tub_torque = tuple(out.tub_torque[i] + tq[i] for i in range(3))
-            out.cab_force = tuple(out.cab_force[i] - f[i] for i in range(3))
-            out.cab_torque = tuple(out.cab_torque[i] - tq[i] - arm[i] for i in range(3))
-            self._apply(cab, tub, out)
+            self.suspension.compute_into(out, cab, tub, 0.0, 0.0)
+            r = np.subtract(tub.pos, cab.pos)
+            f = -c_lin * (np.subtract(tub.vel, cab.vel) - np.cross(cab.omega, r))
+            tq = -c_rot * np.subtract(tub.omega, cab.omega)
+            out[k.TUB_FORCE:k.TUB_FORCE + 3] += f
+            out[k.TUB_TORQUE:k.TUB_TORQUE + 3] += tq
+            out[k.CAB_FORCE:k.CAB_FORCE + 3] -= f
+            out[k.CAB_TORQUE:k.CAB_TORQUE + 3] -= tq + np.cross(r, f)
+            self._apply(cab.pos, tub.pos, out)
             pb.stepSimulation(**kw)
         # Start the episode from rest: velocities zeroed, the poses the settle reached.
         for body in (ids.cabinet, ids.tub):
@@ -136,7 +136,7 @@ class Plant:
                 pb.disconnect(physicsClientId=self.client)
             except pb.error:
                 pass
-        self.client = None  # type: ignore[assignment]
+        self.client = None
 
     def __del__(self) -> None:
         self.close()
@@ -157,17 +157,15 @@ class Plant:
         torque = self.params.drum.motor_torque_limit
         sim = self.params.sim
         max_speed2 = sim.max_body_speed ** 2
-        apply_tub = not sim.suspension_locked
-        apply_cab = apply_tub and not sim.cabinet_fixed
         constants, geometry, out = self.suspension.constants, self._geometry, self._out
         acc, gyro, accel = self.truth.acc, self._gyro_buf, self._accel_buf
         block, row = len(gyro), self._buf_i
         suspension_kernel, post_step_kernel = kernel.suspension_kernel, kernel.post_step_kernel
-        apply_force, apply_torque = pb.applyExternalForce, pb.applyExternalTorque
+        apply = self._apply
         get_pose, get_velocity = pb.getBasePositionAndOrientation, pb.getBaseVelocity
         get_contacts, motor_control, step = (pb.getContactPoints, pb.setJointMotorControl2,
                                              pb.stepSimulation)
-        world, velocity_control = pb.WORLD_FRAME, pb.VELOCITY_CONTROL
+        velocity_control = pb.VELOCITY_CONTROL
         motor_update, force_limits = self.motor.update, self._force_limits
         rad_s_at = self.profile.rad_s_at
         cp, cq, cv, cw, tp, tq, tv, tw = self._raw
@@ -176,13 +174,7 @@ class Plant:
             self.levels = levels = motor_update(t)
             f_left, f_right = force_limits(levels)
             suspension_kernel(constants, cp, cq, cv, cw, tp, tq, tv, tw, f_left, f_right, out)
-            if apply_tub:
-                f = out[:kernel.CAB_TORQUE + 3].tolist()
-                apply_force(tub_id, -1, f[0:3], tp, world, physicsClientId=client)
-                apply_torque(tub_id, -1, f[3:6], world, physicsClientId=client)
-                if apply_cab:
-                    apply_force(cab_id, -1, f[6:9], cp, world, physicsClientId=client)
-                    apply_torque(cab_id, -1, f[9:12], world, physicsClientId=client)
+            apply(cp, tp, out)
             motor_control(tub_id, joint, velocity_control, targetVelocity=rad_s_at(t + dt),
                           force=torque, physicsClientId=client)
             step(physicsClientId=client)
@@ -245,16 +237,19 @@ class Plant:
         tv, tw = pb.getBaseVelocity(ids.tub, **kw)
         return BodyState(cp, cq, cv, cw), BodyState(tp, tq, tv, tw)
 
-    def _apply(self, cab: BodyState, tub: BodyState, out: SuspensionOutput) -> None:
-        if self.params.sim.suspension_locked:
+    def _apply(self, cab_pos: Vec, tub_pos: Vec, out: np.ndarray) -> None:
+        """Apply the wrenches of a kernel output (world frame, at each body's COM)."""
+        sim = self.params.sim
+        if sim.suspension_locked:
             return
-        kw = {"physicsClientId": self.client}
-        ids = self.ids
-        pb.applyExternalForce(ids.tub, -1, out.tub_force, tub.pos, pb.WORLD_FRAME, **kw)
-        pb.applyExternalTorque(ids.tub, -1, out.tub_torque, pb.WORLD_FRAME, **kw)
-        if not self.params.sim.cabinet_fixed:
-            pb.applyExternalForce(ids.cabinet, -1, out.cab_force, cab.pos, pb.WORLD_FRAME, **kw)
-            pb.applyExternalTorque(ids.cabinet, -1, out.cab_torque, pb.WORLD_FRAME, **kw)
+        client, world = self.client, pb.WORLD_FRAME
+        f = out[:kernel.CAB_TORQUE + 3].tolist()
+        pb.applyExternalForce(self.ids.tub, -1, f[0:3], tub_pos, world, physicsClientId=client)
+        pb.applyExternalTorque(self.ids.tub, -1, f[3:6], world, physicsClientId=client)
+        if not sim.cabinet_fixed:
+            pb.applyExternalForce(self.ids.cabinet, -1, f[6:9], cab_pos, world,
+                                  physicsClientId=client)
+            pb.applyExternalTorque(self.ids.cabinet, -1, f[9:12], world, physicsClientId=client)
 
     def _imu_point_velocity(self, cab: BodyState) -> Vec:
         r = rot(cab.mat, self.ids.imu_local)

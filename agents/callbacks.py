@@ -1,0 +1,196 @@
+"""The training callback: progress, checkpoints, validation, export, curves, interruption."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
+
+from washenv.evaluation.harness import atomic_write_text, rows_to_csv
+
+VALIDATION_SEED = 10_000  # validation episode i runs with seed VALIDATION_SEED + i
+EPISODE_LOG_COLUMNS = ("timesteps", "return", "length")
+VALIDATION_COLUMNS = ("timesteps", "return", "j_v_sum", "wall_s")
+
+
+class TrainingCallback(BaseCallback):
+    def __init__(self, config: Any, seed: int, out: Path, total: int, stop: Any, *,
+                 progress: bool = True, wall_before: float = 0.0) -> None:
+        super().__init__()
+        self.config = config
+        self.seed = seed
+        self.out = Path(out)
+        self.total = total
+        self.stop = stop
+        self.progress = progress
+        self.wall_before = wall_before
+        self.t_start = time.perf_counter()
+        self.validation = _read_csv(self.out / "validation.csv")
+        self.episodes = _read_csv(self.out / "episodes.csv")
+        self.bar: Any = None
+        self._next_checkpoint = 0
+        self._next_validation = 0
+        self._rollout_boundary = 0
+        self.aborted = False
+        self._eval_env: Any = None
+
+    # ------------------------------------------------------------ SB3 hooks
+    def _on_training_start(self) -> None:
+        n = self.model.num_timesteps
+        self._rollout_boundary = n
+        every_c, every_v = self.config.checkpoint_every, self.config.validation_every
+        self._next_checkpoint = (n // every_c + 1) * every_c
+        self._next_validation = (n // every_v + 1) * every_v
+        if self.progress:
+            import sys
+
+            from tqdm import tqdm
+
+            # In a log file (not a terminal) one line every 30 s is enough.
+            self.bar = tqdm(total=self.total, initial=n, unit="step",
+                            desc=f"{self.config.name} seed {self.seed}",
+                            mininterval=0.5 if sys.stderr.isatty() else 30.0)
+
+    def _on_step(self) -> bool:
+        n = self.model.num_timesteps
+        if self.bar is not None:
+            self.bar.update(n - self.bar.n)
+        for info in self.locals.get("infos", []):
+            ep = info.get("episode")
+            if ep is not None and "r" in ep:  # VecMonitor's episode record
+                self.episodes.append({"timesteps": n, "return": float(ep["r"]),
+                                      "length": int(ep["l"])})
+        if self.stop.signal is not None:
+            self.aborted = True  # PPO drops the rollout in progress
+            return False
+        return True
+
+    def _on_rollout_start(self) -> None:
+        # Between rollouts the weights are trained on exactly the steps counted, so this
+        # is where a checkpoint is consistent: a resumed run then ends on the same total.
+        n = self.model.num_timesteps
+        self._rollout_boundary = n
+        if n >= self._next_validation:
+            self._next_validation += self.config.validation_every
+            self.validate()
+        if n >= self._next_checkpoint:
+            self._next_checkpoint += self.config.checkpoint_every
+            self.save_checkpoint(self.model)
+
+    # ------------------------------------------------------------ pieces
+    @property
+    def wall_s(self) -> float:
+        return self.wall_before + time.perf_counter() - self.t_start
+
+    def learn_returned(self, model: Any) -> None:
+        """After ``learn``: unless a rollout was aborted, every counted step was trained on."""
+        if not self.aborted:
+            self._rollout_boundary = model.num_timesteps
+
+    def save_checkpoint(self, model: Any) -> None:
+        """Model and normalisation statistics, each replaced atomically.
+
+        A run stopped inside a rollout drops that partial rollout (PPO never trained on
+        it): the checkpoint counts the steps up to the last completed one.
+        """
+        model.num_timesteps = min(model.num_timesteps, self._rollout_boundary)
+        for name, save in (("checkpoint.zip", model.save),
+                           ("checkpoint_vecnormalize.pkl", model.get_vec_normalize_env().save)):
+            tmp = self.out / f".{name}.tmp"
+            save(str(tmp))
+            # SB3 appends .zip to a path without it; find what it wrote.
+            written = tmp if tmp.exists() else tmp.with_name(tmp.name + ".zip")
+            os.replace(written, self.out / name)
+        atomic_write_text(self.out / "episodes.csv",
+                          rows_to_csv(self.episodes, EPISODE_LOG_COLUMNS))
+        self.write_summary(model, interrupted=False, final=False)
+
+    def validate(self) -> dict[str, Any]:
+        """Deterministic policy on the validation loads; exports it if it is the best."""
+        import gymnasium as gym
+
+        from washenv.loads import load_set
+
+        if self._eval_env is None:
+            self._eval_env = gym.make("washenv:washenv/SpinCycle-v0", **dict(self.config.env))
+        env = self._eval_env
+        venv = self.model.get_vec_normalize_env()
+        loads = load_set(self.config.validation_loads).loads_for(
+            self.config.validation_episodes, 0)
+        returns, j_v = [], []
+        for i, load in enumerate(loads):
+            obs, info = env.reset(seed=VALIDATION_SEED + i, options={"load": load})
+            total = 0.0
+            while True:
+                norm = venv.normalize_obs(obs) if venv is not None else obs
+                action, _ = self.model.predict(norm, deterministic=True)
+                obs, r, term, trunc, info = env.step(int(action))
+                total += float(r)
+                if term or trunc:
+                    break
+            returns.append(total)
+            ep = info["episode"]
+            j_v.append(float("nan") if ep["unstable"] else
+                       sum(v for k, v in ep.items() if k.startswith("J_v_")))
+        row = {"timesteps": self.model.num_timesteps, "return": float(np.mean(returns)),
+               "j_v_sum": float(np.nanmean(j_v)), "wall_s": round(self.wall_s, 1)}
+        best = max((r["return"] for r in self.validation), default=-np.inf)
+        self.validation.append(row)
+        atomic_write_text(self.out / "validation.csv",
+                          rows_to_csv(self.validation, VALIDATION_COLUMNS))
+        if row["return"] > best:
+            self.export(self.model, self.out / "best")
+        return row
+
+    def export(self, model: Any, where: Path) -> None:
+        from agents.ppo import export_weights
+
+        export_weights(model, where, metadata={
+            "config": self.config.to_dict(), "seed": self.seed,
+            "timesteps": int(model.num_timesteps), "train_wall_s": round(self.wall_s, 1),
+            "validation": self.validation, "validation_loads": self.config.validation_loads})
+
+    def write_summary(self, model: Any, *, interrupted: bool, final: bool = True) -> dict:
+        summary = {"config": self.config.to_dict(), "seed": self.seed,
+                   "timesteps": int(model.num_timesteps), "total_timesteps": self.total,
+                   "wall_s": round(self.wall_s, 1), "interrupted": interrupted,
+                   "finished": final and not interrupted, "validation": self.validation}
+        atomic_write_text(self.out / "run.json", json.dumps(summary, indent=2))
+        if final:
+            from agents.curves import plot_curves
+
+            plot_curves(self.out)
+        return summary
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+        if self._eval_env is not None:
+            self._eval_env.close()
+
+
+def _read_csv(path: Path) -> list[dict[str, Any]]:
+    import csv
+
+    if not path.exists():
+        return []
+    with open(path, newline="") as f:
+        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+def replace_dir(tmp: Path, final: Path) -> None:
+    """Swap a finished directory into place (never a half-written one at ``final``)."""
+    old = final.with_name(final.name + ".old")
+    if old.exists():
+        shutil.rmtree(old)
+    if final.exists():
+        os.replace(final, old)
+    os.replace(tmp, final)
+    if old.exists():
+        shutil.rmtree(old)

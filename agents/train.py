@@ -1,0 +1,238 @@
+"""Training PPO agents (stable-baselines3) on washenv/SpinCycle-v0.
+
+A run is one (config, seed): ``configs/ppo/<name>.yaml`` holds the env arguments, the
+PPO hyperparameters and the schedule; the seed drives the envs, the network's
+initialisation and PPO's sampling. A run directory holds:
+
+- ``checkpoint.zip`` + ``checkpoint_vecnormalize.pkl``: the latest state, written
+  atomically every ``checkpoint_every`` steps and when the run is interrupted (SIGINT or
+  SIGTERM); ``--resume`` continues from it to the same total timesteps;
+- ``best/``: the model with the best validation score, exported weights-only
+  (``policy.pt`` + ``model.json``, see agents/ppo.py);
+- ``final/``: the same export at the end of the run;
+- ``validation.csv``, ``episodes.csv``, ``curves.png`` and TensorBoard logs in ``tb/``.
+
+Validation runs the deterministic policy on the first ``validation.episodes`` loads of
+the validation split (fixed draws from the training distribution, never the test set).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+from collections.abc import Callable, Mapping
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from washenv.params import CONFIG_DIR, read_yaml_mapping
+
+PPO_CONFIG_DIR = CONFIG_DIR / "ppo"
+PPO_KEYS = {"learning_rate", "n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda",
+            "clip_range", "ent_coef", "vf_coef", "max_grad_norm"}
+ACTIVATIONS = ("tanh", "relu")
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """One training configuration (``configs/ppo/<name>.yaml``)."""
+
+    name: str
+    env: Mapping[str, Any] = field(default_factory=dict)  # gym.make keyword arguments
+    total_timesteps: int = 20_000
+    n_envs: int = 2
+    normalize_obs: bool = True
+    normalize_reward: bool = True
+    ppo: Mapping[str, Any] = field(default_factory=dict)
+    net_arch: tuple[int, ...] = (64, 64)
+    activation: str = "tanh"
+    validation_loads: str = "validation"
+    validation_episodes: int = 4
+    validation_every: int = 5_000  # timesteps
+    checkpoint_every: int = 2_000  # timesteps
+
+    def __post_init__(self) -> None:
+        _check_int("total_timesteps", self.total_timesteps, 1, 10**8)
+        _check_int("n_envs", self.n_envs, 1, 64)
+        _check_int("validation_episodes", self.validation_episodes, 1, 1000)
+        _check_int("validation_every", self.validation_every, 1, 10**8)
+        _check_int("checkpoint_every", self.checkpoint_every, 1, 10**8)
+        unknown = set(self.ppo) - PPO_KEYS
+        if unknown:
+            raise ValueError(f"ppo: unknown hyperparameters {sorted(unknown)}; allowed: "
+                             f"{sorted(PPO_KEYS)}")
+        if not self.net_arch or any(not isinstance(n, int) or not 1 <= n <= 4096
+                                    for n in self.net_arch):
+            raise ValueError(f"net_arch = {list(self.net_arch)}: a list of layer widths in "
+                             "[1, 4096]")
+        if self.activation not in ACTIVATIONS:
+            raise ValueError(f"activation = {self.activation!r}: allowed {list(ACTIVATIONS)}")
+        if "load" in self.env and self.env["load"] in ("test",):
+            raise ValueError("env.load = 'test': the test set is held out, never trained on")
+
+    @classmethod
+    def from_yaml(cls, name_or_path: str | Path) -> TrainConfig:
+        path = Path(name_or_path)
+        if not path.suffix:
+            path = PPO_CONFIG_DIR / f"{name_or_path}.yaml"
+        if not path.is_file():
+            known = sorted(p.stem for p in PPO_CONFIG_DIR.glob("*.yaml"))
+            raise ValueError(f"config = {str(name_or_path)!r}: no such file; known: {known}")
+        data = dict(read_yaml_mapping(path, "PPO config"))
+        allowed = {f for f in cls.__dataclass_fields__ if f != "name"}
+        unknown = set(data) - allowed
+        if unknown:
+            raise ValueError(f"{path}: unknown keys {sorted(unknown)}; allowed: {sorted(allowed)}")
+        if "net_arch" in data:
+            data["net_arch"] = tuple(data["net_arch"])
+        return cls(name=path.stem, **data)
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["env"], d["ppo"], d["net_arch"] = dict(self.env), dict(self.ppo), list(self.net_arch)
+        return d
+
+
+def _check_int(name: str, value: Any, lo: int, hi: int) -> None:
+    if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
+        raise ValueError(f"{name} = {value!r}: must be an integer in [{lo}, {hi}]")
+
+
+# ---------------------------------------------------------------- interruption
+class StopFlag:
+    """Set by SIGINT/SIGTERM; the training callback stops PPO at the next step."""
+
+    def __init__(self) -> None:
+        self.signal: int | None = None
+
+    def __call__(self, signum: int, _frame: Any) -> None:
+        self.signal = signum
+
+    def install(self) -> dict[int, Any]:
+        return {s: signal.signal(s, self) for s in (signal.SIGINT, signal.SIGTERM)}
+
+
+# ---------------------------------------------------------------- the run
+def make_env_fn(env_kwargs: Mapping[str, Any], rank: int, seed: int) -> Callable[[], Any]:
+    def thunk() -> Any:
+        import multiprocessing
+
+        import gymnasium as gym
+
+        if multiprocessing.parent_process() is not None:
+            # An env worker: Ctrl-C reaches the whole process group, but only the trainer
+            # should react (checkpoint, then close the workers).
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+        env = gym.make("washenv:washenv/SpinCycle-v0", **dict(env_kwargs))
+        env.reset(seed=seed + 1000 * rank)
+        env.action_space.seed(seed + 1000 * rank)
+        return env
+
+    return thunk
+
+
+def train(config: TrainConfig, seed: int, out: Path, *, resume: bool = False,
+          total_timesteps: int | None = None, progress: bool = True,
+          stop: StopFlag | None = None) -> dict[str, Any]:
+    """Train one run; returns its summary (also in ``out/run.json``).
+
+    Interrupted by ``stop`` (a signal), it saves a checkpoint and returns with
+    ``summary["interrupted"]`` set; rerun with ``resume=True`` to finish.
+    """
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import (
+        DummyVecEnv,
+        SubprocVecEnv,
+        VecEnv,
+        VecMonitor,
+        VecNormalize,
+    )
+
+    from agents.callbacks import TrainingCallback
+
+    out = Path(out)
+    total = total_timesteps if total_timesteps is not None else config.total_timesteps
+    _check_int("total_timesteps", total, 1, 10**8)
+    checkpoint = out / "checkpoint.zip"
+    if resume and not checkpoint.exists():
+        raise ValueError(f"--resume: no checkpoint in {out}")
+    if not resume and out.exists() and any(out.iterdir()):
+        raise ValueError(f"--out {out}: exists and is not empty; pass --resume to continue "
+                         "or choose another directory")
+    out.mkdir(parents=True, exist_ok=True)
+    torch.set_num_threads(1)  # the envs own the cores; PPO's small MLP does not need them
+
+    env_fns = [make_env_fn(config.env, rank, seed) for rank in range(config.n_envs)]
+    vec: VecEnv = (SubprocVecEnv(env_fns, start_method="spawn") if config.n_envs > 1
+                   else DummyVecEnv(env_fns))
+    vec = VecMonitor(vec)
+    vec.seed(seed)
+    stop = stop or StopFlag()
+    try:
+        if resume:
+            venv = VecNormalize.load(str(out / "checkpoint_vecnormalize.pkl"), vec)
+            model = PPO.load(str(checkpoint), env=venv, device="cpu")
+            previous = json.loads((out / "run.json").read_text())
+            wall_before = float(previous.get("wall_s", 0.0))
+        else:
+            venv = VecNormalize(vec, norm_obs=config.normalize_obs,
+                                norm_reward=config.normalize_reward,
+                                gamma=float(config.ppo.get("gamma", 0.99)))
+            activation = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}[config.activation]
+            model = PPO("MlpPolicy", venv, seed=seed, device="cpu", verbose=0,
+                        tensorboard_log=str(out / "tb"),
+                        policy_kwargs={"net_arch": list(config.net_arch),
+                                       "activation_fn": activation},
+                        **dict(config.ppo))
+            wall_before = 0.0
+        callback = TrainingCallback(config, seed, out, total, stop, progress=progress,
+                                    wall_before=wall_before)
+        remaining = total - model.num_timesteps
+        if remaining > 0:
+            model.learn(remaining, callback=callback, reset_num_timesteps=False,
+                        tb_log_name="ppo")
+        callback.learn_returned(model)
+        callback.save_checkpoint(model)
+        interrupted = stop.signal is not None and model.num_timesteps < total
+        if not interrupted:
+            validated = [r["timesteps"] for r in callback.validation]
+            if not validated or validated[-1] < model.num_timesteps:
+                callback.validate()  # the final policy competes for "best" too
+            callback.export(model, out / "final")
+            if not (out / "best" / "policy.pt").exists():
+                callback.export(model, out / "best")
+        summary = callback.write_summary(model, interrupted=interrupted)
+        callback.close()
+        return summary
+    finally:
+        vec.close()
+
+
+def run_dir(base: Path, config: TrainConfig, seed: int) -> Path:
+    return Path(base) / config.name / f"seed{seed}"
+
+
+def train_sweep_on_ray(config: TrainConfig, seeds: list[int], base: Path, *,
+                       ray_address: str | None, resume: bool = False,
+                       total_timesteps: int | None = None) -> list[dict[str, Any]]:
+    """One Ray task per seed, each with ``n_envs`` CPUs; returns the run summaries."""
+    from washenv.evaluation.harness import connect_ray
+
+    ray = connect_ray(ray_address, os.cpu_count())
+
+    def one(seed: int) -> dict[str, Any]:
+        return train(config, seed, run_dir(base, config, seed), resume=resume,
+                     total_timesteps=total_timesteps, progress=False)
+
+    remote = ray.remote(num_cpus=config.n_envs, max_retries=0)(one)
+    return list(ray.get([remote.remote(s) for s in seeds]))
+
+
+def validation_score(rows: list[dict[str, Any]]) -> float:
+    """Mean episode return over the validation episodes (the env's own reward)."""
+    return float(np.mean([r["return"] for r in rows]))

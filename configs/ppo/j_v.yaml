@@ -1,0 +1,27 @@
+# PPO minimising the paper's J_v summed over the six signals (eq. 23, Tables 3-4):
+# reward j_v_paper = minus sum |theta| (deg) + |alpha| (deg/s^2) over each step's samples.
+# The paper's timing (0.6 s decisions, 0.3 s IMU), so the harness evaluates it exactly as
+# it evaluates the rule. About 6 min on 2 cores (n_envs 2).
+env:
+  config: paper
+  load: train
+  reward: j_v_paper
+total_timesteps: 15000
+n_envs: 2
+normalize_obs: true
+normalize_reward: true
+net_arch: [64, 64]
+activation: tanh
+ppo:
+  learning_rate: 0.0003
+  n_steps: 256          # per env: 512 samples (about 5 episodes) per update
+  batch_size: 128
+  n_epochs: 10
+  gamma: 0.95           # a 20-step (12 s) horizon: a damper command acts within a second
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.01
+validation_loads: validation
+validation_episodes: 4
+validation_every: 5000
+checkpoint_every: 2500
