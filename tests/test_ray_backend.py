@@ -37,3 +37,23 @@ def test_ray_backend_matches_process_backend(tmp_path, local_ray):
 def test_unknown_backend_is_refused():
     with pytest.raises(ValueError, match="backend"):
         EvalConfig(policies=("uncontrolled",), backend="dask")
+
+
+def test_training_sweep_runs_seeds_as_ray_tasks(tmp_path, local_ray):
+    pytest.importorskip("stable_baselines3")
+    from pathlib import Path
+
+    from agents.train import TrainConfig, run_dir, train, train_sweep_on_ray
+
+    config = TrainConfig.from_yaml(Path(__file__).parent / "data" / "tiny_ppo.yaml")
+    summaries = train_sweep_on_ray(config, [1, 2], tmp_path / "ray", ray_address=None)
+    assert [s["seed"] for s in summaries] == [1, 2]
+    assert all(s["finished"] and s["timesteps"] == 128 for s in summaries)
+    # The same seed trained here, outside Ray, learns exactly the same policy.
+    local = train(config, 1, tmp_path / "local", progress=False)
+    def curve(summary):
+        return [{k: v for k, v in row.items() if k != "wall_s"} for row in summary["validation"]]
+
+    assert curve(local) == curve(summaries[0])
+    on_ray = run_dir(tmp_path / "ray", config, 1) / "final" / "policy.pt"
+    assert on_ray.read_bytes() == (tmp_path / "local" / "final" / "policy.pt").read_bytes()

@@ -81,13 +81,17 @@ def _evaluate(args: argparse.Namespace) -> int:
     out = Path(args.out)
     try:
         from washenv.evaluation.figures import write_figures
-        from washenv.evaluation.report import format_table, write_report
+        from washenv.evaluation.report import format_results_table, format_table, write_report
 
         write_figures(out)
         report = write_report(out)
         import json
 
-        print(format_table(json.loads((out / "summary.json").read_text())))
+        summary = json.loads((out / "summary.json").read_text())
+        print(format_table(summary))
+        results = format_results_table(summary)
+        if results is not None:
+            print("\n" + results)
         print(f"report: {report}")
     except ImportError:  # report module not installed in this build
         print((out / "summary.json").read_text())
@@ -163,6 +167,16 @@ def _train(args: argparse.Namespace) -> int:
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
+    return 0
+
+
+def _ship(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from agents.train import ship
+
+    for run in args.run:
+        print(f"shipped {run} -> {ship(Path(run), Path(args.models))}")
     return 0
 
 
@@ -246,6 +260,11 @@ def build_parser() -> argparse.ArgumentParser:
     tr.add_argument("--ray-address", default=None)
     tr.add_argument("--quiet", action="store_true")
     tr.set_defaults(func=_train)
+
+    sh = sub.add_parser("ship", help="copy finished runs' best models into models/")
+    sh.add_argument("run", nargs="+", help="run directories (runs/CONFIG/seedN)")
+    sh.add_argument("--models", default="models")
+    sh.set_defaults(func=_ship)
 
     be = sub.add_parser("bench", help="measure env throughput against bare PyBullet stepping")
     be.add_argument("--seconds", type=float, default=20.0,

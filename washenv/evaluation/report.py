@@ -35,6 +35,7 @@ from washenv.metrics import PAPER_J_OMEGA_RPM, PAPER_TABLE3, PAPER_TABLE4, SIGNA
 __all__ = [
     "GROUND_TRUTH_METRICS",
     "format_ci",
+    "format_results_table",
     "format_table",
     "load_summary",
     "read_episodes",
@@ -276,6 +277,51 @@ def format_ground_truth_table(summary: Mapping[str, Any]) -> str:
     return _md_table(headers, rows)
 
 
+RESULT_COLUMNS: dict[str, str] = {
+    "J_omega_paper_rpm": "J_omega (rpm)",
+    "J_v_sum": "J_v summed",
+    **{f"J_v_{sig}": f"J_v {sig}" for sig in SIGNALS},
+    "slip_mm": "slip (mm)",
+    "lift_off_s": "lift-off (s)",
+}
+BASELINES = ("uncontrolled", "rule", "resonance")
+
+
+def format_results_table(summary: Mapping[str, Any]) -> str | None:
+    """Baselines (interval over the evaluation episodes) beside learned-policy groups
+    (interval over training seeds, each seed averaged over the same episodes).
+
+    None when the summary has no groups (no exported PPO models were evaluated).
+    """
+    groups = summary.get("groups")
+    if not isinstance(groups, Mapping) or not groups:
+        return None
+    headers = ["policy", "CI over", *RESULT_COLUMNS.values()]
+    rows = []
+    for p in BASELINES:
+        if p in summary.get("policies", {}):
+            n = (_stat(summary, p, "J_v_sum") or {}).get("n_seeds", "")
+            rows.append([p, f"{n} episodes",
+                         *[format_ci(_stat(summary, p, m)) for m in RESULT_COLUMNS]])
+    for label, g in groups.items():
+        stats = g.get("metrics", {})
+        rows.append([label, f"{len(g.get('training_seeds', []))} training seeds",
+                     *[format_ci(stats.get(m)) for m in RESULT_COLUMNS]])
+    return _md_table(headers, rows)
+
+
+def format_paired_table(summary: Mapping[str, Any]) -> str | None:
+    """Each group's J_v summed minus the rule's, paired on the same episodes."""
+    groups = summary.get("groups") or {}
+    rows = [[label, format_ci(g["J_v_sum_minus_rule"], 4),
+             ", ".join(f"{v:+.4f}" for v in g["J_v_sum_minus_rule"]["per_seed"])]
+            for label, g in groups.items() if "J_v_sum_minus_rule" in g]
+    if not rows:
+        return None
+    return _md_table(["policy", "J_v summed - rule, mean [95 % t-CI]", "per training seed"],
+                     rows)
+
+
 def _unstable_counts(summary: Mapping[str, Any],
                      episodes: Sequence[Mapping[str, str]]) -> dict[str, int | None]:
     from_summary = summary.get("unstable")
@@ -390,6 +436,17 @@ def render_report(out_dir: Path | str) -> str:
            "are its printed Table 3 (one run each).", ""]
     md += [format_table(summary), ""]
 
+    results = format_results_table(summary)
+    if results is not None:
+        md += ["## Learned policies against the baselines", ""]
+        md += ["A baseline's interval is over the evaluation episodes (loads); a learned "
+               "policy's is a Student-t 95 % interval over its training seeds, each seed "
+               "first averaged over the same episodes.", ""]
+        md += [results, ""]
+        paired = format_paired_table(summary)
+        if paired is not None:
+            md += ["Paired on the same (load, seed) episodes (negative: lower J_v than the "
+                   "rule):", "", paired, ""]
     md += ["## Improvement of J_v over uncontrolled (paper Table 4 layout)", ""]
     imp = format_improvement_table(summary)
     if imp is None:

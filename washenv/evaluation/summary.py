@@ -1,5 +1,13 @@
 """summary.json: per policy and metric, mean, IQM and a 95 % bootstrap CI over seeds;
-the Table 4 improvement over ``uncontrolled``, paired on the same (load, seed)."""
+the Table 4 improvement over ``uncontrolled``, paired on the same (load, seed); and, for
+learned policies, groups over training seeds.
+
+A group is every ``ppo:DIR`` policy whose model.json names the same training config:
+each member (one training seed) is reduced to its mean over the evaluation episodes, and
+the group's interval is a Student-t 95 % interval over those per-seed means, with the
+training seed as the replication unit. ``J_v_sum`` (eq. 23 summed over the six signals)
+and its paired difference from ``rule`` on the same episodes are added.
+"""
 
 from __future__ import annotations
 
@@ -43,16 +51,77 @@ def improvement(controlled: list[dict[str, Any]], uncontrolled: list[dict[str, A
             "ci_low": float(lo), "ci_high": float(hi), "n": len(c)}
 
 
+J_V_SUM = "J_v_sum"
+
+
+def _with_j_v_sum(row: dict[str, Any]) -> dict[str, Any]:
+    if row["unstable"]:
+        return {**row, J_V_SUM: float("nan")}
+    return {**row, J_V_SUM: sum(float(row[f"J_v_{s}"]) for s in metrics.SIGNALS)}
+
+
+def policy_group(spec: str) -> tuple[str, int] | None:
+    """(group label, training seed) of a ``ppo:DIR`` export; None for anything else."""
+    if not spec.startswith("ppo:"):
+        return None
+    try:
+        meta = json.loads((Path(spec[4:]) / "model.json").read_text())
+        return f"PPO-{meta['config']['name']}", int(meta["seed"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def t_interval(values: list[float]) -> dict[str, Any]:
+    """Mean and Student-t 95 % interval of independent replications (here: seeds)."""
+    from scipy import stats as st
+
+    x = np.asarray(values, dtype=float)
+    n = len(x)
+    mean = float(x.mean())
+    half = float(st.t.ppf(0.975, n - 1) * x.std(ddof=1) / math.sqrt(n)) if n > 1 else 0.0
+    return {"mean": mean, "ci_low": mean - half, "ci_high": mean + half, "n_seeds": n,
+            "per_seed": x.tolist()}
+
+
+def build_groups(stable: dict[str, list[dict[str, Any]]]) -> dict[str, Any]:
+    members: dict[str, dict[int, str]] = {}
+    for p in stable:
+        g = policy_group(p)
+        if g is not None and stable[p]:
+            members.setdefault(g[0], {})[g[1]] = p
+    rule = {(r["load"], r["seed"]): r for r in stable.get("rule", [])}
+    groups: dict[str, Any] = {}
+    for label, by_seed in members.items():
+        policies = [by_seed[s] for s in sorted(by_seed)]
+        entry: dict[str, Any] = {"policies": policies, "training_seeds": sorted(by_seed),
+                                 "metrics": {}}
+        for col in (*METRIC_COLUMNS, J_V_SUM):
+            means = [float(np.mean([float(r[col]) for r in stable[p]])) for p in policies]
+            entry["metrics"][col] = t_interval(means)
+        if rule:
+            diffs = []
+            for p in policies:
+                d = [r[J_V_SUM] - rule[(r["load"], r["seed"])][J_V_SUM] for r in stable[p]
+                     if (r["load"], r["seed"]) in rule]
+                if d:
+                    diffs.append(float(np.mean(d)))
+            if len(diffs) == len(policies):
+                entry["J_v_sum_minus_rule"] = t_interval(diffs)
+        groups[label] = entry
+    return groups
+
+
 def build_summary(rows: list[dict[str, Any]], config: dict[str, Any]) -> dict[str, Any]:
     rng = np.random.default_rng(BOOT_SEED)
+    rows = [_with_j_v_sum(r) for r in rows]
     policies = list(dict.fromkeys(r["policy"] for r in rows))
     stable = {p: [r for r in rows if r["policy"] == p and not r["unstable"]] for p in policies}
-    summary: dict[str, Any] = {"metrics": list(METRIC_COLUMNS), "policies": {}, "unstable": {},
-                               "config": config}
+    summary: dict[str, Any] = {"metrics": [*METRIC_COLUMNS, J_V_SUM], "policies": {},
+                               "unstable": {}, "config": config}
     for p in policies:
         summary["unstable"][p] = sum(1 for r in rows if r["policy"] == p and r["unstable"])
         summary["policies"][p] = {}
-        for col in METRIC_COLUMNS:
+        for col in (*METRIC_COLUMNS, J_V_SUM):
             vals = [r for r in stable[p] if not math.isnan(float(r[col]))]
             if vals:
                 summary["policies"][p][col] = summarize(_by_seed(vals, col), rng, n_boot=N_BOOT)
@@ -61,6 +130,9 @@ def build_summary(rows: list[dict[str, Any]], config: dict[str, Any]) -> dict[st
             p: {s: improvement(stable[p], stable["uncontrolled"], s, rng)
                 for s in metrics.SIGNALS}
             for p in policies if p != "uncontrolled"}
+    groups = build_groups(stable)
+    if groups:
+        summary["groups"] = groups
     return summary
 
 
