@@ -68,3 +68,14 @@ def test_bad_input_fails_before_anything_is_written(tmp_path):
     with pytest.raises(ValueError, match="laundry_mass"):
         evaluate(_config(loads=str(bad)), out)
     assert not out.exists()
+
+
+def test_exploding_physics_is_recorded_as_unstable_not_averaged(tmp_path):
+    # 1e7 N m/rad on the tub: beyond explicit stability at 1 ms, blows up in one step.
+    env = {**ENV, "overrides": {"gasket.rotational_stiffness": [1e7, 1e7, 1e7]}}
+    rows = evaluate(_config(env_kwargs=env, episodes=1), tmp_path / "boom")
+    assert rows and all(r["unstable"] and r["termination"] == "unstable" for r in rows)
+    assert all(r["J_v_alpha_x"] == "" and r["steps"] == 1 for r in rows)  # one control step
+    summary = json.loads((tmp_path / "boom" / "summary.json").read_text())
+    assert summary["unstable"] == {"uncontrolled": 1, "fixed:11": 1}
+    assert summary["policies"]["uncontrolled"] == {}  # nothing averaged
