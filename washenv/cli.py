@@ -57,7 +57,8 @@ def _evaluate(args: argparse.Namespace) -> int:
 
     from washenv.evaluation.harness import EvalConfig, evaluate
 
-    config = EvalConfig(policies=tuple(args.policy or DEFAULT_POLICIES), loads=args.loads,
+    config = EvalConfig(policies=expand_policies(args.policy or DEFAULT_POLICIES),
+                        loads=args.loads,
                         episodes=args.episodes, seed=args.seed, env_kwargs=_env_kwargs(args),
                         workers=args.workers, trust_model=args.trust_model,
                         backend=args.backend, ray_address=args.ray_address)
@@ -133,7 +134,22 @@ def _rollout(args: argparse.Namespace) -> int:
     return 0
 
 
-DEFAULT_POLICIES = ("uncontrolled", "rule", "resonance")
+DEFAULT_POLICIES = ("uncontrolled", "rule", "resonance", "shipped")
+MODELS_DIR = "models"
+
+
+def expand_policies(specs: Sequence[str], models: str = MODELS_DIR) -> tuple[str, ...]:
+    """``shipped`` stands for every exported model under ``models/`` (``ppo:models/NAME``)."""
+    from pathlib import Path
+
+    out: list[str] = []
+    for spec in specs:
+        if spec == "shipped":
+            out += [f"ppo:{d.as_posix()}" for d in sorted(Path(models).glob("*"))
+                    if (d / "model.json").is_file()]
+        else:
+            out.append(spec)
+    return tuple(dict.fromkeys(out))
 
 
 def _train(args: argparse.Namespace) -> int:
@@ -220,7 +236,8 @@ def build_parser() -> argparse.ArgumentParser:
     ev = sub.add_parser("evaluate", help="evaluate policies on a load set (CSV, JSON, report)")
     ev.add_argument("--policy", action="append",
                     help="repeatable: uncontrolled, rule, rule:bin=W, resonance, fixed:K, "
-                         f"random, ppo:PATH (default: {', '.join(DEFAULT_POLICIES)})")
+                         "random, ppo:PATH, shipped (every model in models/) "
+                         f"(default: {', '.join(DEFAULT_POLICIES)})")
     ev.add_argument("--loads", default="test", help="load set name or YAML path")
     ev.add_argument("--episodes", type=int, default=None,
                     help="episodes per policy (default: one per load of a fixed set)")
