@@ -77,7 +77,8 @@ def _train_cmd(out: Path, *extra: str) -> list[str]:
             "--out", str(out), "--quiet", *extra]
 
 
-def test_sigint_checkpoints_and_resume_reaches_the_same_total(tmp_path: Path):
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_checkpoints_and_resume_reaches_the_same_total(tmp_path: Path, signum):
     run = tmp_path / "tiny_ppo" / "seed1"
     proc = subprocess.Popen(_train_cmd(tmp_path, "--timesteps", "640"),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -85,7 +86,7 @@ def test_sigint_checkpoints_and_resume_reaches_the_same_total(tmp_path: Path):
     while not (run / "checkpoint.zip").exists():  # the first checkpoint: it is training
         assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
         time.sleep(0.2)
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(signum)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
     assert "--resume" in err
