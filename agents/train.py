@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from washenv.params import CONFIG_DIR, read_yaml_mapping
+from washenv.params import CONFIG_DIR, config_file, read_yaml_mapping
 
 PPO_CONFIG_DIR = CONFIG_DIR / "ppo"
 PPO_KEYS = {"learning_rate", "n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda",
@@ -75,12 +75,7 @@ class TrainConfig:
 
     @classmethod
     def from_yaml(cls, name_or_path: str | Path) -> TrainConfig:
-        path = Path(name_or_path)
-        if not path.suffix:
-            path = PPO_CONFIG_DIR / f"{name_or_path}.yaml"
-        if not path.is_file():
-            known = sorted(p.stem for p in PPO_CONFIG_DIR.glob("*.yaml"))
-            raise ValueError(f"config = {str(name_or_path)!r}: no such file; known: {known}")
+        path = config_file(name_or_path, PPO_CONFIG_DIR, "config")
         data = dict(read_yaml_mapping(path, "PPO config"))
         allowed = {f for f in cls.__dataclass_fields__ if f != "name"}
         unknown = set(data) - allowed

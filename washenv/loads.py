@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from washenv.params import CONFIG_DIR, CabinetParams, check_range
+from washenv.params import CONFIG_DIR, CabinetParams, check_range, config_file
 from washenv.rng import as_rng
 
 MAX_LUMPS = 4
@@ -566,15 +566,4 @@ def load_set(name_or_path: str | Path) -> LoadSet:
 
 
 def _resolve_load_set(name_or_path: str | Path) -> Path:
-    if isinstance(name_or_path, Path):
-        path = name_or_path
-    elif isinstance(name_or_path, str) and name_or_path:
-        looks_like_path = name_or_path.endswith((".yaml", ".yml")) or "/" in name_or_path \
-            or "\\" in name_or_path
-        path = Path(name_or_path) if looks_like_path else LOAD_DIR / f"{name_or_path}.yaml"
-    else:
-        raise ValueError(f"load set = {name_or_path!r}: must be a name or a path")
-    if not path.is_file():
-        raise ValueError(f"load set file {str(path)!r}: no such file; known load sets: "
-                         f"{available_load_sets()}")
-    return path
+    return config_file(name_or_path, LOAD_DIR, "load set")

@@ -55,6 +55,24 @@ def read_yaml_mapping(path: Path, what: str) -> dict[str, Any]:
     return data
 
 
+def config_file(name_or_path: str | Path, directory: Path, field: str) -> Path:
+    """``directory/<name>.yaml`` for a bare name, else the path as given; ValueError
+    naming ``field`` and the names ``directory`` knows when there is no such file."""
+    if isinstance(name_or_path, Path):
+        path = name_or_path
+    elif isinstance(name_or_path, str) and name_or_path:
+        looks_like_path = name_or_path.endswith((".yaml", ".yml")) or "/" in name_or_path \
+            or "\\" in name_or_path
+        path = Path(name_or_path) if looks_like_path else directory / f"{name_or_path}.yaml"
+    else:
+        raise ValueError(f"{field} = {name_or_path!r}: must be a name or a path")
+    if not path.is_file():
+        known = sorted(p.stem for p in directory.glob("*.yaml"))
+        raise ValueError(f"{field} = {str(name_or_path)!r}: no such file; "
+                         f"known {field}s: {known}")
+    return path
+
+
 def check_choice(name: str, value: Any, allowed: tuple[Any, ...]) -> None:
     if value not in allowed:
         raise ValueError(f"{name} = {value!r}: must be one of {list(allowed)}")

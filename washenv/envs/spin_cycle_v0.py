@@ -6,7 +6,6 @@ import math
 import os
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
-from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -16,7 +15,7 @@ from gymnasium import spaces
 
 from washenv import metrics
 from washenv.loads import LoadSpec
-from washenv.params import CONFIG_DIR, N_LEVELS, MachineParams, read_yaml_mapping
+from washenv.params import CONFIG_DIR, N_LEVELS, MachineParams, config_file, read_yaml_mapping
 from washenv.plant import Plant, PlantUnstable
 from washenv.profiles import SpinProfile
 from washenv.rewards import j_v_term, resolve_weights, walk_term
@@ -58,13 +57,8 @@ ENV_CONFIG_DIR = CONFIG_DIR / "env"
 
 def load_env_config(name_or_path: str) -> dict[str, Any]:
     """Keyword defaults from ``configs/env/<name>.yaml`` (or a YAML path)."""
-    path = Path(name_or_path)
-    if not path.suffix:
-        path = ENV_CONFIG_DIR / f"{name_or_path}.yaml"
-    if not path.is_file():
-        known = sorted(p.stem for p in ENV_CONFIG_DIR.glob("*.yaml"))
-        raise ValueError(f"config = {name_or_path!r}: no such file; known configs: {known}")
-    return read_yaml_mapping(path, "env arguments")
+    return read_yaml_mapping(config_file(name_or_path, ENV_CONFIG_DIR, "config"),
+                             "env arguments")
 
 
 class SpinCycleEnv(gym.Env):

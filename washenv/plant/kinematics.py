@@ -13,17 +13,6 @@ Mat = tuple[float, float, float, float, float, float, float, float, float]  # ro
 Quat = tuple[float, float, float, float]  # PyBullet order (x, y, z, w)
 
 
-def quat_to_mat(q: tuple[float, float, float, float]) -> Mat:
-    """PyBullet (x, y, z, w) quaternion to a row-major rotation matrix."""
-    x, y, z, w = q
-    xx, yy, zz = x * x, y * y, z * z
-    xy, xz, yz = x * y, x * z, y * z
-    wx, wy, wz = w * x, w * y, w * z
-    return (1 - 2 * (yy + zz), 2 * (xy - wz), 2 * (xz + wy),
-            2 * (xy + wz), 1 - 2 * (xx + zz), 2 * (yz - wx),
-            2 * (xz - wy), 2 * (yz + wx), 1 - 2 * (xx + yy))
-
-
 def mat_to_quat(m: Mat) -> tuple[float, float, float, float]:
     """Row-major rotation matrix to an (x, y, z, w) quaternion (Shepperd's method)."""
     m00, m01, m02, m10, m11, m12, m20, m21, m22 = m

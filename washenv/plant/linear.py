@@ -18,7 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from washenv.plant.kinematics import Mat, Vec, mat_to_quat, quat_to_mat
+from washenv.plant.kernel import quat_to_mat
+from washenv.plant.kinematics import Mat, Vec, mat_to_quat
 from washenv.plant.suspension import BodyState, Suspension
 
 DOF_NAMES = ("x", "y", "z", "rx", "ry", "rz")

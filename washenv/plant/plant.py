@@ -20,7 +20,8 @@ from washenv.loads import LoadSpec
 from washenv.params import MachineParams
 from washenv.plant import kernel
 from washenv.plant.actuator import StepMotor
-from washenv.plant.kinematics import Quat, Vec, cross, quat_to_mat, rot, rot_t
+from washenv.plant.kernel import quat_to_mat
+from washenv.plant.kinematics import Quat, Vec, cross, rot, rot_t
 from washenv.plant.suspension import BodyState, Suspension, SuspensionOutput, output_from_array
 from washenv.plant.truth import GroundTruth
 from washenv.plant.world import WorldIds, build_world

@@ -23,7 +23,8 @@ import numpy as np
 
 from washenv.params import MachineParams
 from washenv.plant import kernel
-from washenv.plant.kinematics import Mat, Quat, Vec, quat_to_mat, rot
+from washenv.plant.kernel import quat_to_mat
+from washenv.plant.kinematics import Mat, Quat, Vec, rot
 
 
 @dataclass(frozen=True)
