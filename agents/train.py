@@ -28,11 +28,18 @@ from typing import Any
 
 import numpy as np
 
-from washenv.params import CONFIG_DIR, config_file, read_yaml_mapping
+from washenv.params import CONFIG_DIR, check_range, config_file, read_yaml_mapping
 
 PPO_CONFIG_DIR = CONFIG_DIR / "ppo"
-PPO_KEYS = {"learning_rate", "n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda",
-            "clip_range", "ent_coef", "vf_coef", "max_grad_norm"}
+# PPO hyperparameters a config may set, with their allowed ranges (lo, hi, lo excluded?).
+PPO_RANGES: dict[str, tuple[float, float, bool]] = {
+    "learning_rate": (0.0, 1.0, True), "gamma": (0.0, 1.0, True),
+    "gae_lambda": (0.0, 1.0, False), "clip_range": (0.0, 10.0, True),
+    "ent_coef": (0.0, 10.0, False), "vf_coef": (0.0, 10.0, False),
+    "max_grad_norm": (0.0, 1e6, True),
+}
+PPO_INTS = {"n_steps": (2, 10**6), "batch_size": (2, 10**6), "n_epochs": (1, 1000)}
+PPO_KEYS = set(PPO_RANGES) | set(PPO_INTS)
 ACTIVATIONS = ("tanh", "relu")
 
 
@@ -64,6 +71,12 @@ class TrainConfig:
         if unknown:
             raise ValueError(f"ppo: unknown hyperparameters {sorted(unknown)}; allowed: "
                              f"{sorted(PPO_KEYS)}")
+        for key, value in self.ppo.items():
+            if key in PPO_INTS:
+                _check_int(f"ppo.{key}", value, *PPO_INTS[key])
+            else:
+                lo, hi, lo_open = PPO_RANGES[key]
+                check_range(f"ppo.{key}", value, lo, hi, lo_open=lo_open)
         if not self.net_arch or any(not isinstance(n, int) or not 1 <= n <= 4096
                                     for n in self.net_arch):
             raise ValueError(f"net_arch = {list(self.net_arch)}: a list of layer widths in "

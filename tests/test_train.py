@@ -108,6 +108,10 @@ def test_training_refuses_bad_configs_and_the_test_set(tmp_path: Path):
         TrainConfig(name="x", env={"load": "test"})
     with pytest.raises(ValueError, match="unknown hyperparameters"):
         TrainConfig(name="x", ppo={"learning_rte": 1e-3})
+    with pytest.raises(ValueError, match="ppo.learning_rate"):
+        TrainConfig(name="x", ppo={"learning_rate": -1e-3})
+    with pytest.raises(ValueError, match="ppo.n_steps"):
+        TrainConfig(name="x", ppo={"n_steps": 64.5})
     with pytest.raises(ValueError, match="n_envs"):
         TrainConfig(name="x", n_envs=0)
     bad = tmp_path / "bad.yaml"
