@@ -63,8 +63,8 @@ def test_two_thousand_episodes_leak_no_clients_and_little_memory():
 def test_sigint_during_evaluate_keeps_finished_episodes_and_resume_skips_them(tmp_path):
     out = tmp_path / "ev"
     cmd = [sys.executable, "-m", "washenv.cli", "evaluate", "--policy", "uncontrolled",
-           "--policy", "fixed:6", "--loads", "test", "--episodes", "6", "--workers", "1",
-           "--profile-duration", "2.4", "--out", str(out), "--quiet"]
+           "--policy", "fixed:6", "--loads", "test", "--episodes", "12", "--workers", "1",
+           "--profile-duration", "3.0", "--out", str(out), "--quiet"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 120
     while len(read_episodes(out / "episodes.csv")) < 2:
@@ -72,14 +72,14 @@ def test_sigint_during_evaluate_keeps_finished_episodes_and_resume_skips_them(tm
         time.sleep(0.05)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130, err
     kept = read_episodes(out / "episodes.csv")
-    assert 2 <= len(kept) < 12 and "--resume" in err
+    assert proc.returncode == 130, (len(kept), err)
+    assert 2 <= len(kept) < 24 and "--resume" in err
     assert not list(out.rglob("*.tmp"))  # nothing half-written
     done = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     rows = read_episodes(out / "episodes.csv")
-    assert len(rows) == 12
+    assert len(rows) == 24
     by_key = {(r["policy"], r["load"], r["seed"]): r for r in rows}
     for r in kept:  # the finished episodes were kept as they were, not run again
         assert by_key[(r["policy"], r["load"], r["seed"])]["wall_s"] == r["wall_s"]

@@ -105,7 +105,10 @@ class LoadSpec:
                 if not isinstance(lp, Mapping) or set(lp) - lump_keys:
                     raise ValueError(f"load.lumps[{i}] = {lp!r}: must be a mapping with keys "
                                      f"from {sorted(lump_keys)}")
-                lumps.append(UnbalanceLump(**lp))
+                try:
+                    lumps.append(UnbalanceLump(**lp))
+                except ValueError as exc:
+                    raise ValueError(f"load.lumps[{i}]: {exc}") from None
             kwargs["lumps"] = tuple(lumps)
         return cls(**kwargs)
 
