@@ -91,13 +91,20 @@ class Plant:
         for _ in range(int(round(SETTLE_SECONDS / self.dt))):
             cab, tub = self._read_bodies()
             self.suspension.compute_into(out, cab, tub, 0.0, 0.0)
-            r = np.subtract(tub.pos, cab.pos)
-            f = -c_lin * (np.subtract(tub.vel, cab.vel) - np.cross(cab.omega, r))
-            tq = -c_rot * np.subtract(tub.omega, cab.omega)
-            out[k.TUB_FORCE:k.TUB_FORCE + 3] += f
-            out[k.TUB_TORQUE:k.TUB_TORQUE + 3] += tq
-            out[k.CAB_FORCE:k.CAB_FORCE + 3] -= f
-            out[k.CAB_TORQUE:k.CAB_TORQUE + 3] -= tq + np.cross(r, f)
+            # Plain floats: numpy costs more than the arithmetic on 3-vectors.
+            (px, py, pz), (cx, cy, cz) = tub.pos, cab.pos
+            r: Vec = (px - cx, py - cy, pz - cz)
+            vc = cross(cab.omega, r)
+            f: Vec = (-c_lin * (tub.vel[0] - cab.vel[0] - vc[0]),
+                      -c_lin * (tub.vel[1] - cab.vel[1] - vc[1]),
+                      -c_lin * (tub.vel[2] - cab.vel[2] - vc[2]))
+            arm = cross(r, f)
+            for i in range(3):
+                tq = -c_rot * (tub.omega[i] - cab.omega[i])
+                out[k.TUB_FORCE + i] += f[i]
+                out[k.TUB_TORQUE + i] += tq
+                out[k.CAB_FORCE + i] -= f[i]
+                out[k.CAB_TORQUE + i] -= tq + arm[i]
             self._apply(cab.pos, tub.pos, out)
             pb.stepSimulation(**kw)
         # Start the episode from rest: velocities zeroed, the poses the settle reached.
