@@ -65,7 +65,9 @@ def test_sigint_during_evaluate_keeps_finished_episodes_and_resume_skips_them(tm
     cmd = [sys.executable, "-m", "washenv.cli", "evaluate", "--policy", "uncontrolled",
            "--policy", "fixed:6", "--loads", "test", "--episodes", "12", "--workers", "1",
            "--profile-duration", "3.0", "--out", str(out), "--quiet"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # Started with SIGINT ignored, as a background job would be: the CLI must still react.
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
     deadline = time.monotonic() + 120
     while len(read_episodes(out / "episodes.csv")) < 2:
         assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()

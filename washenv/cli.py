@@ -50,6 +50,10 @@ def _env_kwargs(args: argparse.Namespace) -> dict:
     return kw
 
 
+def _raise_interrupt(signum: int, _frame: object) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
 def _evaluate(args: argparse.Namespace) -> int:
     from pathlib import Path
 
@@ -70,6 +74,10 @@ def _evaluate(args: argparse.Namespace) -> int:
         bar.refresh()
 
     t0 = time.perf_counter()
+    # Explicit handlers: a process started in the background inherits SIGINT ignored, and
+    # SIGTERM would otherwise kill it without the message below.
+    previous = {signal.SIGINT: signal.signal(signal.SIGINT, signal.default_int_handler),
+                signal.SIGTERM: signal.signal(signal.SIGTERM, _raise_interrupt)}
     try:
         evaluate(config, Path(args.out), overwrite=args.overwrite, resume=args.resume,
                  progress=progress)
@@ -78,6 +86,9 @@ def _evaluate(args: argparse.Namespace) -> int:
         print(f"interrupted: finished episodes are kept in {args.out}/episodes.csv; "
               "rerun with --resume to continue", file=sys.stderr)
         return 130
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     bar.close()
     out = Path(args.out)
     try:
