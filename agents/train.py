@@ -26,8 +26,6 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from washenv.params import CONFIG_DIR, check_range, config_file, read_yaml_mapping
 
 PPO_CONFIG_DIR = CONFIG_DIR / "ppo"
@@ -239,11 +237,6 @@ def train_sweep_on_ray(config: TrainConfig, seeds: list[int], base: Path, *,
 
     remote = ray.remote(num_cpus=config.n_envs, max_retries=0)(one)
     return list(ray.get([remote.remote(s) for s in seeds]))
-
-
-def validation_score(rows: list[dict[str, Any]]) -> float:
-    """Mean episode return over the validation episodes (the env's own reward)."""
-    return float(np.mean([r["return"] for r in rows]))
 
 
 def ship(run: Path, models: Path, name: str | None = None) -> Path:

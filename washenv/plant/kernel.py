@@ -66,7 +66,6 @@ N_TRUTH = 24
 # --- truth geometry array: the IMU point, then the four foot contact points -----------
 IMU_LOCAL = 0
 FEET_LOCAL = 3
-N_GEOMETRY = 15
 
 
 @njit(cache=True)
