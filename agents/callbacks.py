@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
-from washenv.evaluation.harness import atomic_write_text, rows_to_csv
+from washenv.evaluation.harness import atomic_write_text, read_float_csv, rows_to_csv
 
 VALIDATION_SEED = 10_000  # validation episode i runs with seed VALIDATION_SEED + i
 EPISODE_LOG_COLUMNS = ("timesteps", "return", "length")
@@ -31,8 +31,8 @@ class TrainingCallback(BaseCallback):
         self.progress = progress
         self.wall_before = wall_before
         self.t_start = time.perf_counter()
-        self.validation = _read_csv(self.out / "validation.csv")
-        self.episodes = _read_csv(self.out / "episodes.csv")
+        self.validation = read_float_csv(self.out / "validation.csv")
+        self.episodes = read_float_csv(self.out / "episodes.csv")
         self.bar: Any = None
         self._next_checkpoint = 0
         self._next_validation = 0
@@ -173,15 +173,6 @@ class TrainingCallback(BaseCallback):
             self.bar.close()
         if self._eval_env is not None:
             self._eval_env.close()
-
-
-def _read_csv(path: Path) -> list[dict[str, Any]]:
-    import csv
-
-    if not path.exists():
-        return []
-    with open(path, newline="") as f:
-        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
 
 
 def replace_dir(tmp: Path, final: Path) -> None:

@@ -2,20 +2,17 @@
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
 import numpy as np
 
 
 def _read(path: Path) -> dict[str, np.ndarray]:
-    if not path.exists():
-        return {}
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    if not rows:
-        return {}
-    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
+    """A training CSV as columns."""
+    from washenv.evaluation.harness import read_float_csv
+
+    rows = read_float_csv(path)
+    return {k: np.array([r[k] for r in rows]) for k in rows[0]} if rows else {}
 
 
 def plot_curves(run: Path) -> Path:

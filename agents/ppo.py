@@ -34,6 +34,13 @@ METADATA = "model.json"
 ACTIVATIONS = ("tanh", "relu")
 
 
+def activation_class(name: str) -> Any:
+    """The torch module class of an activation name in ACTIVATIONS."""
+    import torch
+
+    return {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}[name]
+
+
 class PPOPolicy:
     """A deterministic PPO policy: normalise the observation, take the most likely action."""
 
@@ -97,7 +104,7 @@ def export_weights(model: Any, where: Path, metadata: Mapping[str, Any]) -> None
     if venv is not None and venv.norm_obs:
         obs_norm = {"mean": venv.obs_rms.mean.tolist(), "var": venv.obs_rms.var.tolist(),
                     "clip": float(venv.clip_obs), "epsilon": float(venv.epsilon)}
-    activation = {torch.nn.Tanh: "tanh", torch.nn.ReLU: "relu"}[policy.activation_fn]
+    activation = next(a for a in ACTIVATIONS if activation_class(a) is policy.activation_fn)
     meta = {
         "format": FORMAT,
         "observation_dim": int(model.observation_space.shape[0]),
@@ -196,7 +203,7 @@ def load_weights_policy(where: Path, name: str) -> PPOPolicy:
     a = meta["action_space"]
     act_space = (gym.spaces.Discrete(a["n"]) if a["type"] == "Discrete"
                  else gym.spaces.MultiDiscrete(a["nvec"]))
-    activation = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}[meta["activation"]]
+    activation = activation_class(meta["activation"])
     policy = ActorCriticPolicy(obs_space, act_space, lambda _: 0.0,
                                net_arch=meta["net_arch"], activation_fn=activation)
     try:

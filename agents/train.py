@@ -26,6 +26,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from agents.ppo import ACTIVATIONS, activation_class
 from washenv.params import CONFIG_DIR, check_range, config_file, read_yaml_mapping
 
 PPO_CONFIG_DIR = CONFIG_DIR / "ppo"
@@ -38,7 +39,6 @@ PPO_RANGES: dict[str, tuple[float, float, bool]] = {
 }
 PPO_INTS = {"n_steps": (2, 10**6), "batch_size": (2, 10**6), "n_epochs": (1, 1000)}
 PPO_KEYS = set(PPO_RANGES) | set(PPO_INTS)
-ACTIVATIONS = ("tanh", "relu")
 
 
 @dataclass(frozen=True)
@@ -189,7 +189,7 @@ def train(config: TrainConfig, seed: int, out: Path, *, resume: bool = False,
             venv = VecNormalize(vec, norm_obs=config.normalize_obs,
                                 norm_reward=config.normalize_reward,
                                 gamma=float(config.ppo.get("gamma", 0.99)))
-            activation = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}[config.activation]
+            activation = activation_class(config.activation)
             model = PPO("MlpPolicy", venv, seed=seed, device="cpu", verbose=0,
                         tensorboard_log=str(out / "tb"),
                         policy_kwargs={"net_arch": list(config.net_arch),

@@ -15,7 +15,7 @@ import sys
 import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
-from contextlib import contextmanager
+from contextlib import contextmanager, nullcontext
 from dataclasses import asdict, dataclass
 from multiprocessing import get_context
 from pathlib import Path
@@ -92,9 +92,9 @@ def run_env(sim_seconds: float, *, time_steps: bool = False, **env_kwargs: Any) 
         step_time = [0.0]
         episode = 0
         wall = 0.0
-        while plant.t < sim_seconds and physics_steps * plant.dt < sim_seconds:
+        while physics_steps * plant.dt < sim_seconds:
             t0 = time.perf_counter()
-            with _timed_step_simulation(step_time) if time_steps else _nothing():
+            with _timed_step_simulation(step_time) if time_steps else nullcontext():
                 steps0 = plant.step_count
                 _, _, terminated, truncated, _ = env.step(0)
                 physics_steps += plant.step_count - steps0
@@ -111,11 +111,6 @@ def run_env(sim_seconds: float, *, time_steps: bool = False, **env_kwargs: Any) 
         return result
     finally:
         env.close()
-
-
-@contextmanager
-def _nothing():
-    yield
 
 
 def bare_step_us(n: int = 5000) -> float:

@@ -181,6 +181,14 @@ def rows_to_csv(rows: Iterable[Mapping[str, Any]],
     return buf.getvalue()
 
 
+def read_float_csv(path: Path) -> list[dict[str, float]]:
+    """Rows of a CSV whose every column is a number (training logs); [] if absent."""
+    if not path.is_file():
+        return []
+    with path.open(newline="") as f:
+        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
 def read_episodes(path: Path) -> list[dict[str, Any]]:
     if not path.is_file():
         return []

@@ -15,12 +15,13 @@ NaN (and inf) are refused, never averaged: an unstable episode (the simulation b
 the tub struck the cabinet) has no meaningful metric value. Filter such episodes out
 before calling and report their count beside the statistics.
 
-Pure numpy; deterministic given the ``rng`` (a Generator or an int seed; never the
-global RNG).
+Numpy (scipy only for :func:`t_interval`'s quantile); deterministic given the ``rng``
+(a Generator or an int seed; never the global RNG).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
@@ -29,7 +30,8 @@ import numpy as np
 from washenv.metrics import improvement_percent
 from washenv.rng import as_rng
 
-__all__ = ["bootstrap_ci", "improvement_percent", "iqm", "per_seed_means", "summarize"]
+__all__ = ["bootstrap_ci", "improvement_percent", "iqm", "per_seed_means", "summarize",
+           "t_interval"]
 
 ValuesBySeed = Mapping[int, Sequence[float]] | np.ndarray
 
@@ -137,3 +139,15 @@ def summarize(values_by_seed: ValuesBySeed, rng: np.random.Generator | int | Non
         "n_episodes": int(n_episodes),
         "std": float(means.std(ddof=1)) if means.size > 1 else 0.0,
     }
+
+
+def t_interval(values: list[float]) -> dict[str, Any]:
+    """Mean and Student-t 95 % interval of independent replications (here: seeds)."""
+    from scipy import stats as st  # scipy only where a t-quantile is needed
+
+    x = np.asarray(values, dtype=float)
+    n = len(x)
+    mean = float(x.mean())
+    half = float(st.t.ppf(0.975, n - 1) * x.std(ddof=1) / math.sqrt(n)) if n > 1 else 0.0
+    return {"mean": mean, "ci_low": mean - half, "ci_high": mean + half, "n_seeds": n,
+            "per_seed": x.tolist()}

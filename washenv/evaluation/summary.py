@@ -20,7 +20,7 @@ import numpy as np
 
 from washenv import metrics
 from washenv.evaluation.harness import METRIC_COLUMNS, atomic_write_text
-from washenv.evaluation.stats import summarize
+from washenv.evaluation.stats import summarize, t_interval
 
 BOOT_SEED = 12345  # the bootstrap's own stream: the same rows give the same CIs
 N_BOOT = 2000
@@ -69,18 +69,6 @@ def policy_group(spec: str) -> tuple[str, int] | None:
         return f"PPO-{meta['config']['name']}", int(meta["seed"])
     except (OSError, ValueError, KeyError, TypeError):
         return None
-
-
-def t_interval(values: list[float]) -> dict[str, Any]:
-    """Mean and Student-t 95 % interval of independent replications (here: seeds)."""
-    from scipy import stats as st
-
-    x = np.asarray(values, dtype=float)
-    n = len(x)
-    mean = float(x.mean())
-    half = float(st.t.ppf(0.975, n - 1) * x.std(ddof=1) / math.sqrt(n)) if n > 1 else 0.0
-    return {"mean": mean, "ci_low": mean - half, "ci_high": mean + half, "n_seeds": n,
-            "per_seed": x.tolist()}
 
 
 def build_groups(stable: dict[str, list[dict[str, Any]]]) -> dict[str, Any]:
