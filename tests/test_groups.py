@@ -54,3 +54,15 @@ def test_no_groups_without_exported_models():
     summary = build_summary(rows, {})
     assert "groups" not in summary and format_results_table(summary) is None
     assert summary["policies"]["rule"]["J_v_sum"]["mean"] == pytest.approx(7.5)
+
+
+def test_ended_early_is_the_percentage_of_terminated_stable_episodes():
+    """Slip stops accumulating when an episode ends early, so the summary carries how
+    many did: 1 of 4 here; the unstable one counts in neither."""
+    rows = [{**_row("rule", load, e, 1.0), "termination": why}
+            for e, (load, why) in enumerate([("a", ""), ("b", "walked"), ("c", ""),
+                                             ("d", "")])]
+    rows.append({**_row("rule", "e", 4, 1.0), "unstable": True, "termination": "unstable"})
+    summary = build_summary(rows, {})
+    got = summary["policies"]["rule"]["ended_early"]
+    assert got["mean"] == pytest.approx(25.0) and got["n_episodes"] == 4

@@ -283,6 +283,7 @@ RESULT_COLUMNS: dict[str, str] = {
     **{f"J_v_{sig}": f"J_v {sig}" for sig in SIGNALS},
     "slip_mm": "slip (mm)",
     "lift_off_s": "lift-off (s)",
+    "ended_early": "ended early (%)",
 }
 BASELINES = ("uncontrolled", "rule", "resonance")
 

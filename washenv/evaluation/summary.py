@@ -6,7 +6,10 @@ A group is every ``ppo:DIR`` policy whose model.json names the same training con
 each member (one training seed) is reduced to its mean over the evaluation episodes, and
 the group's interval is a Student-t 95 % interval over those per-seed means, with the
 training seed as the replication unit. ``J_v_sum`` (eq. 23 summed over the six signals)
-and its paired difference from ``rule`` on the same episodes are added.
+and its paired difference from ``rule`` on the same episodes are added, and
+``ended_early``: 100 for an episode the env terminated (walked, lift-off, tub strike),
+else 0, so its mean is the percentage of episodes ended early. Ground truth of an episode that
+ended early stops accumulating there, so slip and lift-off compare fairly only beside it.
 """
 
 from __future__ import annotations
@@ -52,12 +55,15 @@ def improvement(controlled: list[dict[str, Any]], uncontrolled: list[dict[str, A
 
 
 J_V_SUM = "J_v_sum"
+ENDED_EARLY = "ended_early"
+DERIVED_COLUMNS = (J_V_SUM, ENDED_EARLY)
 
 
-def _with_j_v_sum(row: dict[str, Any]) -> dict[str, Any]:
+def _with_derived(row: dict[str, Any]) -> dict[str, Any]:
     if row["unstable"]:
-        return {**row, J_V_SUM: float("nan")}
-    return {**row, J_V_SUM: sum(float(row[f"J_v_{s}"]) for s in metrics.SIGNALS)}
+        return {**row, J_V_SUM: float("nan"), ENDED_EARLY: float("nan")}
+    return {**row, J_V_SUM: sum(float(row[f"J_v_{s}"]) for s in metrics.SIGNALS),
+            ENDED_EARLY: 100.0 if str(row.get("termination") or "").strip() else 0.0}
 
 
 def policy_group(spec: str) -> tuple[str, int] | None:
@@ -83,7 +89,7 @@ def build_groups(stable: dict[str, list[dict[str, Any]]]) -> dict[str, Any]:
         policies = [by_seed[s] for s in sorted(by_seed)]
         entry: dict[str, Any] = {"policies": policies, "training_seeds": sorted(by_seed),
                                  "metrics": {}}
-        for col in (*METRIC_COLUMNS, J_V_SUM):
+        for col in (*METRIC_COLUMNS, *DERIVED_COLUMNS):
             means = [float(np.mean([float(r[col]) for r in stable[p]])) for p in policies]
             entry["metrics"][col] = t_interval(means)
         if rule:
@@ -101,15 +107,15 @@ def build_groups(stable: dict[str, list[dict[str, Any]]]) -> dict[str, Any]:
 
 def build_summary(rows: list[dict[str, Any]], config: dict[str, Any]) -> dict[str, Any]:
     rng = np.random.default_rng(BOOT_SEED)
-    rows = [_with_j_v_sum(r) for r in rows]
+    rows = [_with_derived(r) for r in rows]
     policies = list(dict.fromkeys(r["policy"] for r in rows))
     stable = {p: [r for r in rows if r["policy"] == p and not r["unstable"]] for p in policies}
-    summary: dict[str, Any] = {"metrics": [*METRIC_COLUMNS, J_V_SUM], "policies": {},
+    summary: dict[str, Any] = {"metrics": [*METRIC_COLUMNS, *DERIVED_COLUMNS], "policies": {},
                                "unstable": {}, "config": config}
     for p in policies:
         summary["unstable"][p] = sum(1 for r in rows if r["policy"] == p and r["unstable"])
         summary["policies"][p] = {}
-        for col in (*METRIC_COLUMNS, J_V_SUM):
+        for col in (*METRIC_COLUMNS, *DERIVED_COLUMNS):
             vals = [r for r in stable[p] if not math.isnan(float(r[col]))]
             if vals:
                 summary["policies"][p][col] = summarize(_by_seed(vals, col), rng, n_boot=N_BOOT)
