@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -68,17 +69,63 @@ def test_every_validation_load_lies_inside_the_training_support(spec):
     assert TRAIN.contains(spec)
 
 
-def test_validation_set_is_the_documented_draw_from_train():
-    """Regenerate validation.yaml's loads as its header says and compare."""
-    drawn = TRAIN.loads_for(8, seed=692570)
-    assert len(VALIDATION) == 8
-    for got, want in zip(VALIDATION.loads, drawn, strict=True):
+@pytest.mark.parametrize(("validation", "training"), [("validation", "train"),
+                                                     ("validation-walk", "train-walk")])
+def test_validation_set_is_the_documented_draw(validation, training):
+    """Regenerate the validation loads as the YAML header says and compare."""
+    drawn = load_set(training).loads_for(8, seed=692570)
+    got_set = load_set(validation)
+    assert len(got_set) == 8
+    for got, want in zip(got_set.loads, drawn, strict=True):
         lp, wp = got.lumps[0], want.lumps[0]
         assert got.laundry_mass == pytest.approx(want.laundry_mass, abs=5e-4)
         assert got.foot_mu == pytest.approx(want.foot_mu, abs=5e-4)
         assert (lp.mass, lp.radius, lp.axial) == pytest.approx(
             (wp.mass, wp.radius, wp.axial), abs=5e-4)
         assert lp.angle_deg == pytest.approx(wp.angle_deg, abs=0.05)
+
+
+def _support_inside(inner: LoadDistribution, outer: LoadDistribution) -> list[str]:
+    """The features whose range in ``inner`` is not inside ``outer``'s."""
+    bad = []
+    for key, f in inner.features.items():
+        g = outer.features[key]
+        if isinstance(f, ChoiceFeature):
+            ok = set(f.choices) <= set(g.choices)
+        else:
+            ok = g.contains(f.lower) and g.contains(f.upper) and (
+                f.period is None or f.upper - f.lower <= g.upper - g.lower)
+        if not ok:
+            bad.append(key)
+    return bad
+
+
+def test_support_check_sees_a_feature_outside():
+    train = TRAIN.distribution
+    narrower = replace(train, lump_mass=UniformFeature("lump_mass", 0.4, 0.5, 0.45))
+    wider = replace(train, lump_mass=UniformFeature("lump_mass", 0.3, 0.9, 0.5),
+                    n_lumps=ChoiceFeature("n_lumps", (1, 2), 1))
+    assert _support_inside(narrower, train) == []
+    assert _support_inside(wider, train) == ["n_lumps", "lump_mass"]
+
+
+def _ppo_configs() -> list[Path]:
+    return sorted((CONFIG_DIR / "ppo").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", _ppo_configs(), ids=lambda p: p.stem)
+def test_every_ppo_config_trains_and_validates_inside_the_training_support(path):
+    """What a shipped model was trained and selected on stays inside train.yaml's support,
+    so the test set is unseen by every config, not only by those that train on train.yaml."""
+    from agents.train import TrainConfig
+
+    cfg = TrainConfig.from_yaml(path)
+    training = load_set(cfg.env.get("load", "train"))
+    assert training.kind == "distribution"
+    assert _support_inside(training.distribution, TRAIN.distribution) == [], path.stem
+    validation = load_set(cfg.validation_loads)
+    assert all(training.contains(ld) for ld in validation.loads), path.stem
+    assert not any(training.contains(ld) for ld in TEST.loads), path.stem
 
 
 def test_validation_and_test_share_no_load():

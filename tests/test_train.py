@@ -125,5 +125,6 @@ def test_training_refuses_bad_configs_and_the_test_set(tmp_path: Path):
 def test_shipped_configs_parse():
     for name in ("j_omega", "j_v", "combined"):
         config = TrainConfig.from_yaml(name)
-        assert config.env["load"] == "train" and config.total_timesteps >= 5000
+        # train.yaml or a part of its support (tests/test_loads.py checks the part)
+        assert config.env["load"] in ("train", "train-walk") and config.total_timesteps >= 5000
     assert os.path.basename(str(TINY)) == "tiny_ppo.yaml"
