@@ -43,10 +43,17 @@ def _spin(args: argparse.Namespace) -> int:
     return 0
 
 
+# --full-ramp: every limit at the largest value the env accepts, so no episode ends early.
+FULL_RAMP_LIMITS = {"max_walk": 10.0, "max_lift_off": 3600.0,
+                    "overrides": {"tub.clearance": 0.2}}
+
+
 def _env_kwargs(args: argparse.Namespace) -> dict:
     kw: dict = {"preset": args.preset, "control_period": args.control_period}
     if args.profile_duration is not None:
         kw["profile"] = {"ramp": {"duration": args.profile_duration}}
+    if getattr(args, "full_ramp", False):
+        kw.update(FULL_RAMP_LIMITS)
     return kw
 
 
@@ -228,6 +235,9 @@ def _add_env_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--profile-duration", type=float, default=None,
                    help="length of the 200 -> 900 rpm ramp (s); default 60")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--full-ramp", action="store_true",
+                   help="never end an episode early (walk, lift-off and tub-strike limits "
+                        "off): ground truth over the whole ramp, for a fair slip comparison")
     p.add_argument("--trust-model", action="store_true",
                    help="allow loading pickled SB3 model files (they can run code)")
 
