@@ -24,9 +24,9 @@ def test_every_subcommand_parses():
         assert parser.parse_args(argv).func is not None
 
 
-def test_full_ramp_runs_an_episode_that_walks_away_to_the_end():
+def test_no_walk_limit_runs_an_episode_that_walks_away_to_the_end():
     """heavy-front-1.2kg walks away under level 0 (the cabinet moves 5 cm by about
-    330 rpm); with --full-ramp the same episode runs the whole ramp and keeps sliding."""
+    330 rpm); with --no-walk-limit the same episode runs the whole ramp and keeps sliding."""
     from washenv.cli import _env_kwargs
     from washenv.evaluation.harness import Job, run_episode
     from washenv.loads import load_set
@@ -34,7 +34,7 @@ def test_full_ramp_runs_an_episode_that_walks_away_to_the_end():
     load = next(ld for ld in load_set("test").loads if ld.name == "heavy-front-1.2kg")
     parser = build_parser()
     rows = {}
-    for extra in ([], ["--full-ramp"]):
+    for extra in ([], ["--no-walk-limit"]):
         kwargs = _env_kwargs(parser.parse_args(["evaluate", *extra]))
         rows[bool(extra)], _ = run_episode(Job("uncontrolled", load.to_dict(), 0, False),
                                            kwargs)

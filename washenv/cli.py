@@ -43,17 +43,18 @@ def _spin(args: argparse.Namespace) -> int:
     return 0
 
 
-# --full-ramp: every limit at the largest value the env accepts, so no episode ends early.
-FULL_RAMP_LIMITS = {"max_walk": 10.0, "max_lift_off": 3600.0,
-                    "overrides": {"tub.clearance": 0.2}}
+# --no-walk-limit: walking and lift-off at the largest limits the env accepts, so a machine
+# that walks keeps walking to the end of the ramp, as a real one would. A tub strike still
+# ends the episode: the plant has no tub-cabinet contact, so beyond it there is no physics.
+NO_WALK_LIMITS = {"max_walk": 10.0, "max_lift_off": 3600.0}
 
 
 def _env_kwargs(args: argparse.Namespace) -> dict:
     kw: dict = {"preset": args.preset, "control_period": args.control_period}
     if args.profile_duration is not None:
         kw["profile"] = {"ramp": {"duration": args.profile_duration}}
-    if getattr(args, "full_ramp", False):
-        kw.update(FULL_RAMP_LIMITS)
+    if getattr(args, "no_walk_limit", False):
+        kw.update(NO_WALK_LIMITS)
     return kw
 
 
@@ -235,9 +236,9 @@ def _add_env_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--profile-duration", type=float, default=None,
                    help="length of the 200 -> 900 rpm ramp (s); default 60")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--full-ramp", action="store_true",
-                   help="never end an episode early (walk, lift-off and tub-strike limits "
-                        "off): ground truth over the whole ramp, for a fair slip comparison")
+    p.add_argument("--no-walk-limit", action="store_true",
+                   help="walking and lift-off never end an episode (a tub strike still "
+                        "does): slip over the whole ramp, for a fair slip comparison")
     p.add_argument("--trust-model", action="store_true",
                    help="allow loading pickled SB3 model files (they can run code)")
 
