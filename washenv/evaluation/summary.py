@@ -8,8 +8,8 @@ the group's interval is a Student-t 95 % interval over those per-seed means, wit
 training seed as the replication unit. ``J_v_sum`` (eq. 23 summed over the six signals)
 and its paired difference from ``rule`` on the same episodes are added, and
 ``ended_early``: 100 for an episode the env terminated (walked, lift-off, tub strike),
-else 0, so its mean is the percentage of episodes ended early. Ground truth of an episode that
-ended early stops accumulating there, so slip and lift-off compare fairly only beside it.
+else 0, so its mean is the percentage of episodes ended early. An episode's ground truth
+stops accumulating where it ends, so slip and lift-off compare fairly only beside it.
 """
 
 from __future__ import annotations
