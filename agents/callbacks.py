@@ -12,7 +12,8 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
-from washenv.evaluation.harness import atomic_write_text, read_float_csv, rows_to_csv
+from washenv.evaluation.harness import rows_to_csv
+from washenv.io import atomic_write_text, read_float_csv
 
 VALIDATION_SEED = 10_000  # validation episode i runs with seed VALIDATION_SEED + i
 EPISODE_LOG_COLUMNS = ("timesteps", "return", "length")

@@ -9,7 +9,7 @@ import numpy as np
 
 def _read(path: Path) -> dict[str, np.ndarray]:
     """A training CSV as columns."""
-    from washenv.evaluation.harness import read_float_csv
+    from washenv.io import read_float_csv
 
     rows = read_float_csv(path)
     return {k: np.array([r[k] for r in rows]) for k in rows[0]} if rows else {}

@@ -4,9 +4,17 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import yaml
 
+from agents import registry
 from agents.base import PolicyContext
-from agents.baselines import ResonanceSwitch, resonance_band_rpm
+from agents.baselines import (
+    FixedLevel,
+    ResonanceSwitch,
+    ScheduleLevel,
+    parse_schedule,
+    resonance_band_rpm,
+)
 from agents.registry import make_policy
 from agents.rule import GradientRule, table1_level
 from washenv.envs.spin_cycle_v0 import SIGNAL_SCALES
@@ -82,3 +90,139 @@ def test_registry_names_and_errors(tmp_path):
     fake.write_bytes(b"PK\x05\x06" + b"\x00" * 18)
     with pytest.raises(ValueError, match="trust-model"):
         make_policy(f"ppo:{fake}")
+
+
+# ---- the speed schedule -----------------------------------------------------------------
+
+def _rpm_obs(rpm):
+    return np.array([rpm / 1000.0], dtype=np.float32)
+
+
+def test_schedule_parses_and_names_itself_canonically():
+    pol = make_policy("schedule:0@300,11")
+    assert isinstance(pol, ScheduleLevel) and pol.name == "schedule:0@300,11"
+    assert (pol.levels, pol.breakpoints_rpm) == ((0, 11), (300.0,))
+    assert parse_schedule("schedule: 11 @ 220.0, 4@450 ,11") == ((11, 4, 11), (220.0, 450.0))
+    assert ScheduleLevel.from_spec("11@220.0,4@450,11").name == "schedule:11@220,4@450,11"
+    assert make_policy("schedule:2@312.5,8").name == "schedule:2@312.5,8"
+    assert make_policy("schedule:7").name == "schedule:7"  # one piece: a fixed level
+
+
+@pytest.mark.parametrize("bad", ["schedule:", "schedule:0@300", "schedule:0,11",
+                                 "schedule:12", "schedule:-1@300,4", "schedule:0@300,1@300,2",
+                                 "schedule:0@400,1@300,2", "schedule:a@300,1",
+                                 "schedule:0@fast,1", "schedule:0@-5,1", "schedule:0@nan,1",
+                                 "schedule:0@300,11@400", "schedule:1.5@300,2"])
+def test_bad_schedules_raise_naming_the_spec_and_the_grammar(bad):
+    with pytest.raises(ValueError) as info:
+        make_policy(bad)
+    msg = str(info.value)
+    assert repr(bad) in msg and "L0@R1" in msg and "0..11" in msg, msg
+
+
+def test_schedule_acts_on_the_observed_drum_speed():
+    pol = ScheduleLevel.from_spec("schedule:0@300,4@500,11")
+    assert [pol.level_at(r) for r in (0, 299.9, 300, 499, 500, 900)] == [0, 0, 4, 4, 11, 11]
+    ctx = _context(["theta_x", "drum_rpm"])
+    # constant speed: no rate, no lead; each step starts from the same speed
+    for rpm, want in ((100, 0), (100, 0), (350, 4)):
+        pol.reset(0, ctx)
+        assert pol.act(np.array([0.0, rpm / 1000.0], dtype=np.float32), {}) == want
+    pol.reset(0, ctx)
+    obs = np.array([5.0, 0.6], dtype=np.float32)  # 600 rpm, index from the context
+    assert pol.act(obs, {}) == 11
+
+
+def test_schedule_switches_early_by_the_actuators_travel_time():
+    params = MachineParams()
+    a = params.actuator
+    lead_0_to_11 = a.latency_s + 11 / a.step_rate_hz
+    pol = ScheduleLevel.from_spec("schedule:0@300,11")
+    pol.reset(0, _context(["drum_rpm"]))
+    dt = 0.6  # the context's control period
+    rate = 50.0  # rpm/s
+    below = 300.0 - 0.9 * rate * lead_0_to_11  # reached within the lead time
+    far = 300.0 - 1.1 * rate * lead_0_to_11  # not yet
+    assert pol.act(_rpm_obs(far - rate * dt), {}) == 0
+    assert pol.act(_rpm_obs(far), {}) == 0
+    pol.reset(0, _context(["drum_rpm"]))
+    assert pol.act(_rpm_obs(below - rate * dt), {}) == 0
+    assert pol.act(_rpm_obs(below), {}) == 11  # still below 300 rpm, but switching now
+    # the first step has no rate: no lead
+    pol.reset(0, _context(["drum_rpm"]))
+    assert pol.act(_rpm_obs(below), {}) == 0
+    # slowing down: the switch back to stiff comes early too
+    pol.reset(0, _context(["drum_rpm"]))
+    above = 300.0 + 0.9 * rate * lead_0_to_11
+    assert pol.act(_rpm_obs(above + rate * dt), {}) == 11
+    assert pol.act(_rpm_obs(above), {}) == 0
+
+
+def test_schedule_lead_depends_on_the_levels_travelled():
+    a = MachineParams().actuator
+    pol = ScheduleLevel.from_spec("schedule:4@300,6")
+    pol.reset(0, _context(["drum_rpm"]))
+    assert pol._leads_s == [pytest.approx(a.latency_s + 2 / a.step_rate_hz)]
+
+
+def test_schedule_per_side_commands_both_sides():
+    pol = make_policy("schedule:0@300,11")
+    pol.reset(0, _context(["drum_rpm"], per_side=True))
+    assert np.array_equal(pol.act(_rpm_obs(500), {}), [11, 11])
+    assert np.array_equal(pol.act(_rpm_obs(500), {}), [11, 11])
+    pol.reset(0, _context(["drum_rpm"], per_side=True))
+    assert np.array_equal(pol.act(_rpm_obs(100), {}), [0, 0])
+
+
+# ---- tuned baselines read from configs/baselines ----------------------------------------
+
+def _write_tuned(directory, **overrides):
+    prov = {"selected_on": "validation", "seeds": list(range(8)), "date": "2025-01-01",
+            "command": "washenv tune --split validation --seed 0", "criterion": "headline"}
+    files = {"rule-calibrated": {"bin_width": 0.25, **prov,
+                                 "scores": {"rule:bin=0.25": 1.0, "rule": 2.0}},
+             "fixed-best": {"level": 6, **prov, "scores": {"fixed:6": 1.0}},
+             "schedule-tuned": {"schedule": "0@300,11", **prov,
+                                "scores": {"schedule:0@300,11": 1.0}}}
+    for stem, data in files.items():
+        data.update(overrides.get(stem, {}))
+        (directory / f"{stem}.yaml").write_text(yaml.safe_dump(data, sort_keys=False))
+
+
+def test_registry_resolves_the_tuned_baselines_from_yaml(tmp_path, monkeypatch):
+    monkeypatch.setattr(registry, "BASELINES_DIR", tmp_path)
+    _write_tuned(tmp_path)
+    rule = make_policy("rule:calibrated")
+    assert isinstance(rule, GradientRule) and rule.bin_width == 0.25
+    assert rule.name == "rule:calibrated"
+    fixed = make_policy("fixed:best")
+    assert isinstance(fixed, FixedLevel) and fixed.level == 6 and fixed.name == "fixed:best"
+    sched = make_policy("schedule:tuned")
+    assert isinstance(sched, ScheduleLevel) and sched.name == "schedule:tuned"
+    assert (sched.levels, sched.breakpoints_rpm) == ((0, 11), (300.0,))
+    assert {"rule:calibrated", "fixed:best", "schedule:tuned"} <= set(registry.SPECS)
+
+
+@pytest.mark.parametrize("alias", ["rule:calibrated", "fixed:best", "schedule:tuned"])
+def test_a_missing_tuned_file_says_which_command_writes_it(tmp_path, monkeypatch, alias):
+    monkeypatch.setattr(registry, "BASELINES_DIR", tmp_path / "nowhere")
+    with pytest.raises(ValueError) as info:
+        make_policy(alias)
+    msg = str(info.value)
+    assert alias in msg and "washenv tune --split validation --seed 0" in msg, msg
+    assert str(tmp_path / "nowhere") in msg
+
+
+@pytest.mark.parametrize(("stem", "bad", "alias"), [
+    ("fixed-best", {"level": 12}, "fixed:best"),
+    ("rule-calibrated", {"bin_width": -1.0}, "rule:calibrated"),
+    ("schedule-tuned", {"schedule": "0@300"}, "schedule:tuned"),
+])
+def test_a_bad_tuned_file_raises_naming_the_file(tmp_path, monkeypatch, stem, bad, alias):
+    monkeypatch.setattr(registry, "BASELINES_DIR", tmp_path)
+    _write_tuned(tmp_path, **{stem: bad})
+    with pytest.raises(ValueError, match=f"{stem}.yaml"):
+        make_policy(alias)
+    (tmp_path / f"{stem}.yaml").write_text("- just a list\n")
+    with pytest.raises(ValueError, match="mapping"):
+        make_policy(alias)

@@ -24,20 +24,20 @@ def test_every_subcommand_parses():
         assert parser.parse_args(argv).func is not None
 
 
-def test_no_walk_limit_runs_an_episode_that_walks_away_to_the_end():
+def test_evaluate_runs_an_episode_that_walks_away_to_the_end():
     """heavy-front-1.2kg walks away under level 0 (the cabinet moves 5 cm by about
-    330 rpm); with --no-walk-limit the same episode runs the whole ramp and keeps sliding."""
+    330 rpm); evaluation runs the whole ramp and keeps measuring the sliding, while the
+    training-style termination ends the same episode early."""
     from washenv.cli import _env_kwargs
     from washenv.evaluation.harness import Job, run_episode
     from washenv.loads import load_set
 
     load = next(ld for ld in load_set("test").loads if ld.name == "heavy-front-1.2kg")
-    parser = build_parser()
-    rows = {}
-    for extra in ([], ["--no-walk-limit"]):
-        kwargs = _env_kwargs(parser.parse_args(["evaluate", *extra]))
-        rows[bool(extra)], _ = run_episode(Job("uncontrolled", load.to_dict(), 0, False),
-                                           kwargs)
-    assert rows[False]["termination"] == "walked" and rows[False]["steps"] < 60
-    assert rows[True]["termination"] == "" and rows[True]["steps"] == 100
-    assert rows[True]["slip_mm"] > 5 * rows[False]["slip_mm"]
+    kwargs = _env_kwargs(build_parser().parse_args(["evaluate"]))
+    assert "terminate_on" not in kwargs
+    job = Job("uncontrolled", load.to_dict(), 0, False)
+    whole, _ = run_episode(job, kwargs)
+    early, _ = run_episode(job, {**kwargs, "terminate_on": ["walked"]})
+    assert early["termination"] == "walked" and early["steps"] < 60
+    assert whole["termination"] == "" and whole["steps"] == 100
+    assert whole["slip_mm"] > 5 * early["slip_mm"]

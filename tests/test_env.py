@@ -124,7 +124,8 @@ def test_truncated_at_profile_end_with_episode_summary():
 def test_walking_machine_terminates():
     load = LoadSpec(laundry_mass=0.5, lumps=(UnbalanceLump(mass=2.5, radius=0.24, axial=1.0),),
                     foot_mu=0.1)
-    env = make(load=load, profile={"constant": {"rpm": 900, "duration": 20.0}}, max_walk=0.005)
+    env = make(load=load, profile={"constant": {"rpm": 900, "duration": 20.0}}, max_walk=0.005,
+               terminate_on=["walked", "lift_off", "tub_strike"])
     env.reset(seed=0)
     for _ in range(40):
         _, _, term, trunc, info = env.step(11)

@@ -9,13 +9,15 @@ import numpy as np
 import pytest
 from scipy import stats
 
+from washenv.evaluation.harness import METRIC_COLUMNS
 from washenv.evaluation.report import format_results_table
 from washenv.evaluation.summary import build_summary
 from washenv.metrics import SIGNALS
 
 
 def _row(policy, load, seed, level):
-    row = {"policy": policy, "load": load, "seed": seed, "unstable": False,
+    row = {**dict.fromkeys(METRIC_COLUMNS, 0.0), "headline": level,
+           "policy": policy, "load": load, "seed": seed, "unstable": False,
            "J_omega_paper_rpm": 120.0, "J_omega_measured_rpm": 500.0, "slip_mm": 1.0,
            "drift_mm": 0.5, "yaw_deg": 0.0, "lift_off_s": 0.0, "max_excursion_mm": 3.0}
     for i, s in enumerate(SIGNALS):

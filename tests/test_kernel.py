@@ -52,6 +52,7 @@ def test_compiled_kernel_matches_interpreted(seed: int, susp, rest) -> None:
     args = (susp.constants, cab.pos, cab.quat, cab.vel, cab.omega, tub.pos, tub.quat, tub.vel,
             tub.omega, 80.0, 120.0)
     compiled, interpreted = kernel.new_output(), kernel.new_output()
+    args = (*args, kernel.new_bump_state())
     kernel.suspension_kernel(*args, compiled)
     kernel.suspension_kernel.py_func(*args, interpreted)
     np.testing.assert_allclose(compiled, interpreted, rtol=1e-12, atol=1e-9)

@@ -27,14 +27,16 @@ TRAIN = load_set("train")
 TEST = load_set("test")
 VALIDATION = load_set("validation")
 PAPER = load_set("paper")
+TEST_ID = load_set("test-id")
+TEST_ID_SEED = 20150692  # configs/loads/test-id.yaml's header; validation's is 692570
 
 
 # ---- the split ------------------------------------------------------------------------
 
 def test_shipped_load_sets_are_available():
-    assert {"train", "validation", "test", "paper"} <= set(available_load_sets())
+    assert {"train", "validation", "test", "test-id", "paper"} <= set(available_load_sets())
     assert TRAIN.kind == "distribution"
-    assert [s.kind for s in (VALIDATION, TEST, PAPER)] == ["fixed"] * 3
+    assert [s.kind for s in (VALIDATION, TEST, TEST_ID, PAPER)] == ["fixed"] * 4
 
 
 @pytest.mark.parametrize("spec", TEST.loads, ids=lambda s: s.name)
@@ -83,6 +85,58 @@ def test_validation_set_is_the_documented_draw(validation, training):
         assert (lp.mass, lp.radius, lp.axial) == pytest.approx(
             (wp.mass, wp.radius, wp.axial), abs=5e-4)
         assert lp.angle_deg == pytest.approx(wp.angle_deg, abs=0.05)
+
+
+def test_test_id_set_is_the_documented_draw():
+    """Regenerate the in-distribution test loads as the YAML header says and compare."""
+    drawn = load_set("train").loads_for(12, seed=TEST_ID_SEED)
+    assert TEST_ID.name == "test-id" and TEST_ID.kind == "fixed" and len(TEST_ID) == 12
+    assert [s.name for s in TEST_ID.loads] == [f"test-id-{i:02d}" for i in range(12)]
+    for got, want in zip(TEST_ID.loads, drawn, strict=True):
+        lp, wp = got.lumps[0], want.lumps[0]
+        assert len(got.lumps) == 1
+        assert got.laundry_mass == pytest.approx(want.laundry_mass, abs=5e-4)
+        assert got.foot_mu == pytest.approx(want.foot_mu, abs=5e-4)
+        assert (lp.mass, lp.radius, lp.axial) == pytest.approx(
+            (wp.mass, wp.radius, wp.axial), abs=5e-4)
+        assert lp.angle_deg == pytest.approx(wp.angle_deg, abs=0.05)
+
+
+@pytest.mark.parametrize("spec", TEST_ID.loads, ids=lambda s: s.name)
+def test_every_test_id_load_lies_inside_the_training_support(spec):
+    assert TRAIN.contains(spec)
+    assert TRAIN.distribution.outside_features(spec) == []
+
+
+def _features(spec: LoadSpec) -> tuple:
+    """A load's feature values, whatever its name (foot_mu None = the machine default)."""
+    mu = DEFAULT_FOOT_MU if spec.foot_mu is None else spec.foot_mu
+    lumps = tuple(sorted((lp.mass, lp.radius, lp.axial, lp.angle_deg % 360.0)
+                         for lp in spec.lumps))
+    return (spec.laundry_mass, mu, lumps)
+
+
+def _close(a: tuple, b: tuple, tol: float = 5e-4) -> bool:
+    (la, ma, pa), (lb, mb, pb) = a, b
+    if len(pa) != len(pb) or abs(la - lb) > tol or abs(ma - mb) > tol:
+        return False
+    return all(np.allclose(x, y, atol=tol) for x, y in zip(pa, pb, strict=True))
+
+
+@pytest.mark.parametrize("other", ["validation", "validation-walk", "test"])
+def test_test_id_shares_no_load_with_validation_or_test(other):
+    others = load_set(other).loads
+    assert not {s.name for s in TEST_ID.loads} & {s.name for s in others}
+    for spec in TEST_ID.loads:
+        assert not load_set(other).contains(spec), (spec.name, other)
+        for o in others:
+            assert not _close(_features(spec), _features(o)), (spec.name, o.name)
+
+
+def test_feature_comparison_sees_a_renamed_copy():
+    copy = replace(VALIDATION.loads[0], name="renamed")
+    assert _close(_features(copy), _features(VALIDATION.loads[0]))
+    assert not _close(_features(TEST_ID.loads[0]), _features(VALIDATION.loads[0]))
 
 
 def _support_inside(inner: LoadDistribution, outer: LoadDistribution) -> list[str]:

@@ -255,6 +255,6 @@ def format_figures(f: dict) -> str:
 
 
 def write_json(figures: dict, path: Path) -> None:
-    from washenv.evaluation.harness import atomic_write_text
+    from washenv.io import atomic_write_text
 
     atomic_write_text(path, json.dumps(figures, indent=2, sort_keys=True) + "\n")

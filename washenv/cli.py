@@ -43,18 +43,12 @@ def _spin(args: argparse.Namespace) -> int:
     return 0
 
 
-# --no-walk-limit: walking and lift-off at the largest limits the env accepts, so a machine
-# that walks keeps walking to the end of the ramp, as a real one would. A tub strike still
-# ends the episode: the plant has no tub-cabinet contact, so beyond it there is no physics.
-NO_WALK_LIMITS = {"max_walk": 10.0, "max_lift_off": 3600.0}
-
-
 def _env_kwargs(args: argparse.Namespace) -> dict:
+    # Evaluation has one protocol: the whole profile (the env's default); walking,
+    # lift-off and strikes are measured, never ended on.
     kw: dict = {"preset": args.preset, "control_period": args.control_period}
     if args.profile_duration is not None:
         kw["profile"] = {"ramp": {"duration": args.profile_duration}}
-    if getattr(args, "no_walk_limit", False):
-        kw.update(NO_WALK_LIMITS)
     return kw
 
 
@@ -122,7 +116,8 @@ def _evaluate(args: argparse.Namespace) -> int:
 def _rollout(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from washenv.evaluation.harness import Job, atomic_write_npz, run_episode, slug
+    from washenv.evaluation.harness import Job, run_episode, slug
+    from washenv.io import atomic_write_npz
     from washenv.loads import LoadSpec, load_set
 
     try:
@@ -215,6 +210,21 @@ def _ship(args: argparse.Namespace) -> int:
     return 0
 
 
+def _tune(args: argparse.Namespace) -> int:
+    from agents.tune import calibrate_headline, tune_baselines
+
+    ref = calibrate_headline(args.split, args.seed, args.workers)
+    if ref is not None:
+        print(f"headline score calibrated on {args.split}: floor_force_ref_n = {ref:.3f} N")
+    else:
+        print("headline score already calibrated (frozen); not changed")
+    choices = tune_baselines(args.split, args.seed, workers=args.workers,
+                             results_dir=args.results)
+    for alias, value in choices.items():
+        print(f"  {alias:16s} {value}")
+    return 0
+
+
 def _bench(args: argparse.Namespace) -> int:
     from pathlib import Path
 
@@ -236,9 +246,6 @@ def _add_env_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--profile-duration", type=float, default=None,
                    help="length of the 200 -> 900 rpm ramp (s); default 60")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--no-walk-limit", action="store_true",
-                   help="walking and lift-off never end an episode (a tub strike still "
-                        "does): slip over the whole ramp, for a fair slip comparison")
     p.add_argument("--trust-model", action="store_true",
                    help="allow loading pickled SB3 model files (they can run code)")
 
@@ -304,6 +311,16 @@ def build_parser() -> argparse.ArgumentParser:
     sh.add_argument("run", nargs="+", help="run directories (runs/CONFIG/seedN)")
     sh.add_argument("--models", default="models")
     sh.set_defaults(func=_ship)
+
+    tu = sub.add_parser("tune", help="calibrate the headline score and select the tuned "
+                                     "baselines on the validation split (writes configs/)")
+    tu.add_argument("--split", default="validation",
+                    help="a fixed load set; never a test split")
+    tu.add_argument("--seed", type=int, default=0)
+    tu.add_argument("--workers", type=int, default=2)
+    tu.add_argument("--results", default=None,
+                    help="keep the candidates' episodes here (default: a temporary folder)")
+    tu.set_defaults(func=_tune)
 
     be = sub.add_parser("bench", help="measure env throughput against bare PyBullet stepping")
     be.add_argument("--seconds", type=float, default=20.0,

@@ -145,8 +145,18 @@ class TubParams:
     center_x: float = 0.0
     center_height: float = 0.45
     inertia: Vec3 = (1.10, 1.15, 1.15)
-    # Radial clearance to the cabinet: an excursion larger than this is a tub strike.
+    # Radial clearance to the cabinet: beyond it the tub meets the bump stop (a strike).
     clearance: float = 0.025
+    # Bump stop (a rubber stop on the cabinet's inner wall), Hunt & Crossley's
+    # F = K d^n (1 + 8 (1 - e) / (5 e) d'/v-) (Flores et al. 2011) on the penetration d
+    # past the clearance. K and n: a progressive (Hertzian, n = 1.5) rubber stop that
+    # holds a 1 m/s strike of the 45 kg unit to about 6 mm; e: rubber, 0.3-0.6. Approach
+    # speeds below bump_min_approach_speed get its damping, so that a slow, grazing
+    # contact stays stable at dt = 1 ms (the damping grows as 1/v-).
+    bump_stiffness: float = 2.0e7  # N/m^n
+    bump_exponent: float = 1.5
+    bump_restitution: float = 0.5
+    bump_min_approach_speed: float = 0.05  # m/s
 
     def __post_init__(self) -> None:
         check_range("tub.mass", self.mass, 0, 200, lo_open=True, unit="kg")
@@ -159,6 +169,11 @@ class TubParams:
         for i, v in enumerate(self.inertia):
             check_range(f"tub.inertia[{i}]", v, 0, 100, lo_open=True, unit="kg m^2")
         check_range("tub.clearance", self.clearance, 0.002, 0.2, unit="m")
+        check_range("tub.bump_stiffness", self.bump_stiffness, 1e3, 1e10, unit="N/m^n")
+        check_range("tub.bump_exponent", self.bump_exponent, 1.0, 2.0)
+        check_range("tub.bump_restitution", self.bump_restitution, 0.05, 1.0)
+        check_range("tub.bump_min_approach_speed", self.bump_min_approach_speed, 1e-3, 1.0,
+                    unit="m/s")
 
 
 @dataclass(frozen=True)

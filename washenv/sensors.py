@@ -22,6 +22,14 @@ Chain, per physics-rate row, for the 3 gyro and the 3 accelerometer channels at 
    one sample out of 300 would alias everything above 1.67 Hz (the drum runs at 3 to
    15 Hz) into the 300 ms record; the mean is a box filter with nulls at multiples of
    1/T, and it also averages the noise and dithers the quantisation below one LSB.
+5. Window statistics: beside the mean, the host gets the RMS of the AC part of each
+   channel over the same period, ``sqrt(mean(y^2) - mean(y)^2)`` of the same clipped
+   codes ``y``, in deg/s and g. A microcontroller reading the FIFO at the physics rate
+   gets it for free (a sum and a sum of squares per window). It matters because the
+   box-filter mean's gain at the drum's 3 to 15 Hz is only the residual between its
+   nulls, and it swings with the drum speed, so the mean carries the vibration
+   amplitude only weakly; the RMS carries it directly (``A |H(f)| / sqrt(2)`` for a
+   sinusoid of amplitude ``A``, ``H`` the DLPF).
 
 What the controller gets is what the paper's pipeline reports: theta, the angle obtained
 by integrating the host-read rate (``theta_k = theta_{k-1} + rate_k T``), and alpha, its
@@ -39,7 +47,8 @@ the last :meth:`Imu.reset`, so a seeded reset reproduces an episode bit for bit.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.signal import butter, lfilter, lfilter_zi
@@ -53,6 +62,11 @@ _RAD2DEG = 180.0 / math.pi
 # 9.81 is SimParams.gravity's default. Pass ``g_ms2`` when the world uses another value.
 DEFAULT_G_MS2 = 9.81
 
+# Row-wise dot product of two (rows, n) arrays: np.vecdot (numpy >= 2.0) is ~3x cheaper
+# than einsum at (6, 300).
+_row_dot: Callable[[np.ndarray, np.ndarray], np.ndarray] = getattr(
+    np, "vecdot", lambda a, b: np.einsum("ij,ij->i", a, b))
+
 
 @dataclass(frozen=True)
 class ImuSample:
@@ -63,6 +77,9 @@ class ImuSample:
     alpha_dps2: np.ndarray  # backward difference of the rate (the paper's alpha), deg/s^2
     rate_dps: np.ndarray  # host-read gyro rate of this period, deg/s
     accel_g: np.ndarray  # host-read accelerometer (specific force) of this period, g
+    # RMS of the AC part of the period's codes (about their mean), deg/s and g.
+    gyro_rms_dps: np.ndarray = field(default_factory=lambda: _frozen(np.zeros(3)))
+    accel_rms_g: np.ndarray = field(default_factory=lambda: _frozen(np.zeros(3)))
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
@@ -182,7 +199,8 @@ class Imu:
         self._steps = 0
         return ImuSample(t=0.0, theta_deg=_frozen(np.zeros(3)), alpha_dps2=_frozen(np.zeros(3)),
                          rate_dps=_frozen(np.zeros(3)),
-                         accel_g=_frozen(self._rest[3:].copy()))
+                         accel_g=_frozen(self._rest[3:].copy()),
+                         gyro_rms_dps=_frozen(np.zeros(3)), accel_rms_g=_frozen(np.zeros(3)))
 
     def process(self, gyro_rad_s: np.ndarray, specific_force: np.ndarray) -> ImuSample:
         """Consume one block of true kinematics (n rows of physics steps), return a sample.
@@ -220,7 +238,14 @@ class Imu:
         np.rint(y, out=y)
         np.minimum(y, self._code_hi, out=y)  # two ufuncs are cheaper than np.clip here
         np.maximum(y, self._code_lo, out=y)
-        host = np.add.reduce(y, axis=1) * (self._lsb / n)
+        total = np.add.reduce(y, axis=1)
+        host = total * (self._lsb / n)
+        # Window AC RMS on the same codes. Taking the deviations from the block mean
+        # (in place: y is not needed any more) before squaring avoids the cancellation
+        # of mean(y^2) - mean(y)^2 at large means (accel z sits at 2048 codes); the
+        # mean of the deviations is then zero to rounding, so the sum of squares is it.
+        y -= (total * (1.0 / n))[:, None]
+        rms = np.sqrt(_row_dot(y, y) * (1.0 / n)) * self._lsb
 
         period = n * self._dt
         rate = host[:3]  # views of a fresh array, so they may be handed out read-only
@@ -231,7 +256,8 @@ class Imu:
         self._steps += n
         return ImuSample(t=self._steps * self._dt, theta_deg=self._theta,
                          alpha_dps2=_frozen(alpha), rate_dps=_frozen(rate),
-                         accel_g=_frozen(host[3:]))
+                         accel_g=_frozen(host[3:]), gyro_rms_dps=_frozen(rms[:3]),
+                         accel_rms_g=_frozen(rms[3:]))
 
     @staticmethod
     def _raise_non_finite(gyro: np.ndarray, sf: np.ndarray) -> None:

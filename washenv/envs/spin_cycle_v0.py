@@ -16,9 +16,10 @@ from gymnasium import spaces
 from washenv import metrics
 from washenv.loads import LoadSpec
 from washenv.params import CONFIG_DIR, N_LEVELS, MachineParams, config_file, read_yaml_mapping
-from washenv.plant import Plant, PlantUnstable
+from washenv.plant import Plant, PlantUnstable, kernel
 from washenv.profiles import SpinProfile
-from washenv.rewards import j_v_term, resolve_weights, walk_term
+from washenv.rewards import failure_cost, j_v_term, resolve_weights, walk_term
+from washenv.score import DEFAULT_SCORE, HeadlineScore
 
 # Physical value = observation * scale. Measured on the default machine's 60 s ramp at
 # level 0: mean |theta| 0.02-0.8 deg (gyro-bias drift dominates), mean |alpha|
@@ -31,7 +32,16 @@ SIGNAL_SCALES: dict[str, float] = {
 PAPER_UNITS: dict[str, float] = dict.fromkeys(SIGNAL_SCALES, 1.0)
 RATE_SCALE = 5.0  # deg/s
 ACCEL_SCALE = 0.05  # g, after removing 1 g on z
+# Window RMS of the AC part per host period. Measured at level 0 over the default ramp:
+# gyro 0.05-2 deg/s, accelerometer 0.002-0.1 g; these scales put them at O(0.1-1).
+RATE_RMS_SCALE = 1.0  # deg/s
+ACCEL_RMS_SCALE = 0.02  # g
 OBS_CLIP = 10.0
+#: What ``terminate_on`` may name: walking past ``max_walk``, a foot off the floor longer
+#: than ``max_lift_off``, and the first tub strike.
+TERMINATIONS = ("walked", "lift_off", "tub_strike")
+#: The catastrophe that always ends an episode: the cabinet tipped past ``max_tilt_deg``.
+TIPPED = "tipped"
 
 
 @dataclass(frozen=True)
@@ -50,6 +60,10 @@ class SpinCycleConfig:
     max_walk: float = 0.05  # m of cabinet drift
     max_lift_off: float = 0.5  # s of continuous lift-off
     overrides: Mapping[str, Any] = field(default_factory=dict)
+    terminate_on: tuple[str, ...] = ()
+    max_tilt_deg: float = 30.0
+    window_rms: bool = False
+    score: str | None = DEFAULT_SCORE
 
 
 ENV_CONFIG_DIR = CONFIG_DIR / "env"
@@ -85,7 +99,10 @@ class SpinCycleEnv(gym.Env):
     ``Box(-10, 10, (n,), float32)``; names in ``env.unwrapped.observation_names``. For each
     of the last ``history`` IMU samples (oldest first): ``theta_x, theta_y, theta_z``
     (deg / 2) and ``alpha_x, alpha_y, alpha_z`` (deg/s^2 / 0.5); with ``raw_imu=True`` also
-    the gyro rates (deg/s / 5) and accelerations (g / 0.05, 1 g removed on z). Then
+    the gyro rates (deg/s / 5) and accelerations (g / 0.05, 1 g removed on z); with
+    ``window_rms=True`` also the RMS of the AC part of each gyro axis (``gyro_rms_x..z``,
+    deg/s / 1) and accelerometer axis (``accel_rms_x..z``, g / 0.02) over the sample's
+    period, computed by the sensor from its physics-rate FIFO. Then
     ``drum_rpm`` (rpm / 1000), ``level_left``, ``level_right`` (the actual level / 11)
     and ``phase`` (fraction of the profile elapsed). Values are clipped to +-10. The
     unscaled physical values are in ``info``.
@@ -96,8 +113,15 @@ class SpinCycleEnv(gym.Env):
     deg and |alpha| in deg/s^2: eq. 23 summed over the six signals), ``"j_omega"`` (the
     paper's walking margin with commanded forces, krpm), ``"j_omega_measured"`` (the
     same from simulated forces), ``"walk"`` (minus ground-truth slip in mm and lift-off
-    time), ``"combined"`` (j_v + walk), or a mapping of weights. The terms of each step are in
-    ``info["reward_terms"]``.
+    time), ``"combined"`` (j_v + walk), ``"headline"`` (minus the step's share of the
+    headline score, washenv.score: its episode sum is minus (floor RMS / ref)^2 plus the
+    walk and strike terms), or a mapping of weights. The terms of each step are in
+    ``info["reward_terms"]``. When an episode is terminated before the profile's end
+    (``terminate_on``, or a catastrophe), the rest of it is charged in the last step's
+    reward: every remaining control step at the worst (lowest, if negative) reward of the
+    episode so far, minus the reward's failure cost, sum_k w_k F_k over its cost terms
+    (washenv.rewards.FAILURE_COST: each term's cost at the observation clip, far beyond
+    any step of a whole-profile run). Ending early therefore never raises the return.
 
     ## Starting State
     The machine at rest, the tub at its static equilibrium, the drum at the profile's
@@ -105,12 +129,17 @@ class SpinCycleEnv(gym.Env):
     restores a saved PyBullet state; a different load rebuilds the world.
 
     ## Episode End
-    Truncated at the end of the spin profile. Terminated when the cabinet has walked
-    more than ``max_walk`` (m), a foot stays off the floor longer than ``max_lift_off``
-    (s), the tub strikes the cabinet (excursion beyond ``tub.clearance``) or the
-    simulation goes unstable (``info["unstable"] = True``; the observation stays finite).
-    The last step's info holds an ``episode`` summary: J_omega (paper and measured), J_v
-    per signal, slip, lift-off, maximum excursion.
+    Truncated at the end of the spin profile: by default every episode runs the whole
+    profile. Walking, lift-off and tub strikes (the tub meeting the bump stop beyond
+    ``tub.clearance``) are measured, never ended on, unless named in ``terminate_on``
+    (any of "walked": drift beyond ``max_walk`` m, "lift_off": a foot off the floor
+    longer than ``max_lift_off`` s, "tub_strike": the first strike), which is meant for
+    training. Always terminated: a catastrophe the plant cannot go on from, the cabinet
+    tilted more than ``max_tilt_deg`` (30 deg: it has tipped over; reason "tipped"),
+    and an unstable simulation (``info["unstable"] = True``; the observation stays
+    finite). The last step's info holds an ``episode`` summary: J_omega (paper and
+    measured), J_v per signal, the ground truth (dynamic floor force, cabinet vibration,
+    tub excursion, strikes, slip, drift, lift-off, tilt) and the headline score.
 
     ## Arguments
     ``config`` (a file of defaults in ``configs/env/``: "paper", or "rl" for a 0.1 s
@@ -119,12 +148,16 @@ class SpinCycleEnv(gym.Env):
     ``profile`` (a SpinProfile, a mapping such as ``{"ramp": {"end_rpm": 1000}}``, or
     None), ``control_period`` (0.6 s; 0.1 s for RL), ``imu_period`` (0.3 s), ``reward``,
     ``per_side``, ``history`` (IMU samples in the observation, default 2), ``raw_imu``,
-    ``max_walk``, ``max_lift_off``,
+    ``window_rms``, ``terminate_on`` (default none), ``max_walk``, ``max_lift_off``,
+    ``max_tilt_deg``, ``score`` (the headline score's file in ``configs/score/``, or
+    None),
     ``overrides`` (any plant parameter, nested or dotted keys), ``render_mode``
     ("rgb_array" | "human"). ``reset(options={"load": spec})`` fixes the next load.
 
     ## Version History
-    * v0: initial release.
+    * v0: initial release. Since the verdict revision: whole-profile episodes by default
+      (``terminate_on`` opt-in, with the rest of the episode charged), a physical bump
+      stop, ground-truth floor force and vibration, the headline score, window RMS.
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
@@ -140,12 +173,14 @@ class SpinCycleEnv(gym.Env):
                  per_side: bool = False, history: int = 2, raw_imu: bool = False,
                  max_walk: float = 0.05, max_lift_off: float = 0.5,
                  overrides: Mapping[str, Any] | None = None, render_mode: str | None = None,
-                 **unknown: Any) -> None:
+                 terminate_on: Any = (), max_tilt_deg: float = 30.0, window_rms: bool = False,
+                 score: str | None = DEFAULT_SCORE, **unknown: Any) -> None:
         if unknown:
             raise TypeError(f"SpinCycleEnv got unknown argument(s) {sorted(unknown)}; allowed: "
                             "config, preset, load, profile, control_period, imu_period, "
-                            "reward, per_side, history, raw_imu, max_walk, max_lift_off, "
-                            "overrides, render_mode")
+                            "reward, per_side, history, raw_imu, window_rms, terminate_on, "
+                            "max_walk, max_lift_off, max_tilt_deg, score, overrides, "
+                            "render_mode")
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode = {render_mode!r}: must be one of "
                              f"{self.metadata['render_modes']} or None")
@@ -166,9 +201,19 @@ class SpinCycleEnv(gym.Env):
                              f"{imu_period}")
         if isinstance(history, bool) or not isinstance(history, int) or not 1 <= history <= 64:
             raise ValueError(f"history = {history!r}: must be an integer in [1, 64]")
-        for name, v, hi in (("max_walk", max_walk, 10.0), ("max_lift_off", max_lift_off, 3600.0)):
+        for name, v, hi in (("max_walk", max_walk, 10.0), ("max_lift_off", max_lift_off, 3600.0),
+                            ("max_tilt_deg", max_tilt_deg, 90.0)):
             if isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v <= hi:
                 raise ValueError(f"{name} = {v!r}: must be a number in (0, {hi}]")
+        if isinstance(terminate_on, str) or not isinstance(terminate_on, list | tuple) or \
+                any(t not in TERMINATIONS for t in terminate_on):
+            raise ValueError(f"terminate_on = {terminate_on!r}: must be a list of names from "
+                             f"{list(TERMINATIONS)} (empty: run the whole profile)")
+        for name, flag in (("window_rms", window_rms), ("raw_imu", raw_imu),
+                           ("per_side", per_side)):
+            if not isinstance(flag, bool):
+                raise ValueError(f"{name} = {flag!r}: must be true or false")
+        self.score = None if score is None else HeadlineScore.load(score)
         self.profile = SpinProfile.from_spec(profile)
         self._load_source = self._resolve_load_source(load)
         self.config = SpinCycleConfig(
@@ -176,7 +221,11 @@ class SpinCycleEnv(gym.Env):
             load=load if isinstance(load, LoadSpec | str) else LoadSpec.from_dict(load),
             profile=self.profile, control_period=control_period, imu_period=imu_period,
             reward=resolve_weights(reward), per_side=per_side, history=history, raw_imu=raw_imu,
-            max_walk=float(max_walk), max_lift_off=float(max_lift_off), overrides=all_overrides)
+            max_walk=float(max_walk), max_lift_off=float(max_lift_off), overrides=all_overrides,
+            terminate_on=tuple(dict.fromkeys(terminate_on)), max_tilt_deg=float(max_tilt_deg),
+            window_rms=window_rms, score=None if self.score is None else self.score.name)
+        if "headline" in self.config.reward and self.score is None:
+            raise ValueError("reward 'headline' needs a score; score = None was given")
 
         self.action_space: spaces.Space = (spaces.MultiDiscrete([N_LEVELS, N_LEVELS])
                                            if per_side else spaces.Discrete(N_LEVELS))
@@ -210,6 +259,8 @@ class SpinCycleEnv(gym.Env):
         per_sample = list(SIGNAL_SCALES)
         if self.config.raw_imu:
             per_sample += ["rate_x", "rate_y", "rate_z", "accel_x", "accel_y", "accel_z"]
+        if self.config.window_rms:
+            per_sample += [f"{s}_rms_{a}" for s in ("gyro", "accel") for a in "xyz"]
         for k in range(self.config.history):
             lag = self.config.history - 1 - k
             names += [f"{s}[t-{lag}]" if lag else s for s in per_sample]
@@ -247,6 +298,10 @@ class SpinCycleEnv(gym.Env):
         self._ep_alpha: list[np.ndarray] = []
         self._prev_slip = 0.0
         self._prev_lift = 0.0
+        self._prev_truth = self._truth_sums()
+        self._worst_reward = 0.0
+        self._control_steps = 0
+        self._failure_cost = failure_cost(self.config.reward)
         self._last_obs = self._observation()
         self._needs_reset = False
         self._geometry = self._walk_geometry()
@@ -298,17 +353,18 @@ class SpinCycleEnv(gym.Env):
         truth = plant.truth
         terms = self._reward_terms(omegas_p, omegas_m, thetas, alphas, truth)
         reward = float(sum(w * terms[k] for k, w in self.config.reward.items()))
+        self._control_steps += 1
+        self._worst_reward = min(self._worst_reward, reward)
         obs = self._observation()
         self._last_obs = obs
         truncated = plant.t >= self.profile.duration - 1e-9
-        reasons = []
-        if truth.drift > self.config.max_walk:
-            reasons.append("walked")
-        if truth.max_lift_off_run > self.config.max_lift_off:
-            reasons.append("lift_off")
-        if truth.max_excursion > self.params.tub.clearance:
-            reasons.append("tub_strike")
+        reasons = self._termination_reasons(truth)
         terminated = bool(reasons)
+        charged = 0
+        if terminated and not truncated:
+            # The rest of the episode, at the worst step so far: ending early never pays.
+            charged = self._remaining_control_steps()
+            reward += charged * (self._worst_reward - self._failure_cost)
         info = self._base_info(plant.last_output, j=j_now, g=g,
                                omega_paper=omegas_p[-1] if omegas_p else float("nan"),
                                omega_measured=omegas_m[-1] if omegas_m else float("nan"))
@@ -316,8 +372,27 @@ class SpinCycleEnv(gym.Env):
         info["termination"] = reasons
         if terminated or truncated:
             self._needs_reset = True
-            info["episode"] = self._episode_summary(unstable=False)
+            episode = self._episode_summary(unstable=False)
+            episode["charged_steps"] = charged
+            info["episode"] = episode
         return obs, reward, terminated, bool(truncated and not terminated), info
+
+    def _termination_reasons(self, truth: Any) -> list[str]:
+        reasons = []
+        if truth.max_tilt > math.radians(self.config.max_tilt_deg):
+            reasons.append(TIPPED)
+        on = self.config.terminate_on
+        if "walked" in on and truth.drift > self.config.max_walk:
+            reasons.append("walked")
+        if "lift_off" in on and truth.max_lift_off_run > self.config.max_lift_off:
+            reasons.append("lift_off")
+        if "tub_strike" in on and truth.strikes > 0:
+            reasons.append("tub_strike")
+        return reasons
+
+    def _remaining_control_steps(self) -> int:
+        total = math.ceil(self.profile.duration / self.config.control_period - 1e-9)
+        return max(0, total - self._control_steps)
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array" or self.plant is None:
@@ -364,6 +439,9 @@ class SpinCycleEnv(gym.Env):
                 vals += [v / RATE_SCALE for v in smp.rate_dps]
                 a = smp.accel_g
                 vals += [a[0] / ACCEL_SCALE, a[1] / ACCEL_SCALE, (a[2] - 1.0) / ACCEL_SCALE]
+            if self.config.window_rms:
+                vals += [v / RATE_RMS_SCALE for v in smp.gyro_rms_dps]
+                vals += [v / ACCEL_RMS_SCALE for v in smp.accel_rms_g]
         plant = self.plant
         assert plant is not None
         lvl = plant.levels
@@ -421,7 +499,24 @@ class SpinCycleEnv(gym.Env):
         terms["walk"] = walk_term(truth.slip - self._prev_slip,
                                   truth.lift_off_time - self._prev_lift)
         self._prev_slip, self._prev_lift = truth.slip, truth.lift_off_time
+        sums = self._truth_sums()
+        if self.score is not None:
+            steps, floor2, slip, impulse = (b - a for a, b in zip(self._prev_truth, sums,
+                                                                   strict=True))
+            total = round(self.profile.duration / self.params.sim.dt)
+            terms["headline"] = -self.score.step_cost(floor2 / max(steps, 1.0), steps / total,
+                                                      1e3 * slip, impulse)
+        else:
+            terms["headline"] = 0.0
+        self._prev_truth = sums
         return terms
+
+    def _truth_sums(self) -> tuple[float, float, float, float]:
+        """Physics steps, sum of squared dynamic floor force, slip (m), strike impulse."""
+        assert self.plant is not None
+        a = self.plant.truth.acc
+        return (float(a[kernel.STEPS]), float(a[kernel.SUM_FLOOR_V2] + a[kernel.SUM_FLOOR_H2]),
+                self.plant.truth.slip, float(a[kernel.STRIKE_IMPULSE]))
 
     def _base_info(self, out: Any, *, j: float, g: float, omega_paper: float,
                    omega_measured: float) -> dict[str, Any]:
@@ -455,6 +550,8 @@ class SpinCycleEnv(gym.Env):
             summary["J_omega_measured_rpm"] = metrics.j_omega(self._ep_omega_measured)
             summary["n_samples"] = len(self._ep_theta)
         summary.update(plant.truth.summary())
+        if self.score is not None and not unstable:
+            summary["headline"] = self.score.score(summary)
         return summary
 
     def resolved_config(self) -> dict[str, Any]:

@@ -170,7 +170,7 @@ def save_figure(fig: Any, path: Path) -> Path:
     """A PNG written atomically: a reader never sees half an image."""
     import io
 
-    from washenv.evaluation.harness import atomic_write_bytes
+    from washenv.io import atomic_write_bytes
 
     buf = io.BytesIO()
     try:

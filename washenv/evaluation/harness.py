@@ -15,7 +15,6 @@ import io
 import json
 import os
 import shutil
-import tempfile
 import time
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -27,13 +26,20 @@ from typing import Any
 import numpy as np
 
 from washenv import metrics
+from washenv.io import atomic_write_npz, atomic_write_text
 
+#: The simulator's ground truth over the whole episode (GroundTruth.summary()).
+GROUND_TRUTH_COLUMNS = (
+    "floor_force_rms_n", "floor_force_v_rms_n", "floor_force_h_rms_n",
+    "floor_force_v_peak_n", "floor_force_h_peak_n", "imu_acc_rms_ms2", "imu_rate_rms_dps",
+    "max_excursion_mm", "rms_excursion_mm", "max_penetration_mm", "strikes",
+    "strike_peak_force_n", "strike_impulse_ns", "slip_mm", "drift_mm", "yaw_deg",
+    "lift_off_s", "max_tilt_deg")
 EPISODE_COLUMNS = (
-    "policy", "load", "seed", "J_omega_paper_rpm", "J_omega_measured_rpm",
-    *(f"J_v_{s}" for s in metrics.SIGNALS),
-    "slip_mm", "drift_mm", "yaw_deg", "lift_off_s", "max_excursion_mm",
+    "policy", "load", "seed", "headline", "J_omega_paper_rpm", "J_omega_measured_rpm",
+    *(f"J_v_{s}" for s in metrics.SIGNALS), *GROUND_TRUTH_COLUMNS,
     "unstable", "termination", "steps", "wall_s")
-METRIC_COLUMNS = EPISODE_COLUMNS[3:16]
+METRIC_COLUMNS = EPISODE_COLUMNS[3:-4]
 BACKENDS = ("process", "ray")
 
 
@@ -127,8 +133,8 @@ def run_episode(job: Job, env_kwargs: Mapping[str, Any], trust_model: bool = Fal
     env.close()
     ep = info["episode"]
     row: dict[str, Any] = {"policy": job.policy, "load": load.name, "seed": job.seed}
-    for col in METRIC_COLUMNS:
-        row[col] = "" if ep["unstable"] else ep[col]
+    for col in METRIC_COLUMNS:  # no headline in an env built with score=None
+        row[col] = "" if ep["unstable"] else ep.get(col, float("nan"))
     row.update(unstable=bool(ep["unstable"]), termination=";".join(info.get("termination", [])),
                steps=steps, wall_s=round(time.perf_counter() - t0, 3))
     if ep["unstable"]:
@@ -142,34 +148,6 @@ def run_episode(job: Job, env_kwargs: Mapping[str, Any], trust_model: bool = Fal
 
 
 # ---------------------------------------------------------------- files
-_UMASK = os.umask(0)
-os.umask(_UMASK)
-
-
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write a file so that readers see the old content or the new, never a part."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        os.fchmod(fd, 0o666 & ~_UMASK)  # mkstemp's 0600 would hide results from others
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    atomic_write_bytes(path, text.encode())
-
-
-def atomic_write_npz(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
-    buf = io.BytesIO()
-    np.savez(buf, **arrays)  # type: ignore[arg-type]  # the stub mistypes **kwds
-    atomic_write_bytes(path, buf.getvalue())
-
-
 def rows_to_csv(rows: Iterable[Mapping[str, Any]],
                 columns: Iterable[str] = EPISODE_COLUMNS) -> str:
     columns = list(columns)
@@ -179,14 +157,6 @@ def rows_to_csv(rows: Iterable[Mapping[str, Any]],
     for r in rows:
         w.writerow({k: r[k] for k in columns})
     return buf.getvalue()
-
-
-def read_float_csv(path: Path) -> list[dict[str, float]]:
-    """Rows of a CSV whose every column is a number (training logs); [] if absent."""
-    if not path.is_file():
-        return []
-    with path.open(newline="") as f:
-        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
 
 
 def read_episodes(path: Path) -> list[dict[str, Any]]:

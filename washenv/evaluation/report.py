@@ -50,11 +50,19 @@ SIGNAL_UNITS: dict[str, str] = {
 
 #: Ground-truth columns of episodes.csv -> their label in the report.
 GROUND_TRUTH_METRICS: dict[str, str] = {
+    "headline": "headline score",
+    "floor_force_rms_n": "floor force RMS (N)",
+    "floor_force_v_peak_n": "vertical peak (N)",
+    "imu_acc_rms_ms2": "IMU accel RMS (m/s^2)",
+    "imu_rate_rms_dps": "IMU rate RMS (deg/s)",
+    "max_excursion_mm": "max excursion (mm)",
+    "rms_excursion_mm": "RMS excursion (mm)",
+    "strikes": "strikes",
+    "strike_impulse_ns": "strike impulse (N s)",
+    "max_penetration_mm": "max penetration (mm)",
     "slip_mm": "slip (mm)",
     "drift_mm": "drift (mm)",
-    "yaw_deg": "yaw (deg)",
     "lift_off_s": "lift-off (s)",
-    "max_excursion_mm": "max excursion (mm)",
 }
 
 J_OMEGA_METRICS: dict[str, str] = {
@@ -264,8 +272,17 @@ def format_j_omega_table(summary: Mapping[str, Any]) -> str:
     return _md_table(headers, rows)
 
 
+def _by_headline(summary: Mapping[str, Any], policies: Sequence[str]) -> list[str]:
+    """Policies sorted by their mean headline score, best (lowest) first."""
+    def key(p: str) -> float:
+        v = _num((_stat(summary, p, "headline") or {}).get("mean"))
+        return math.inf if v is None else v
+    return sorted(policies, key=key)
+
+
 def format_ground_truth_table(summary: Mapping[str, Any]) -> str:
-    """The simulator's ground truth per policy, ``mean [95 % CI]``."""
+    """The simulator's ground truth per policy, ``mean [95 % CI]``, sorted by the
+    headline score (best first)."""
     metrics = list(GROUND_TRUTH_METRICS)
     listed = summary.get("metrics")
     if isinstance(listed, list) and listed:
@@ -273,7 +290,32 @@ def format_ground_truth_table(summary: Mapping[str, Any]) -> str:
         metrics = present or metrics
     headers = ["policy", *[GROUND_TRUTH_METRICS[m] for m in metrics]]
     rows = [[p, *[format_ci(_stat(summary, p, m)) for m in metrics]]
-            for p in _policies(summary)]
+            for p in _by_headline(summary, _policies(summary))]
+    return _md_table(headers, rows)
+
+
+def format_headline_table(summary: Mapping[str, Any]) -> str | None:
+    """The verdict: the headline score per policy (sorted, best first) with its mean and
+    IQM over loads (95 % bootstrap CIs), the worst load, and the paired difference from
+    each baseline (negative: better than that baseline)."""
+    paired = summary.get("paired_headline") or {}
+    pols = [p for p in _policies(summary) if _stat(summary, p, "headline")]
+    if not pols:
+        return None
+    bases = [b for b in ("rule", "rule:calibrated", "fixed:best", "schedule:tuned",
+                         "resonance", "uncontrolled") if b in summary.get("policies", {})]
+    headers = ["policy", "headline mean [95 % CI]", "IQM", "worst load",
+               *[f"- {b}" for b in bases]]
+    rows = []
+    for p in _by_headline(summary, pols):
+        st = _stat(summary, p, "headline") or {}
+        worst = st.get("worst_load") or {}
+        cells = [p, format_ci(st), f"{_num(st.get('iqm')) or 0:.3f}",
+                 f"{worst.get('load', '')} ({_num(worst.get('value')) or 0:.2f})"]
+        for b in bases:
+            d = (paired.get(p) or {}).get(b)
+            cells.append("" if d is None else format_ci(d, 3))
+        rows.append(cells)
     return _md_table(headers, rows)
 
 
@@ -432,6 +474,17 @@ def render_report(out_dir: Path | str) -> str:
         "",
     ]
 
+    headline = format_headline_table(summary)
+    if headline is not None:
+        md += ["## The verdict: headline score (lower is better)", ""]
+        md += ["headline = floor force RMS / reference + slip / 5 mm + strike impulse / "
+               "20 N s over the whole spin profile (`configs/score/`, frozen). A policy's "
+               "interval is over the evaluation loads; the columns `- B` are the paired "
+               "difference from baseline B on the same (load, seed) episodes, mean [95 % "
+               "bootstrap CI]: negative means better than B. An episode that ended in a "
+               "catastrophe is charged the worst score on its load.", ""]
+        md += [headline, ""]
+
     md += ["## J_v per signal (paper Table 3 layout)", ""]
     md += ["J_v = mean |K| over the run (eq. 23; lower is better). The paper's columns "
            "are its printed Table 3 (one run each).", ""]
@@ -469,10 +522,14 @@ def render_report(out_dir: Path | str) -> str:
            "see the `washenv.metrics` docstring.", ""]
 
     md += ["## Ground truth (what the paper could not measure)", ""]
-    md += ["From the simulator: slip = path length of the feet sliding on the floor, "
-           "drift = net horizontal displacement of the cabinet, yaw = its rotation about "
-           "the vertical, lift-off = time with at least one foot unloaded, max excursion "
-           "= largest radial tub offset relative to the cabinet.", ""]
+    md += ["From the simulator, over every physics step of the whole profile: floor "
+           "force = RMS of the dynamic floor reaction (total minus static weight), "
+           "IMU accel/rate = RMS true acceleration and angular rate at the IMU point, "
+           "excursion = radial tub offset relative to the cabinet, strikes = contacts "
+           "with the bump stop beyond the clearance (impulse = integral of its force, "
+           "penetration past the clearance), slip = path length of the feet sliding on "
+           "the floor, drift = net horizontal displacement of the cabinet, lift-off = "
+           "time with at least one foot unloaded.", ""]
     md += [format_ground_truth_table(summary), ""]
 
     md += ["## Unstable episodes", ""]

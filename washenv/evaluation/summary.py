@@ -22,8 +22,9 @@ from typing import Any
 import numpy as np
 
 from washenv import metrics
-from washenv.evaluation.harness import METRIC_COLUMNS, atomic_write_text
+from washenv.evaluation.harness import METRIC_COLUMNS
 from washenv.evaluation.stats import summarize, t_interval
+from washenv.io import atomic_write_text
 
 BOOT_SEED = 12345  # the bootstrap's own stream: the same rows give the same CIs
 N_BOOT = 2000
@@ -57,6 +58,10 @@ def improvement(controlled: list[dict[str, Any]], uncontrolled: list[dict[str, A
 J_V_SUM = "J_v_sum"
 ENDED_EARLY = "ended_early"
 DERIVED_COLUMNS = (J_V_SUM, ENDED_EARLY)
+HEADLINE = "headline"
+#: The baselines every policy is compared with, paired on the same episodes.
+BASELINES = ("uncontrolled", "rule", "rule:calibrated", "fixed:best", "schedule:tuned",
+             "resonance")
 
 
 def _with_derived(row: dict[str, Any]) -> dict[str, Any]:
@@ -64,6 +69,54 @@ def _with_derived(row: dict[str, Any]) -> dict[str, Any]:
         return {**row, J_V_SUM: float("nan"), ENDED_EARLY: float("nan")}
     return {**row, J_V_SUM: sum(float(row[f"J_v_{s}"]) for s in metrics.SIGNALS),
             ENDED_EARLY: 100.0 if str(row.get("termination") or "").strip() else 0.0}
+
+
+def charge_catastrophes(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """An episode the env ended early (the cabinet tipped, or a training-style
+    termination) is a failure: its headline becomes at least the worst headline any
+    policy scored on that load in this run, so ending that way never pays."""
+    worst: dict[str, float] = {}
+    for r in rows:
+        v = float(r.get(HEADLINE, "nan") or "nan")
+        if not r["unstable"] and math.isfinite(v):
+            worst[r["load"]] = max(worst.get(r["load"], v), v)
+    out = []
+    for r in rows:
+        ended = str(r.get("termination") or "").strip() and not r["unstable"]
+        if ended and r["load"] in worst:
+            r = {**r, HEADLINE: max(float(r[HEADLINE] or "nan"), worst[r["load"]]),
+                 "charged": True}
+        out.append(r)
+    return out
+
+
+def worst_load(rows: list[dict[str, Any]], col: str) -> dict[str, Any] | None:
+    """The load with the highest (worst) mean of a cost column, and that mean."""
+    by_load: dict[str, list[float]] = {}
+    for r in rows:
+        v = float(r[col])
+        if math.isfinite(v):
+            by_load.setdefault(r["load"], []).append(v)
+    if not by_load:
+        return None
+    name = max(by_load, key=lambda k: float(np.mean(by_load[k])))
+    return {"load": name, "value": float(np.mean(by_load[name]))}
+
+
+def paired_difference(a: list[dict[str, Any]], b: list[dict[str, Any]], col: str,
+                      rng: np.random.Generator) -> dict[str, Any] | None:
+    """mean(a - b) of ``col`` over the (load, seed) episodes both ran, with a 95 %
+    bootstrap CI over those episodes and the share of episodes where a is lower."""
+    vb = {(r["load"], r["seed"]): float(r[col]) for r in b}
+    d = np.array([float(r[col]) - vb[(r["load"], r["seed"])] for r in a
+                  if (r["load"], r["seed"]) in vb])
+    d = d[np.isfinite(d)]
+    if d.size == 0:
+        return None
+    idx = rng.integers(0, d.size, size=(N_BOOT, d.size))
+    lo, hi = np.quantile(d[idx].mean(axis=1), [0.025, 0.975])
+    return {"mean": float(d.mean()), "ci_low": float(lo), "ci_high": float(hi),
+            "n": int(d.size), "lower_share": float(np.mean(d < 0))}
 
 
 def policy_group(spec: str) -> tuple[str, int] | None:
@@ -101,13 +154,26 @@ def build_groups(stable: dict[str, list[dict[str, Any]]]) -> dict[str, Any]:
                     diffs.append(float(np.mean(d)))
             if len(diffs) == len(policies):
                 entry["J_v_sum_minus_rule"] = t_interval(diffs)
+        for base in BASELINES:
+            ref = {(r["load"], r["seed"]): r for r in stable.get(base, [])}
+            if not ref:
+                continue
+            diffs = []
+            for p in policies:
+                d = [float(r[HEADLINE]) - float(ref[(r["load"], r["seed"])][HEADLINE])
+                     for r in stable[p] if (r["load"], r["seed"]) in ref]
+                d = [v for v in d if math.isfinite(v)]
+                if d:
+                    diffs.append(float(np.mean(d)))
+            if len(diffs) == len(policies):
+                entry.setdefault("headline_minus", {})[base] = t_interval(diffs)
         groups[label] = entry
     return groups
 
 
 def build_summary(rows: list[dict[str, Any]], config: dict[str, Any]) -> dict[str, Any]:
     rng = np.random.default_rng(BOOT_SEED)
-    rows = [_with_derived(r) for r in rows]
+    rows = charge_catastrophes([_with_derived(r) for r in rows])
     policies = list(dict.fromkeys(r["policy"] for r in rows))
     stable = {p: [r for r in rows if r["policy"] == p and not r["unstable"]] for p in policies}
     summary: dict[str, Any] = {"metrics": [*METRIC_COLUMNS, *DERIVED_COLUMNS], "policies": {},
@@ -119,6 +185,13 @@ def build_summary(rows: list[dict[str, Any]], config: dict[str, Any]) -> dict[st
             vals = [r for r in stable[p] if not math.isnan(float(r[col]))]
             if vals:
                 summary["policies"][p][col] = summarize(_by_seed(vals, col), rng, n_boot=N_BOOT)
+        worst = worst_load(stable[p], HEADLINE) if stable[p] else None
+        if worst is not None and HEADLINE in summary["policies"][p]:
+            summary["policies"][p]["headline"]["worst_load"] = worst
+    summary["paired_headline"] = {
+        p: {b: d for b in BASELINES if b in stable and b != p
+            and (d := paired_difference(stable[p], stable[b], HEADLINE, rng)) is not None}
+        for p in policies}
     if "uncontrolled" in stable:
         summary["improvement_vs_uncontrolled"] = {
             p: {s: improvement(stable[p], stable["uncontrolled"], s, rng)

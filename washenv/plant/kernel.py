@@ -1,4 +1,4 @@
-"""The compiled per-step hot path: suspension force laws, ground truth and IMU buffering.
+"""The compiled per-step hot path: suspension force laws, bump stop, ground truth, IMU buffer.
 
 Every physics step runs these two functions, so they are compiled with numba: in
 interpreted Python the same arithmetic cost about 90 us a step against PyBullet's own
@@ -28,7 +28,17 @@ GASKET_KR = GASKET_K + 3  # 3 rotational stiffnesses
 GASKET_C = GASKET_KR + 3
 GASKET_CR = GASKET_C + 1
 TUB_DESIGN = GASKET_CR + 1  # tub COM in the cabinet COM frame at the design pose
-N_CONSTANTS = TUB_DESIGN + 3
+BUMP_CLEARANCE = TUB_DESIGN + 3  # radial clearance in the cabinet's y-z plane (m)
+BUMP_K = BUMP_CLEARANCE + 1  # contact stiffness K (N/m^n)
+BUMP_N = BUMP_K + 1  # exponent n
+BUMP_DAMPING = BUMP_N + 1  # Flores et al. (2011): 8 (1 - e) / (5 e), times K / v-
+BUMP_V_MIN = BUMP_DAMPING + 1  # floor of the approach speed v- (m/s)
+N_CONSTANTS = BUMP_V_MIN + 1
+
+# --- bump-stop state, carried across steps -------------------------------------------
+BUMP_IN_CONTACT = 0  # 1.0 while the tub is past the clearance
+BUMP_APPROACH = 1  # v-, the approach speed at the first step of this contact (m/s)
+N_BUMP_STATE = 2
 
 # --- output array --------------------------------------------------------------------
 TUB_FORCE = 0
@@ -43,7 +53,10 @@ SPRING_TENSION = 20
 SPRING_ANGLE = 22  # to the horizontal
 TUB_OFFSET = 24  # cabinet frame, from the design position
 TUB_ROTATION = 27  # rotation vector, cabinet frame
-N_OUTPUTS = 30
+BUMP_FORCE = 30  # normal contact force of the bump stop (N, >= 0)
+BUMP_PENETRATION = 31  # radial penetration past the clearance (m, 0 when clear)
+BUMP_NEW = 32  # 1.0 on the first step of a contact (a strike), else 0.0
+N_OUTPUTS = 33
 
 # --- ground-truth accumulators ---------------------------------------------------------
 FOOT_NORMAL = 0  # 4, last step (N)
@@ -61,11 +74,30 @@ START_X = 18
 START_Y = 19
 START_YAW = 20
 IMU_PREV_VEL = 21  # 3, IMU point velocity at the previous step (world frame)
-N_TRUTH = 24
+STEPS = 24  # physics steps accumulated (the N of every RMS below)
+STRIKES = 25  # contacts of the tub with the bump stop
+STRIKE_PEAK_FORCE = 26  # largest bump-stop force (N)
+STRIKE_IMPULSE = 27  # integral of the bump-stop force over time (N s)
+MAX_PENETRATION = 28  # deepest penetration past the clearance (m)
+SUM_FLOOR_V2 = 29  # sum of (vertical floor reaction - static weight)^2 (N^2)
+SUM_FLOOR_H2 = 30  # sum of the squared horizontal floor reaction (N^2)
+PEAK_FLOOR_V = 31  # largest |vertical reaction - static weight| (N)
+PEAK_FLOOR_H = 32  # largest horizontal floor reaction (N)
+SUM_IMU_ACC2 = 33  # sum of |true acceleration of the IMU point|^2 ((m/s^2)^2)
+SUM_IMU_RATE2 = 34  # sum of |cabinet angular rate|^2 ((rad/s)^2)
+SUM_EXCURSION2 = 35  # sum of the squared radial tub excursion (m^2)
+MAX_TILT = 36  # largest angle between the cabinet's z axis and the vertical (rad)
+N_TRUTH = 37
 
-# --- truth geometry array: the IMU point, then the four foot contact points -----------
+# --- truth geometry array: the IMU point, the four foot contact points, the weight ---
 IMU_LOCAL = 0
 FEET_LOCAL = 3
+STATIC_WEIGHT = FEET_LOCAL + 12  # the whole machine's weight (N): the static floor load
+N_GEOMETRY = STATIC_WEIGHT + 1
+
+# --- floor contact summary handed to the post-step kernel ------------------------------
+# (normal force of each foot (4, FOOT_NAMES order), total reaction on the cabinet (3,
+# world frame)): see plant._floor_contact.
 
 
 @njit(cache=True)
@@ -111,9 +143,13 @@ def _add_element_force(out, ra0, ra1, ra2, rb0, rb1, rb2, f0, f1, f2):  # pragma
 
 
 @njit(cache=True)
-def suspension_kernel(c, cp, cq, cv, cw, tp, tq, tv, tw, f_left, f_right,
+def suspension_kernel(c, cp, cq, cv, cw, tp, tq, tv, tw, f_left, f_right, bump,
                       out):  # pragma: no cover - compiled
-    """All suspension forces for one state; fills ``out`` (layout above)."""
+    """All suspension forces for one state; fills ``out`` (layout above).
+
+    ``bump`` is the bump stop's state (layout above), updated in place: a contact
+    remembers its approach speed from its first step to its last.
+    """
     for i in range(N_OUTPUTS):
         out[i] = 0.0
     mc = quat_to_mat(cq)
@@ -196,14 +232,43 @@ def suspension_kernel(c, cp, cq, cv, cw, tp, tq, tv, tw, f_left, f_right,
     out[TUB_ROTATION + 1] = th1
     out[TUB_ROTATION + 2] = th2
 
+    # Bump stop: the tub's rim meets the cabinet's rubber stop when the tub COM's radial
+    # offset in the cabinet's y-z plane exceeds the clearance. Hunt & Crossley's
+    # F = K d^n (1 + D d'/v-) with Flores et al.'s D = 8 (1 - e) / (5 e), which gives the
+    # restitution e over its whole range; the force pushes the tub back along the radial
+    # normal and never pulls. It acts on the tub at its COM and, equal and opposite, on
+    # the cabinet at the same point, so a strike reaches the feet and the floor.
+    radial = math.sqrt(off1 * off1 + off2 * off2)
+    depth = radial - c[BUMP_CLEARANCE]
+    out[BUMP_NEW] = 0.0
+    if depth > 0.0:
+        n1, n2 = off1 / radial, off2 / radial
+        rate = dv1 * n1 + dv2 * n2
+        if bump[BUMP_IN_CONTACT] == 0.0:
+            bump[BUMP_IN_CONTACT] = 1.0
+            bump[BUMP_APPROACH] = max(rate, c[BUMP_V_MIN])
+            out[BUMP_NEW] = 1.0
+        force = c[BUMP_K] * depth ** c[BUMP_N] * (
+            1.0 + c[BUMP_DAMPING] * rate / bump[BUMP_APPROACH])
+        force = max(force, 0.0)
+        b0, b1, b2 = _rot(mc, 0.0, -force * n1, -force * n2)
+        _add_element_force(out, r0, r1, r2, 0.0, 0.0, 0.0, b0, b1, b2)
+        out[BUMP_FORCE] = force
+        out[BUMP_PENETRATION] = depth
+    else:
+        bump[BUMP_IN_CONTACT] = 0.0
+        out[BUMP_FORCE] = 0.0
+        out[BUMP_PENETRATION] = 0.0
+
 
 @njit(cache=True)
-def post_step_kernel(geometry, cp, cq, cv, cw, tv, normals, forces, acc, gyro_buf,
+def post_step_kernel(geometry, cp, cq, cv, cw, tv, contact, forces, acc, gyro_buf,
                      accel_buf, row, dt, gravity):  # pragma: no cover - compiled
     """Ground truth and the IMU's raw sample after one physics step.
 
-    ``normals`` are the four feet's contact normal forces, ``forces`` the suspension
-    output the step was taken with. Updates ``acc`` (layout above) and writes row ``row``
+    ``contact`` holds the four feet's contact normal forces and the floor's total
+    reaction on the cabinet (layout above), ``forces`` the suspension output the step
+    was taken with. Updates ``acc`` (layout above) and writes row ``row``
     of the IMU buffers: body-frame angular rate and specific force at the IMU point.
     Returns the larger squared speed of the two bodies (NaN if a state is not finite),
     for the instability check.
@@ -211,7 +276,7 @@ def post_step_kernel(geometry, cp, cq, cv, cw, tv, normals, forces, acc, gyro_bu
     m = quat_to_mat(cq)
     unloaded = False
     for i in range(4):
-        n = normals[i]
+        n = contact[i]
         acc[FOOT_NORMAL + i] = n
         if n > 0.0:
             g = FEET_LOCAL + 3 * i
@@ -237,6 +302,25 @@ def post_step_kernel(geometry, cp, cq, cv, cw, tv, normals, forces, acc, gyro_bu
     acc[DRIFT] = math.hypot(cp[0] - acc[START_X], cp[1] - acc[START_Y])
     yaw = math.atan2(m[3], m[0]) - acc[START_YAW]
     acc[YAW] = (yaw + math.pi) % (2 * math.pi) - math.pi
+    acc[SUM_EXCURSION2] += acc[EXCURSION] * acc[EXCURSION]
+    acc[MAX_TILT] = max(acc[MAX_TILT], math.acos(max(-1.0, min(1.0, m[8]))))
+    acc[STEPS] += 1.0
+
+    # Strikes: counted at the first step of each contact.
+    bump_force = forces[BUMP_FORCE]
+    if forces[BUMP_NEW] != 0.0:
+        acc[STRIKES] += 1.0
+    acc[STRIKE_PEAK_FORCE] = max(acc[STRIKE_PEAK_FORCE], bump_force)
+    acc[STRIKE_IMPULSE] += bump_force * dt
+    acc[MAX_PENETRATION] = max(acc[MAX_PENETRATION], forces[BUMP_PENETRATION])
+
+    # Dynamic floor force: the reaction minus the static weight.
+    fv = contact[6] - geometry[STATIC_WEIGHT]
+    fh2 = contact[4] * contact[4] + contact[5] * contact[5]
+    acc[SUM_FLOOR_V2] += fv * fv
+    acc[SUM_FLOOR_H2] += fh2
+    acc[PEAK_FLOOR_V] = max(acc[PEAK_FLOOR_V], abs(fv))
+    acc[PEAK_FLOOR_H] = max(acc[PEAK_FLOOR_H], math.sqrt(fh2))
 
     # IMU: velocity of the sensor point, differenced into the specific force (a sensor at
     # rest reads +1 g on z), both rotated into the cabinet (sensor) frame.
@@ -247,7 +331,10 @@ def post_step_kernel(geometry, cp, cq, cv, cw, tv, normals, forces, acc, gyro_bu
     p = IMU_PREV_VEL
     a0 = (v0 - acc[p]) / dt
     a1 = (v1 - acc[p + 1]) / dt
-    a2 = (v2 - acc[p + 2]) / dt + gravity
+    a2 = (v2 - acc[p + 2]) / dt
+    acc[SUM_IMU_ACC2] += a0 * a0 + a1 * a1 + a2 * a2
+    acc[SUM_IMU_RATE2] += cw[0] * cw[0] + cw[1] * cw[1] + cw[2] * cw[2]
+    a2 += gravity
     acc[p], acc[p + 1], acc[p + 2] = v0, v1, v2
     gyro_buf[row, 0], gyro_buf[row, 1], gyro_buf[row, 2] = _rot_t(m, cw[0], cw[1], cw[2])
     accel_buf[row, 0], accel_buf[row, 1], accel_buf[row, 2] = _rot_t(m, a0, a1, a2)
@@ -260,3 +347,7 @@ def post_step_kernel(geometry, cp, cq, cv, cw, tv, normals, forces, acc, gyro_bu
 
 def new_output() -> np.ndarray:
     return np.zeros(N_OUTPUTS)
+
+
+def new_bump_state() -> np.ndarray:
+    return np.zeros(N_BUMP_STATE)

@@ -66,8 +66,10 @@ class Plant:
             self.motor = StepMotor(params.actuator)
             self.imu = Imu(params.imu, self.dt, np.random.default_rng(0))
             self._geometry = np.array([*self.ids.imu_local,
-                                       *(v for foot in self.ids.feet_local for v in foot)])
+                                       *(v for foot in self.ids.feet_local for v in foot),
+                                       self.total_mass * params.sim.gravity])
             self._out = kernel.new_output()
+            self._bump = kernel.new_bump_state()
             self._settle()
             self._saved_state = pb.saveState(physicsClientId=self.client)
         except Exception:
@@ -90,7 +92,7 @@ class Plant:
         k = kernel
         for _ in range(int(round(SETTLE_SECONDS / self.dt))):
             cab, tub = self._read_bodies()
-            self.suspension.compute_into(out, cab, tub, 0.0, 0.0)
+            self.suspension.compute_into(out, cab, tub, 0.0, 0.0, self._bump)
             # Plain floats: numpy costs more than the arithmetic on 3-vectors.
             (px, py, pz), (cx, cy, cz) = tub.pos, cab.pos
             r: Vec = (px - cx, py - cy, pz - cz)
@@ -135,7 +137,8 @@ class Plant:
         self._accel_buf = np.zeros((n, 3))
         self._buf_i = 0
         self.imu_samples: list[ImuSample] = [first]
-        self.suspension.compute_into(self._out, cab, tub, *self._force_limits())
+        self._bump[:] = 0.0
+        self.suspension.compute_into(self._out, cab, tub, *self._force_limits(), self._bump)
         return self.snapshot([first])
 
     def close(self) -> None:
@@ -165,7 +168,8 @@ class Plant:
         torque = self.params.drum.motor_torque_limit
         sim = self.params.sim
         max_speed2 = sim.max_body_speed ** 2
-        constants, geometry, out = self.suspension.constants, self._geometry, self._out
+        constants, geometry, out, bump = (self.suspension.constants, self._geometry, self._out,
+                                          self._bump)
         acc, gyro, accel = self.truth.acc, self._gyro_buf, self._accel_buf
         block, row = len(gyro), self._buf_i
         suspension_kernel, post_step_kernel = kernel.suspension_kernel, kernel.post_step_kernel
@@ -181,7 +185,8 @@ class Plant:
         for _ in range(n):
             self.levels = levels = motor_update(t)
             f_left, f_right = force_limits(levels)
-            suspension_kernel(constants, cp, cq, cv, cw, tp, tq, tv, tw, f_left, f_right, out)
+            suspension_kernel(constants, cp, cq, cv, cw, tp, tq, tv, tw, f_left, f_right, bump,
+                              out)
             apply(cp, tp, out)
             motor_control(tub_id, joint, velocity_control, targetVelocity=rad_s_at(t + dt),
                           force=torque, physicsClientId=client)
@@ -191,8 +196,8 @@ class Plant:
             cv, cw = get_velocity(cab_id, physicsClientId=client)
             tp, tq = get_pose(tub_id, physicsClientId=client)
             tv, tw = get_velocity(tub_id, physicsClientId=client)
-            normals = _foot_normals(get_contacts(cab_id, floor, physicsClientId=client), cp, cq)
-            speed2 = post_step_kernel(geometry, cp, cq, cv, cw, tv, normals, out, acc, gyro,
+            contact = _floor_contact(get_contacts(cab_id, floor, physicsClientId=client), cp, cq)
+            speed2 = post_step_kernel(geometry, cp, cq, cv, cw, tv, contact, out, acc, gyro,
                                       accel, row, dt, gravity)
             if not speed2 < max_speed2:  # also catches NaN
                 self.t = t
@@ -302,9 +307,10 @@ class Plant:
     def body_states(self) -> tuple[BodyState, BodyState]:
         return self._read_bodies()
 
-    def displace_tub(self, q: Sequence[float]) -> None:
+    def displace_tub(self, q: Sequence[float], velocity: Vec = (0.0, 0.0, 0.0)) -> None:
         """Move the tub by q = (dx, dy, dz, rx, ry, rz) (m, rotation vector in rad, world
-        frame, about its COM) and stop it: the initial condition of a free vibration."""
+        frame, about its COM) and give it ``velocity`` (m/s, world frame; default: stop
+        it): the initial condition of a free vibration or of a strike."""
         kw = {"physicsClientId": self.client}
         _, tub = self._read_bodies()
         r = q[3:]
@@ -315,26 +321,38 @@ class Plant:
         _, q_new = pb.multiplyTransforms((0, 0, 0), dq, (0, 0, 0), q0)
         pos = tuple(float(a + b) for a, b in zip(tub.pos, q[:3], strict=True))
         pb.resetBasePositionAndOrientation(self.ids.tub, pos, q_new, **kw)
-        pb.resetBaseVelocity(self.ids.tub, (0, 0, 0), (0, 0, 0), **kw)
+        pb.resetBaseVelocity(self.ids.tub, velocity, (0, 0, 0), **kw)
         cab, tub = self._read_bodies()
         self._raw = (cab.pos, cab.quat, cab.vel, cab.omega, tub.pos, tub.quat, tub.vel,
                      tub.omega)
 
 
-def _foot_normals(contacts: Sequence, cp: Vec, cq: Quat) -> tuple[float, float, float, float]:
-    """Contact normal force per foot, FOOT_NAMES order, from PyBullet's contact points.
+FloorContact = tuple[float, float, float, float, float, float, float]
+
+
+def _floor_contact(contacts: Sequence, cp: Vec, cq: Quat) -> FloorContact:
+    """Contact normal force per foot (FOOT_NAMES order), then the floor's total reaction
+    on the cabinet (world frame: normal plus both friction forces of every point).
 
     A point belongs to the foot on its side of the cabinet COM in the cabinet frame (x to
     the front, y to the left); both axes are columns of the cabinet's rotation matrix.
+    PyBullet's contact normal points from the floor (body B) to the cabinet, and its
+    friction directions carry their forces' signs (measured: on a locked machine the
+    reaction is -m_u omega^2 r of the lump, correlation -1.000).
     """
     x, y, z, w = cq
     ax0, ax1, ax2 = 1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)
     ay0, ay1, ay2 = 2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)
     normal = [0.0, 0.0, 0.0, 0.0]
+    fx = fy = fz = 0.0
     for c in contacts:
         p = c[5]
         d0, d1, d2 = p[0] - cp[0], p[1] - cp[1], p[2] - cp[2]
         front = d0 * ax0 + d1 * ax1 + d2 * ax2 > 0.0
         left = d0 * ay0 + d1 * ay1 + d2 * ay2 > 0.0
-        normal[(0 if front else 2) + (0 if left else 1)] += c[9]
-    return normal[0], normal[1], normal[2], normal[3]
+        fn, n, f1, u, f2, w = c[9], c[7], c[10], c[11], c[12], c[13]
+        normal[(0 if front else 2) + (0 if left else 1)] += fn
+        fx += fn * n[0] + f1 * u[0] + f2 * w[0]
+        fy += fn * n[1] + f1 * u[1] + f2 * w[1]
+        fz += fn * n[2] + f1 * u[2] + f2 * w[2]
+    return normal[0], normal[1], normal[2], normal[3], fx, fy, fz

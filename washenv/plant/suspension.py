@@ -12,6 +12,9 @@ resolves the anchors and names the outputs.
   the design length). See ``DamperParams`` for the stick-slip choice.
 - Gasket: a 6-axis linear bushing at the tub's centre of mass, on the tub's pose relative
   to its design pose in the cabinet frame.
+- Bump stop: a stiff, nonlinear, one-sided contact beyond ``tub.clearance`` (the tub
+  meeting the cabinet's inner wall), Hunt & Crossley's law with Flores et al.'s
+  damping for a documented restitution; see ``TubParams`` and ``kernel.py``.
 """
 
 from __future__ import annotations
@@ -70,6 +73,9 @@ class SuspensionOutput:
     # Tub centre relative to its design position, cabinet frame (m); rotation vector (rad).
     tub_offset: Vec
     tub_rotation: Vec
+    # Bump stop: normal force (N) and penetration past the clearance (m).
+    bump_force: float = 0.0
+    bump_penetration: float = 0.0
 
 
 def output_from_array(out: np.ndarray) -> SuspensionOutput:
@@ -88,7 +94,8 @@ def output_from_array(out: np.ndarray) -> SuspensionOutput:
         damper_force=pair(k.DAMPER_FORCE), damper_friction=pair(k.DAMPER_FRICTION),
         damper_stroke=pair(k.DAMPER_STROKE), damper_angle=pair(k.DAMPER_ANGLE),
         spring_tension=pair(k.SPRING_TENSION), spring_angle=pair(k.SPRING_ANGLE),
-        tub_offset=vec(k.TUB_OFFSET), tub_rotation=vec(k.TUB_ROTATION))
+        tub_offset=vec(k.TUB_OFFSET), tub_rotation=vec(k.TUB_ROTATION),
+        bump_force=v[k.BUMP_FORCE], bump_penetration=v[k.BUMP_PENETRATION])
 
 
 class Suspension:
@@ -144,6 +151,7 @@ class Suspension:
         self.gasket_c = float(g.translational_damping)
         self.gasket_cr = float(g.rotational_damping)
         self.tub_design = cab_local(tub_com)  # tub COM in the cabinet frame at design
+        self.bump = params.tub
         self.constants = self._pack_constants()
 
     def _pack_constants(self) -> np.ndarray:
@@ -157,13 +165,21 @@ class Suspension:
         c[kernel.GASKET_C] = self.gasket_c
         c[kernel.GASKET_CR] = self.gasket_cr
         c[kernel.TUB_DESIGN:kernel.TUB_DESIGN + 3] = self.tub_design
+        restitution = self.bump.bump_restitution
+        c[kernel.BUMP_CLEARANCE] = self.bump.clearance
+        c[kernel.BUMP_K] = self.bump.bump_stiffness
+        c[kernel.BUMP_N] = self.bump.bump_exponent
+        c[kernel.BUMP_DAMPING] = 8.0 * (1.0 - restitution) / (5.0 * restitution)
+        c[kernel.BUMP_V_MIN] = self.bump.bump_min_approach_speed
         return c
 
     def compute_into(self, out: np.ndarray, cab: BodyState, tub: BodyState, f_left: float,
-                     f_right: float) -> None:
-        """The forces into a flat array (``kernel`` layout): the per-step path."""
+                     f_right: float, bump: np.ndarray | None = None) -> None:
+        """The forces into a flat array (``kernel`` layout): the per-step path. ``bump``
+        is the bump stop's running state (None: a fresh one, as at a first contact)."""
         kernel.suspension_kernel(self.constants, cab.pos, cab.quat, cab.vel, cab.omega,
-                                 tub.pos, tub.quat, tub.vel, tub.omega, f_left, f_right, out)
+                                 tub.pos, tub.quat, tub.vel, tub.omega, f_left, f_right,
+                                 kernel.new_bump_state() if bump is None else bump, out)
 
     def compute(self, cab: BodyState, tub: BodyState, f_left: float,
                 f_right: float) -> SuspensionOutput:

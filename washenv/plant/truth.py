@@ -1,9 +1,21 @@
-"""Ground truth the paper could not measure: foot forces, slip, lift-off, tub excursion.
+"""Ground truth the paper could not measure: floor force, cabinet vibration, tub
+excursion and strikes, slip, lift-off.
 
 Updated after every physics step (by ``kernel.post_step_kernel``) from the contact
-solver's normal forces and the cabinet's kinematics; everything is cumulative over the
-episode unless named ``last``. The accumulators live in one float64 array so the
-compiled step can update them in place; this class names them.
+solver's forces, the bump stop and the cabinet's kinematics; everything is cumulative
+over the episode unless named ``last``. The accumulators live in one float64 array so
+the compiled step can update them in place; this class names them. RMS values are over
+every physics step of the episode so far.
+
+- Dynamic floor force: the floor's reaction on the four feet minus the machine's static
+  weight; vertical (signed, then RMS and peak of its magnitude) and horizontal (the
+  magnitude of the friction forces' sum). ``floor_force_rms`` is the RMS of the
+  dynamic reaction vector, sqrt(vertical RMS^2 + horizontal RMS^2).
+- Cabinet vibration at the IMU point: the true acceleration of that point (gravity not
+  included) and the cabinet's angular rate, RMS of their magnitudes.
+- Tub excursion: the radial offset of the tub COM in the cabinet's y-z plane from its
+  design position; strikes: contacts with the bump stop beyond ``tub.clearance``
+  (count, peak force, impulse, deepest penetration).
 """
 
 from __future__ import annotations
@@ -83,13 +95,51 @@ class GroundTruth:
         """Mean sliding path of the four feet (m): the cabinet's walking distance."""
         return sum(self.foot_slip) / N_FEET
 
+    def _rms(self, i: int) -> float:
+        n = self.acc[k.STEPS]
+        return math.sqrt(self.acc[i] / n) if n > 0 else 0.0
+
+    @property
+    def strikes(self) -> int:
+        """Contacts of the tub with the bump stop."""
+        return int(self.acc[k.STRIKES])
+
+    @property
+    def strike_impulse(self) -> float:
+        """Integral of the bump-stop force over the episode (N s)."""
+        return float(self.acc[k.STRIKE_IMPULSE])
+
+    @property
+    def max_tilt(self) -> float:
+        """Largest tilt of the cabinet from the vertical (rad)."""
+        return float(self.acc[k.MAX_TILT])
+
+    @property
+    def floor_force_rms(self) -> float:
+        """RMS of the dynamic floor reaction vector (N)."""
+        return math.hypot(self._rms(k.SUM_FLOOR_V2), self._rms(k.SUM_FLOOR_H2))
+
     def summary(self) -> dict[str, float]:
+        a = self.acc
         return {
+            "floor_force_rms_n": self.floor_force_rms,
+            "floor_force_v_rms_n": self._rms(k.SUM_FLOOR_V2),
+            "floor_force_h_rms_n": self._rms(k.SUM_FLOOR_H2),
+            "floor_force_v_peak_n": float(a[k.PEAK_FLOOR_V]),
+            "floor_force_h_peak_n": float(a[k.PEAK_FLOOR_H]),
+            "imu_acc_rms_ms2": self._rms(k.SUM_IMU_ACC2),
+            "imu_rate_rms_dps": math.degrees(self._rms(k.SUM_IMU_RATE2)),
+            "max_excursion_mm": 1e3 * self.max_excursion,
+            "rms_excursion_mm": 1e3 * self._rms(k.SUM_EXCURSION2),
+            "max_excursion_3d_mm": 1e3 * self.max_excursion_3d,
+            "strikes": float(self.strikes),
+            "strike_peak_force_n": float(a[k.STRIKE_PEAK_FORCE]),
+            "strike_impulse_ns": self.strike_impulse,
+            "max_penetration_mm": 1e3 * float(a[k.MAX_PENETRATION]),
             "slip_mm": 1e3 * self.slip,
             "drift_mm": 1e3 * self.drift,
             "yaw_deg": math.degrees(self.yaw),
             "lift_off_s": self.lift_off_time,
             "max_lift_off_run_s": self.max_lift_off_run,
-            "max_excursion_mm": 1e3 * self.max_excursion,
-            "max_excursion_3d_mm": 1e3 * self.max_excursion_3d,
+            "max_tilt_deg": math.degrees(self.max_tilt),
         }

@@ -1,0 +1,339 @@
+"""Baseline selection on the validation split: ``washenv tune --split validation --seed 0``.
+
+Three tuned baselines, each written to ``configs/baselines/<name>.yaml`` with its
+provenance and read back by :mod:`agents.registry`:
+
+- ``rule:calibrated``: the Table 1 rule with its bin width calibrated on the uncontrolled
+  machine, W = (95th percentile of the positive G values) / 11, so that the uncontrolled
+  machine's G spans all 12 levels (:func:`calibrate_rule_bin_width`);
+- ``fixed:best``: the fixed level (``fixed:0`` .. ``fixed:11``) with the lowest score;
+- ``schedule:tuned``: the speed schedule (:func:`candidates_schedule`) with the lowest
+  score.
+
+Score of a candidate: the mean of the criterion column (``headline``, lower is better)
+over its episodes; a candidate with any unstable episode is disqualified. Selection reads
+the validation split only: any split whose name starts with ``test`` is refused before a
+load is read, so the held-out sets (``test``, ``test-id``) never inform a baseline.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import math
+import os
+import tempfile
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+import washenv.loads as _loads
+from agents.baselines import ScheduleLevel
+from agents.registry import BASELINES_DIR, TUNED
+from washenv.params import N_LEVELS
+
+EvaluateFn = Callable[[Sequence[str], str, int], list[dict[str, Any]]]
+CollectGFn = Callable[[str, int, Mapping[str, Any]], np.ndarray]
+
+RULE_PERCENTILE = 95.0
+CRITERION_TEXT = ("lowest mean of column {criterion!r} (lower is better) over the "
+                  "candidate's episodes on split {split!r}; a candidate with any unstable "
+                  "episode is disqualified (score null); ties go to the earlier candidate")
+RULE_CRITERION_TEXT = (f"bin_width = (percentile {RULE_PERCENTILE:g} of the positive G of "
+                       "the uncontrolled machine (level 0 held) over every step of every "
+                       "load of split {split!r}) / 11, so that its G spans all 12 Table 1 "
+                       "levels; scores: the criterion {criterion!r} of the calibrated and "
+                       "of the paper's rule, for the record")
+
+
+def command_for(split: str, seed: int) -> str:
+    """The CLI command that reproduces a tuning run."""
+    return f"washenv tune --split {split} --seed {seed}"
+
+
+# ---------------------------------------------------------------- candidates
+def candidates_fixed() -> list[str]:
+    """``fixed:0`` .. ``fixed:11`` (level 0 spelled ``fixed:0`` here, "uncontrolled"
+    elsewhere)."""
+    return [f"fixed:{k}" for k in range(N_LEVELS)]
+
+
+def candidates_schedule() -> list[str]:
+    """A small grid of speed schedules (canonical spec strings, deduplicated, in order):
+
+    - stiff below b, soft above: stiff in {0, 2, 4}, soft in {8, 11}, b in 250..450 rpm;
+    - soft start: soft (11) below b1, stiff (0 or 4) from b1 to b2, soft above b2,
+      b1 in {220, 260}, b2 in {350, 450};
+    - the reverse, soft (11) below b, stiff (0) above, b in {300, 400}.
+    """
+    specs: list[str] = []
+    for stiff in (0, 2, 4):
+        for soft in (8, 11):
+            for b in (250, 300, 350, 400, 450):
+                specs.append(f"schedule:{stiff}@{b},{soft}")
+    for stiff in (0, 4):
+        for b1 in (220, 260):
+            for b2 in (350, 450):
+                specs.append(f"schedule:11@{b1},{stiff}@{b2},11")
+    for b in (300, 400):
+        specs.append(f"schedule:11@{b},0")
+    canonical = [ScheduleLevel.from_spec(s).name for s in specs]  # validates every one
+    return list(dict.fromkeys(canonical))
+
+
+# ---------------------------------------------------------------- the rule's bin width
+def calibrate_rule_bin_width(g_values: Iterable[float] | np.ndarray) -> float:
+    """W = (95th percentile of the positive finite G values) / 11: with level =
+    floor(G / W) clamped to 0..11, the uncontrolled machine's G spans all 12 levels."""
+    g = np.asarray(list(g_values) if not isinstance(g_values, np.ndarray) else g_values,
+                   dtype=float).ravel()
+    pos = g[np.isfinite(g) & (g > 0)]
+    if pos.size == 0:
+        raise ValueError(f"calibrate_rule_bin_width: no positive finite G among "
+                         f"{g.size} value(s); need the G of an uncontrolled run")
+    return float(np.percentile(pos, RULE_PERCENTILE)) / (N_LEVELS - 1)
+
+
+def collect_uncontrolled_g(load_set_name: str, seed: int,
+                           env_kwargs: Mapping[str, Any] | None = None) -> np.ndarray:
+    """``info["G"]`` of every step (not the reset's) of the uncontrolled machine (level 0
+    held) on every load of a FIXED load set; load i runs with ``reset(seed=seed + i)``."""
+    import gymnasium as gym
+
+    from agents.base import PolicyContext
+    from agents.baselines import FixedLevel
+
+    _refuse_test_split(load_set_name)
+    ls = _loads.load_set(load_set_name)
+    if ls.kind != "fixed":
+        raise ValueError(f"load set {load_set_name!r} is a distribution; G is collected on "
+                         "a fixed load set (e.g. validation)")
+    out: list[float] = []
+    for i, spec in enumerate(ls.loads):
+        env = gym.make("washenv/SpinCycle-v0", **dict(env_kwargs or {}))
+        try:
+            obs, info = env.reset(seed=seed + i, options={"load": spec})
+            policy = FixedLevel(0)
+            policy.reset(seed + i, PolicyContext.from_env(env))
+            while True:
+                obs, _, term, trunc, info = env.step(policy.act(obs, info))
+                g = info.get("G")
+                if g is not None and math.isfinite(float(g)):
+                    out.append(float(g))
+                if term or trunc:
+                    break
+        finally:
+            env.close()
+    return np.asarray(out, dtype=float)
+
+
+# ---------------------------------------------------------------- scoring and selection
+def _truthy(value: Any) -> bool:
+    if isinstance(value, str):
+        return value.strip().lower() in ("true", "1", "yes")
+    return bool(value)
+
+
+def score_candidates(rows: Iterable[Mapping[str, Any]], candidates: Sequence[str],
+                     criterion: str = "headline") -> dict[str, float | None]:
+    """candidate -> mean of ``criterion`` over its episodes, or None (disqualified) when
+    any of its episodes is unstable. ValueError when a candidate has no row or the
+    column is missing or not a number."""
+    by: dict[str, list[Mapping[str, Any]]] = {c: [] for c in candidates}
+    for r in rows:
+        if r["policy"] in by:
+            by[r["policy"]].append(r)
+    scores: dict[str, float | None] = {}
+    for c in candidates:
+        rs = by[c]
+        if not rs:
+            raise ValueError(f"candidate {c!r}: no episode in the evaluation's rows")
+        if any(_truthy(r.get("unstable")) for r in rs):
+            scores[c] = None
+            continue
+        if criterion not in rs[0]:
+            raise ValueError(f"criterion column {criterion!r} is not in the evaluation's "
+                             f"rows; columns: {sorted(rs[0])}")
+        try:
+            vals = [float(r[criterion]) for r in rs]
+        except (TypeError, ValueError):
+            raise ValueError(f"candidate {c!r}: column {criterion!r} is not a number in "
+                             "every stable episode") from None
+        scores[c] = float(np.mean(vals))
+    return scores
+
+
+def select(scores: Mapping[str, float | None]) -> str:
+    """The candidate with the lowest score (lower is better); ties go to the earlier
+    candidate in ``scores``' order. None or NaN scores (disqualified) are skipped."""
+    best: str | None = None
+    best_score = math.inf
+    for cand, s in scores.items():
+        if s is None or math.isnan(s):
+            continue
+        if best is None or s < best_score:
+            best, best_score = cand, s
+    if best is None:
+        raise ValueError(f"no candidate qualifies (every one disqualified or unscored): "
+                         f"{list(scores)}")
+    return best
+
+
+# ---------------------------------------------------------------- writing
+def _refuse_test_split(split: str) -> None:
+    name = str(split)
+    if name.lower().startswith("test") or Path(name).stem.lower().startswith("test"):
+        raise ValueError(f"split {split!r}: baselines are selected on validation only; a "
+                         "split whose name starts with 'test' is held out")
+
+
+def atomic_write_yaml(path: Path, data: Mapping[str, Any], header: str = "") -> None:
+    """Write YAML so that readers see the old file or the new one, never a part: a temp
+    file in the same directory, then os.replace."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    text = header + yaml.safe_dump(dict(data), sort_keys=False, default_flow_style=False)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _harness_evaluate(workers: int, env_kwargs: Mapping[str, Any],
+                      results_dir: Path | None) -> EvaluateFn:
+    def run(policies: Sequence[str], split: str, seed: int) -> list[dict[str, Any]]:
+        from washenv.evaluation.harness import EvalConfig, evaluate
+
+        cfg = EvalConfig(policies=tuple(policies), loads=split, seed=seed,
+                         env_kwargs=dict(env_kwargs), workers=workers, trace_seeds=0)
+        if results_dir is not None:
+            return evaluate(cfg, Path(results_dir), overwrite=True)
+        with tempfile.TemporaryDirectory(prefix="washenv-tune-") as tmp:
+            return evaluate(cfg, Path(tmp) / "eval", overwrite=True)
+
+    return run
+
+
+def tune_baselines(split: str = "validation", seed: int = 0,
+                   out_dir: Path | str = BASELINES_DIR, workers: int = 2,
+                   evaluate_fn: EvaluateFn | None = None, criterion: str = "headline", *,
+                   collect_g_fn: CollectGFn | None = None,
+                   env_kwargs: Mapping[str, Any] | None = None,
+                   results_dir: Path | str | None = None) -> dict[str, Any]:
+    """Select the three tuned baselines on ``split`` and write their YAML files.
+
+    ``evaluate_fn(policies, split, seed) -> rows`` (default: the evaluation harness, one
+    episode per load, episode seeds seed + i, into ``results_dir`` or a temporary
+    directory) and ``collect_g_fn(split, seed, env_kwargs) -> G values`` (default
+    :func:`collect_uncontrolled_g`) are parameters so tests can inject fakes.
+    Returns ``{"rule:calibrated": W, "fixed:best": level, "schedule:tuned": spec}``.
+    """
+    _refuse_test_split(split)
+    ls = _loads.load_set(split)
+    _refuse_test_split(ls.name)  # a path whose set is named test* (its loads unused)
+    if ls.kind != "fixed":
+        raise ValueError(f"split {split!r}: must be a fixed load set (e.g. validation), "
+                         f"not a {ls.kind}")
+    env_kwargs = dict(env_kwargs or {})
+    collect = collect_g_fn if collect_g_fn is not None else collect_uncontrolled_g
+    run = evaluate_fn if evaluate_fn is not None else _harness_evaluate(
+        workers, env_kwargs, None if results_dir is None else Path(results_dir))
+
+    g = np.asarray(collect(split, seed, env_kwargs), dtype=float)
+    width = float(f"{calibrate_rule_bin_width(g):.6g}")
+    rule_cands = [f"rule:bin={width:g}", "rule"]
+    fixed = candidates_fixed()
+    sched = candidates_schedule()
+    rows = run([*fixed, *sched, *rule_cands], split, seed)
+
+    fixed_scores = score_candidates(rows, fixed, criterion)
+    sched_scores = score_candidates(rows, sched, criterion)
+    rule_scores = score_candidates(rows, rule_cands, criterion)
+    best_fixed = select(fixed_scores)
+    best_sched = select(sched_scores)
+    choices: dict[str, Any] = {
+        "rule:calibrated": width,
+        "fixed:best": int(best_fixed.partition(":")[2]),
+        "schedule:tuned": best_sched.partition(":")[2],
+    }
+
+    seeds = sorted({int(r["seed"]) for r in rows}) or [seed + i for i in range(len(ls))]
+    common = {
+        "selected_on": ls.name,
+        "loads": [ld.name for ld in ls.loads],
+        "seeds": seeds,
+        "date": _dt.datetime.now(_dt.UTC).date().isoformat(),
+        "command": command_for(split, seed),
+    }
+    crit = CRITERION_TEXT.format(criterion=criterion, split=ls.name)
+    files = {
+        "rule:calibrated": {
+            "bin_width": width, **common,
+            "criterion": RULE_CRITERION_TEXT.format(criterion=criterion, split=ls.name),
+            "g_percentile": RULE_PERCENTILE,
+            "g_positive_count": int(np.sum(np.isfinite(g) & (g > 0))),
+            "g_count": int(g.size),
+            "scores": rule_scores,
+        },
+        "fixed:best": {"level": choices["fixed:best"], **common, "criterion": crit,
+                       "scores": fixed_scores},
+        "schedule:tuned": {"schedule": choices["schedule:tuned"], **common,
+                           "criterion": crit, "scores": sched_scores},
+    }
+    out = Path(out_dir)
+    for alias, data in files.items():
+        stem = TUNED[alias][0]
+        header = (f"# {alias}: written by `{common['command']}` (agents/tune.py, "
+                  f"tune_baselines) on {common['date']}.\n"
+                  f"# Selected on the {ls.name} split only; rerun the command rather "
+                  "than editing by hand.\n")
+        atomic_write_yaml(out / f"{stem}.yaml", data, header)
+    return choices
+
+
+def calibrate_headline(split: str = "validation", seed: int = 0, workers: int = 2,
+                       score: str = "headline-v1") -> float | None:
+    """Measure the headline score's floor-force reference on ``split`` and freeze it.
+
+    The reference is the uncontrolled machine's mean ``floor_force_rms_n`` over the
+    split's loads (episode seeds seed + i), with the env's score switched off. Returns
+    the value written, or None when the score file is already calibrated (a frozen score
+    is never edited).
+    """
+    import tempfile
+
+    from washenv.evaluation.harness import EvalConfig, evaluate
+    from washenv.params import config_file, read_yaml_mapping
+    from washenv.score import SCORE_DIR, write_calibration
+
+    _refuse_test_split(split)
+    path = config_file(score, SCORE_DIR, "score")
+    if read_yaml_mapping(path, "score constants").get("floor_force_ref_n") is not None:
+        return None
+    ls = _loads.load_set(split)
+    _refuse_test_split(ls.name)
+    with tempfile.TemporaryDirectory() as tmp:
+        rows = evaluate(EvalConfig(policies=("uncontrolled",), loads=split, seed=seed,
+                                   workers=workers, trace_seeds=0,
+                                   env_kwargs={"score": None}), Path(tmp), overwrite=True)
+    values = [float(r["floor_force_rms_n"]) for r in rows if not _truthy(r["unstable"])]
+    if len(values) != len(rows) or not values:
+        raise ValueError(f"calibrate_headline: {len(rows) - len(values)} of {len(rows)} "
+                         f"uncontrolled episodes on {split} were unstable")
+    ref = float(np.mean(values))
+    write_calibration(path, ref, {
+        "measured_on": ls.name, "policy": "uncontrolled",
+        "seeds": f"{seed}..{seed + len(rows) - 1}",
+        "per_load_n": "[" + ", ".join(f"{v:.2f}" for v in values) + "]",
+        "date": _dt.datetime.now(_dt.UTC).date().isoformat(),
+        "command": command_for(split, seed)})
+    return ref

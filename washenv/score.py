@@ -1,0 +1,125 @@
+"""The headline score: one ground-truth number per episode, lower is better.
+
+A weighted sum of normalised, non-negative terms over the whole spin profile (see
+``configs/score/headline-v1.yaml`` for the definition and its frozen constants):
+
+    headline = w_floor  * floor_force_rms_n / floor_force_ref_n
+             + w_walk   * slip_mm           / walk_tolerance_mm
+             + w_strike * strike_impulse_ns / strike_impulse_ref_ns
+
+Every reference is > 0, so no term can blow up or vanish by construction. The floor
+term is an RMS over every physics step of the episode and the others are totals, so a
+run that ends early does not look better by design: episodes run the whole profile,
+and one that ends in a catastrophe (the cabinet tips over) is charged at least the worst
+score seen on its load (``washenv.evaluation.summary``).
+
+For training, :meth:`HeadlineScore.step_cost` splits the score into per-control-step
+terms whose episode sum is ``(floor_rms / ref)^2 + walk + strike``: the square makes
+the floor term additive over steps, and is monotone in the RMS it stands for.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from washenv.params import CONFIG_DIR, check_range, config_file, read_yaml_mapping
+
+SCORE_DIR: Path = CONFIG_DIR / "score"
+DEFAULT_SCORE = "headline-v1"
+TERMS = ("floor", "walk", "strike")
+#: episodes.csv columns the score reads.
+INPUT_COLUMNS = ("floor_force_rms_n", "slip_mm", "strike_impulse_ns")
+
+
+@dataclass(frozen=True)
+class HeadlineScore:
+    name: str
+    floor_force_ref_n: float
+    walk_tolerance_mm: float
+    strike_impulse_ref_ns: float
+    weights: Mapping[str, float]
+
+    def __post_init__(self) -> None:
+        check_range(f"{self.name}.floor_force_ref_n", self.floor_force_ref_n, 0.0, 1e6,
+                    lo_open=True, unit="N")
+        check_range(f"{self.name}.walk_tolerance_mm", self.walk_tolerance_mm, 0.0, 1e4,
+                    lo_open=True, unit="mm")
+        check_range(f"{self.name}.strike_impulse_ref_ns", self.strike_impulse_ref_ns, 0.0,
+                    1e6, lo_open=True, unit="N s")
+        if set(self.weights) != set(TERMS):
+            raise ValueError(f"{self.name}.weights = {dict(self.weights)!r}: must give "
+                             f"exactly {list(TERMS)}")
+        for k, w in self.weights.items():
+            check_range(f"{self.name}.weights.{k}", w, 0.0, 1e3)
+
+    @classmethod
+    def load(cls, name_or_path: str | Path = DEFAULT_SCORE) -> HeadlineScore:
+        """``configs/score/<name>.yaml`` or a YAML path; ValueError naming the field."""
+        path = config_file(name_or_path, SCORE_DIR, "score")
+        data = read_yaml_mapping(path, "score constants")
+        allowed = {"name", "floor_force_ref_n", "walk_tolerance_mm", "strike_impulse_ref_ns",
+                   "weights", "provenance"}
+        unknown = sorted(set(data) - allowed)
+        if unknown:
+            raise ValueError(f"{path}: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
+        if data.get("floor_force_ref_n") is None:
+            raise ValueError(f"{path}: floor_force_ref_n is not calibrated yet; run "
+                             "`washenv tune --split validation` first")
+        try:
+            return cls(str(data.get("name", path.stem)), data["floor_force_ref_n"],
+                       data.get("walk_tolerance_mm", 5.0),
+                       data.get("strike_impulse_ref_ns", 20.0),
+                       dict(data.get("weights") or dict.fromkeys(TERMS, 1.0)))
+        except (TypeError, KeyError) as exc:
+            raise ValueError(f"{path}: {exc}") from None
+
+    def terms(self, floor_force_rms_n: float, slip_mm: float,
+              strike_impulse_ns: float) -> dict[str, float]:
+        """The three weighted, normalised terms of one episode."""
+        w = self.weights
+        return {"floor": w["floor"] * floor_force_rms_n / self.floor_force_ref_n,
+                "walk": w["walk"] * slip_mm / self.walk_tolerance_mm,
+                "strike": w["strike"] * strike_impulse_ns / self.strike_impulse_ref_ns}
+
+    def score(self, episode: Mapping[str, Any]) -> float:
+        """The headline score of an episode summary or episodes.csv row."""
+        vals = [float(episode[c]) for c in INPUT_COLUMNS]
+        if not all(math.isfinite(v) and v >= 0 for v in vals):
+            raise ValueError(f"headline score: inputs {dict(zip(INPUT_COLUMNS, vals, strict=True))}"
+                             " must be finite and >= 0")
+        return sum(self.terms(*vals).values())
+
+    def step_cost(self, floor_sq_mean_n2: float, steps_fraction: float,
+                  slip_increment_mm: float, impulse_increment_ns: float) -> float:
+        """A control step's share of the score (see the module docstring).
+
+        ``floor_sq_mean_n2`` is the mean squared dynamic floor force over the step's
+        physics steps and ``steps_fraction`` the step's share of the whole profile's
+        physics steps, so that the steps' floor terms sum to (RMS / ref)^2.
+        """
+        w = self.weights
+        return (w["floor"] * floor_sq_mean_n2 * steps_fraction / self.floor_force_ref_n ** 2
+                + w["walk"] * slip_increment_mm / self.walk_tolerance_mm
+                + w["strike"] * impulse_increment_ns / self.strike_impulse_ref_ns)
+
+
+def write_calibration(path: Path, floor_force_ref_n: float, provenance: Mapping[str, Any]
+                      ) -> None:
+    """Fill ``floor_force_ref_n`` and its provenance into a score file, keeping its
+    comments; refuses a file that is already calibrated (a frozen score is never edited)."""
+    from washenv.io import atomic_write_text
+
+    text = path.read_text()
+    if "floor_force_ref_n: null" not in text:
+        raise ValueError(f"{path}: already calibrated; a frozen score is never edited, "
+                         "write a new version instead")
+    check_range("floor_force_ref_n", floor_force_ref_n, 0.0, 1e6, lo_open=True, unit="N")
+    lines = [f"  {k}: {v}" for k, v in provenance.items()]
+    text = text.replace("floor_force_ref_n: null  # filled by the calibration command below",
+                        f"floor_force_ref_n: {floor_force_ref_n:.3f}")
+    text = text.rstrip("\n") + "\nprovenance:\n" + "\n".join(lines) + "\n"
+    atomic_write_text(path, text)
