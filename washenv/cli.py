@@ -148,7 +148,8 @@ def _rollout(args: argparse.Namespace) -> int:
     return 0
 
 
-DEFAULT_POLICIES = ("uncontrolled", "rule", "resonance", "shipped")
+DEFAULT_POLICIES = ("uncontrolled", "rule", "rule:calibrated", "fixed:best", "schedule:tuned",
+                    "resonance", "shipped")
 MODELS_DIR = "models"
 
 

@@ -38,6 +38,10 @@ UNCONTROLLED = "uncontrolled"
 
 #: episodes.csv columns drawn in boxplots.png -> panel title.
 BOXPLOT_METRICS: dict[str, str] = {
+    "headline": "headline score",
+    "floor_force_rms_n": "floor force RMS (N)",
+    "strike_impulse_ns": "strike impulse (N s)",
+    "imu_acc_rms_ms2": "IMU accel RMS (m/s$^2$)",
     "J_v_theta_x": "J_v theta_x (deg)",
     "J_v_theta_y": "J_v theta_y (deg)",
     "J_v_theta_z": "J_v theta_z (deg)",
@@ -48,7 +52,6 @@ BOXPLOT_METRICS: dict[str, str] = {
     "J_omega_measured_rpm": "J_omega measured (rpm)",
     "slip_mm": "slip (mm)",
     "drift_mm": "drift (mm)",
-    "yaw_deg": "yaw (deg)",
     "lift_off_s": "lift-off (s)",
     "max_excursion_mm": "max excursion (mm)",
 }

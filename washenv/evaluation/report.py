@@ -320,6 +320,9 @@ def format_headline_table(summary: Mapping[str, Any]) -> str | None:
 
 
 RESULT_COLUMNS: dict[str, str] = {
+    "headline": "headline",
+    "floor_force_rms_n": "floor force RMS (N)",
+    "strike_impulse_ns": "strike impulse (N s)",
     "J_omega_paper_rpm": "J_omega (rpm)",
     "J_v_sum": "J_v summed",
     **{f"J_v_{sig}": f"J_v {sig}" for sig in SIGNALS},
@@ -327,7 +330,8 @@ RESULT_COLUMNS: dict[str, str] = {
     "lift_off_s": "lift-off (s)",
     "ended_early": "ended early (%)",
 }
-BASELINES = ("uncontrolled", "rule", "resonance")
+BASELINES = ("uncontrolled", "rule", "rule:calibrated", "fixed:best", "schedule:tuned",
+             "resonance")
 
 
 def format_results_table(summary: Mapping[str, Any]) -> str | None:
