@@ -7,6 +7,7 @@ import signal
 import sys
 import time
 from collections.abc import Sequence
+from pathlib import Path
 
 
 def _spin(args: argparse.Namespace) -> int:
@@ -92,24 +93,49 @@ def _evaluate(args: argparse.Namespace) -> int:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
     bar.close()
-    out = Path(args.out)
-    try:
-        from washenv.evaluation.figures import write_figures
-        from washenv.evaluation.report import format_results_table, format_table, write_report
+    _write_outputs(Path(args.out))
+    print(f"{time.perf_counter() - t0:.0f} s wall, results in {args.out}/")
+    return 0
 
-        write_figures(out)
-        report = write_report(out)
-        import json
 
-        summary = json.loads((out / "summary.json").read_text())
-        print(format_table(summary))
-        results = format_results_table(summary)
-        if results is not None:
-            print("\n" + results)
-        print(f"report: {report}")
-    except ImportError:  # report module not installed in this build
-        print((out / "summary.json").read_text())
-    print(f"{time.perf_counter() - t0:.0f} s wall, results in {out}/")
+def _write_outputs(out: Path) -> None:
+    """Figures and report of a finished run, and the tables on the console."""
+    import json
+
+    from washenv.evaluation.figures import write_figures
+    from washenv.evaluation.report import (
+        format_headline_table,
+        format_results_table,
+        format_table,
+        write_report,
+    )
+
+    write_figures(out)
+    report = write_report(out)
+    summary = json.loads((out / "summary.json").read_text())
+    print(format_table(summary))
+    for table in (format_results_table(summary), format_headline_table(summary)):
+        if table is not None:
+            print("\n" + table)
+    print(f"report: {report}")
+
+
+def _report(args: argparse.Namespace) -> int:
+    """Rebuild summary.json, figures and report.md from a run's episodes.csv."""
+    import json
+    from pathlib import Path
+
+    from washenv.evaluation.harness import read_episodes
+    from washenv.evaluation.summary import write_summary
+
+    out = Path(args.dir)
+    rows = read_episodes(out / "episodes.csv")
+    if not rows:
+        raise ValueError(f"{out / 'episodes.csv'}: no such file or no episodes in it")
+    config_path = out / "config.json"
+    config = json.loads(config_path.read_text()) if config_path.is_file() else {}
+    write_summary(out, rows, config)
+    _write_outputs(out)
     return 0
 
 
@@ -312,6 +338,11 @@ def build_parser() -> argparse.ArgumentParser:
     sh.add_argument("run", nargs="+", help="run directories (runs/CONFIG/seedN)")
     sh.add_argument("--models", default="models")
     sh.set_defaults(func=_ship)
+
+    rp = sub.add_parser("report", help="rebuild summary.json, figures and report.md of a "
+                                       "finished evaluation from its episodes.csv")
+    rp.add_argument("dir", help="the evaluation's output directory")
+    rp.set_defaults(func=_report)
 
     tu = sub.add_parser("tune", help="calibrate the headline score and select the tuned "
                                      "baselines on the validation split (writes configs/)")

@@ -297,26 +297,45 @@ def format_ground_truth_table(summary: Mapping[str, Any]) -> str:
 def format_headline_table(summary: Mapping[str, Any]) -> str | None:
     """The verdict: the headline score per policy (sorted, best first) with its mean and
     IQM over loads (95 % bootstrap CIs), the worst load, and the paired difference from
-    each baseline (negative: better than that baseline)."""
+    each baseline (negative: better than that baseline). Learned policies of one
+    training config are one row: the mean over training seeds, each seed averaged over
+    the same episodes, with Student-t 95 % intervals over the seeds."""
     paired = summary.get("paired_headline") or {}
     pols = [p for p in _policies(summary) if _stat(summary, p, "headline")]
     if not pols:
         return None
     bases = [b for b in ("rule", "rule:calibrated", "fixed:best", "schedule:tuned",
                          "resonance", "uncontrolled") if b in summary.get("policies", {})]
-    headers = ["policy", "headline mean [95 % CI]", "IQM", "worst load",
+    headers = ["policy", "headline mean [95 % CI]", "IQM [95 % CI]", "worst load",
                *[f"- {b}" for b in bases]]
+    groups = summary.get("groups") or {}
+    grouped = {m for g in groups.values() for m in g.get("policies", [])}
     rows = []
-    for p in _by_headline(summary, pols):
+    for label, g in groups.items():  # learned policies: one row per training config
+        st = (g.get("metrics") or {}).get("headline")
+        if st is None:
+            continue
+        cells = [f"{label} ({len(g.get('training_seeds', []))} seeds, t-CI)", format_ci(st),
+                 "", ""]
+        for b in bases:
+            d = (g.get("headline_minus") or {}).get(b)
+            cells.append("" if d is None else format_ci(d, 3))
+        rows.append((_num(st.get("mean")) or math.inf, cells))
+    for p in pols:
+        if p in grouped:
+            continue
         st = _stat(summary, p, "headline") or {}
         worst = st.get("worst_load") or {}
-        cells = [p, format_ci(st), f"{_num(st.get('iqm')) or 0:.3f}",
+        iqm = {"mean": st.get("iqm"), "ci_low": st.get("iqm_ci_low"),
+               "ci_high": st.get("iqm_ci_high")}
+        cells = [p, format_ci(st), format_ci(iqm),
                  f"{worst.get('load', '')} ({_num(worst.get('value')) or 0:.2f})"]
         for b in bases:
             d = (paired.get(p) or {}).get(b)
             cells.append("" if d is None else format_ci(d, 3))
-        rows.append(cells)
-    return _md_table(headers, rows)
+        rows.append((_num(st.get("mean")) or math.inf, cells))
+    rows.sort(key=lambda r: r[0])
+    return _md_table(headers, [cells for _, cells in rows])
 
 
 RESULT_COLUMNS: dict[str, str] = {

@@ -30,8 +30,8 @@ import numpy as np
 from washenv.metrics import improvement_percent
 from washenv.rng import as_rng
 
-__all__ = ["bootstrap_ci", "improvement_percent", "iqm", "per_seed_means", "summarize",
-           "t_interval"]
+__all__ = ["bootstrap_ci", "improvement_percent", "iqm", "iqm_bootstrap_ci", "per_seed_means",
+           "summarize", "t_interval"]
 
 ValuesBySeed = Mapping[int, Sequence[float]] | np.ndarray
 
@@ -121,16 +121,19 @@ def bootstrap_ci(values_by_seed: ValuesBySeed,
 
 
 def summarize(values_by_seed: ValuesBySeed, rng: np.random.Generator | int | None = None,
-              *, n_boot: int = 2000, confidence: float = 0.95) -> dict[str, float | int]:
+              *, n_boot: int = 2000, confidence: float = 0.95,
+              iqm_ci: bool = False) -> dict[str, float | int]:
     """Seed-level summary of one metric.
 
     ``mean``, ``iqm`` and ``std`` (ddof 1; 0 with a single seed) are over the per-seed
-    means; ``ci_low``/``ci_high`` are :func:`bootstrap_ci` of the mean over seeds;
+    means; ``ci_low``/``ci_high`` are :func:`bootstrap_ci` of the mean over seeds
+    (and, with ``iqm_ci``, ``iqm_ci_low``/``iqm_ci_high`` the same for the IQM);
     ``n_episodes`` counts all episodes of all seeds.
     """
     means, n_episodes = per_seed_means(values_by_seed)
-    low, high = bootstrap_ci(values_by_seed, np.mean, n_boot, confidence, rng)
-    return {
+    g = _as_rng(rng)
+    low, high = bootstrap_ci(values_by_seed, np.mean, n_boot, confidence, g)
+    out: dict[str, float | int] = {
         "mean": float(means.mean()),
         "iqm": iqm(means),
         "ci_low": low,
@@ -139,6 +142,23 @@ def summarize(values_by_seed: ValuesBySeed, rng: np.random.Generator | int | Non
         "n_episodes": int(n_episodes),
         "std": float(means.std(ddof=1)) if means.size > 1 else 0.0,
     }
+    if iqm_ci:
+        out["iqm_ci_low"], out["iqm_ci_high"] = iqm_bootstrap_ci(means, n_boot, confidence, g)
+    return out
+
+
+def iqm_bootstrap_ci(means: np.ndarray, n_boot: int = 2000, confidence: float = 0.95,
+                     rng: np.random.Generator | int | None = None) -> tuple[float, float]:
+    """Percentile bootstrap interval of the IQM of per-seed means (vectorised: each
+    resample is sorted and its middle half averaged, as :func:`iqm` does)."""
+    m = _finite_array(means, "iqm_bootstrap_ci").ravel()
+    n = m.size
+    idx = _as_rng(rng).integers(0, n, size=(int(n_boot), n))
+    cut = int(0.25 * n)
+    stats = np.sort(m[idx], axis=1)[:, cut:n - cut].mean(axis=1)
+    alpha = (1.0 - confidence) / 2.0
+    low, high = np.quantile(stats, [alpha, 1.0 - alpha])
+    return float(low), float(high)
 
 
 def t_interval(values: list[float]) -> dict[str, Any]:

@@ -184,7 +184,8 @@ def build_summary(rows: list[dict[str, Any]], config: dict[str, Any]) -> dict[st
         for col in (*METRIC_COLUMNS, *DERIVED_COLUMNS):
             vals = [r for r in stable[p] if not math.isnan(float(r[col]))]
             if vals:
-                summary["policies"][p][col] = summarize(_by_seed(vals, col), rng, n_boot=N_BOOT)
+                summary["policies"][p][col] = summarize(_by_seed(vals, col), rng, n_boot=N_BOOT,
+                                                        iqm_ci=col == HEADLINE)
         worst = worst_load(stable[p], HEADLINE) if stable[p] else None
         if worst is not None and HEADLINE in summary["policies"][p]:
             summary["policies"][p]["headline"]["worst_load"] = worst
