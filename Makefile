@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: evaluate test setup lint typecheck ci bench clean
+.PHONY: evaluate test setup lint typecheck ci wheel-smoke bench clean
 
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
@@ -28,6 +28,12 @@ typecheck: $(STAMP)
 
 # What CI runs: lint, type-check, then the README's test command.
 ci: lint typecheck test
+
+# A non-editable install: build a wheel, install it into a fresh venv in a temp dir and use
+# it from outside the repo (gym.make, one evaluate, the shipped configs and models). CI
+# runs it after `ci`; it builds its own venv, not .venv.
+wheel-smoke:
+	PYTHON=$(PYTHON) bash .ci/wheel-smoke
 
 bench: $(STAMP)
 	$(BIN)/washenv bench

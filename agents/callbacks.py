@@ -64,7 +64,7 @@ class TrainingCallback(BaseCallback):
             self.bar.update(n - self.bar.n)
         for info in self.locals.get("infos", []):
             ep = info.get("episode")
-            if ep is not None and "r" in ep:  # VecMonitor's episode record
+            if ep is not None and "r" in ep:  # VecMonitor's episode record (r, l, t)
                 self.episodes.append({"timesteps": n, "return": float(ep["r"]),
                                       "length": int(ep["l"])})
         if self.stop.signal is not None:
@@ -114,12 +114,11 @@ class TrainingCallback(BaseCallback):
 
     def validate(self) -> dict[str, Any]:
         """Deterministic policy on the validation loads; exports it if it is the best."""
-        import gymnasium as gym
-
+        from agents.train import make_env
         from washenv.loads import load_set
 
         if self._eval_env is None:
-            self._eval_env = gym.make("washenv:washenv/SpinCycle-v0", **dict(self.config.env))
+            self._eval_env = make_env(self.config.env)
         env = self._eval_env
         venv = self.model.get_vec_normalize_env()
         loads = load_set(self.config.validation_loads).loads_for(
@@ -136,7 +135,7 @@ class TrainingCallback(BaseCallback):
                 if term or trunc:
                     break
             returns.append(total)
-            ep = info["episode"]
+            ep = info["episode_summary"]  # the env's; "episode" is VecMonitor's
             j_v.append(float("nan") if ep["unstable"] else
                        sum(v for k, v in ep.items() if k.startswith("J_v_")))
         row = {"timesteps": self.model.num_timesteps, "return": float(np.mean(returns)),

@@ -10,7 +10,11 @@ initialisation and PPO's sampling. A run directory holds:
 - ``best/``: the model with the best validation score, exported weights-only
   (``policy.pt`` + ``model.json``, see agents/ppo.py);
 - ``final/``: the same export at the end of the run;
-- ``validation.csv``, ``episodes.csv``, ``curves.png`` and TensorBoard logs in ``tb/``.
+- ``validation.csv``, ``episodes.csv``, ``curves.png`` and TensorBoard logs in ``tb/``;
+- ``run.json``: the config as run (its ``total_timesteps`` is the total given, by
+  ``--timesteps`` or the file), ``total_timesteps`` (the same) and ``timesteps``, the steps
+  actually trained: PPO trains whole rollouts (n_steps * n_envs), so a total that is not
+  a multiple of one ends on the next multiple; a total below one rollout is refused.
 
 Validation runs the deterministic policy on the first ``validation.episodes`` loads of
 the validation split (fixed draws from the training distribution, never the test set).
@@ -22,7 +26,7 @@ import json
 import os
 import signal
 from collections.abc import Callable, Mapping
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -39,6 +43,7 @@ PPO_RANGES: dict[str, tuple[float, float, bool]] = {
 }
 PPO_INTS = {"n_steps": (2, 10**6), "batch_size": (2, 10**6), "n_epochs": (1, 1000)}
 PPO_KEYS = set(PPO_RANGES) | set(PPO_INTS)
+SB3_DEFAULT_N_STEPS = 2048  # stable_baselines3.PPO's n_steps when a config sets none
 
 
 @dataclass(frozen=True)
@@ -83,6 +88,12 @@ class TrainConfig:
             raise ValueError(f"activation = {self.activation!r}: allowed {list(ACTIVATIONS)}")
         if "load" in self.env and self.env["load"] in ("test",):
             raise ValueError("env.load = 'test': the test set is held out, never trained on")
+        check_total_timesteps(self, self.total_timesteps, "total_timesteps")
+
+    @property
+    def rollout_steps(self) -> int:
+        """Steps of one PPO rollout, n_steps * n_envs: PPO trains whole rollouts only."""
+        return int(self.ppo.get("n_steps", SB3_DEFAULT_N_STEPS)) * self.n_envs
 
     @classmethod
     def from_yaml(cls, name_or_path: str | Path) -> TrainConfig:
@@ -100,6 +111,18 @@ class TrainConfig:
         d = asdict(self)
         d["env"], d["ppo"], d["net_arch"] = dict(self.env), dict(self.ppo), list(self.net_arch)
         return d
+
+
+def check_total_timesteps(config: TrainConfig, total: Any, name: str) -> None:
+    """Refuse a total below one rollout (PPO would silently train a whole one)."""
+    _check_int(name, total, 1, 10**8)
+    n_steps = int(config.ppo.get("n_steps", SB3_DEFAULT_N_STEPS))
+    if total < config.rollout_steps:
+        raise ValueError(
+            f"{name} = {total}: must be at least one PPO rollout, n_steps * n_envs = "
+            f"{n_steps} * {config.n_envs} = {config.rollout_steps} steps (PPO trains whole "
+            "rollouts: a smaller total would train a whole one anyway); pass --timesteps "
+            f">= {config.rollout_steps}")
 
 
 def _check_int(name: str, value: Any, lo: int, hi: int) -> None:
@@ -122,18 +145,25 @@ class StopFlag:
 
 
 # ---------------------------------------------------------------- the run
+def make_env(env_kwargs: Mapping[str, Any]) -> Any:
+    """The training env: gym.make's kwargs; no TimeLimit unless the config names one (the
+    env truncates at its profile's end, whatever its control period)."""
+    import gymnasium as gym
+
+    return gym.make("washenv:washenv/SpinCycle-v0", **{"max_episode_steps": -1,
+                                                        **dict(env_kwargs)})
+
+
 def make_env_fn(env_kwargs: Mapping[str, Any], rank: int, seed: int) -> Callable[[], Any]:
     def thunk() -> Any:
         import multiprocessing
-
-        import gymnasium as gym
 
         if multiprocessing.parent_process() is not None:
             # An env worker: Ctrl-C reaches the whole process group, but only the trainer
             # should react (checkpoint, then close the workers).
             signal.signal(signal.SIGINT, signal.SIG_IGN)
 
-        env = gym.make("washenv:washenv/SpinCycle-v0", **dict(env_kwargs))
+        env = make_env(env_kwargs)
         env.reset(seed=seed + 1000 * rank)
         env.action_space.seed(seed + 1000 * rank)
         return env
@@ -163,7 +193,10 @@ def train(config: TrainConfig, seed: int, out: Path, *, resume: bool = False,
 
     out = Path(out)
     total = total_timesteps if total_timesteps is not None else config.total_timesteps
-    _check_int("total_timesteps", total, 1, 10**8)
+    check_total_timesteps(config, total, "--timesteps" if total_timesteps is not None
+                          else "total_timesteps")
+    # run.json and the exports record the total this run was given, not the file's.
+    config = replace(config, total_timesteps=total)
     checkpoint = out / "checkpoint.zip"
     if resume and not checkpoint.exists():
         raise ValueError(f"--resume: no checkpoint in {out}")
@@ -229,6 +262,8 @@ def train_sweep_on_ray(config: TrainConfig, seeds: list[int], base: Path, *,
     """One Ray task per seed, each with ``n_envs`` CPUs; returns the run summaries."""
     from washenv.evaluation.harness import connect_ray
 
+    if total_timesteps is not None:  # refused here, not in every task
+        check_total_timesteps(config, total_timesteps, "--timesteps")
     ray = connect_ray(ray_address, os.cpu_count())
 
     def one(seed: int) -> dict[str, Any]:

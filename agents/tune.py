@@ -112,7 +112,7 @@ def collect_uncontrolled_g(load_set_name: str, seed: int,
                          "a fixed load set (e.g. validation)")
     out: list[float] = []
     for i, spec in enumerate(ls.loads):
-        env = gym.make("washenv/SpinCycle-v0", **dict(env_kwargs or {}))
+        env = gym.make("washenv/SpinCycle-v0", **{"max_episode_steps": -1, **(env_kwargs or {})})
         try:
             obs, info = env.reset(seed=seed + i, options={"load": spec})
             policy = FixedLevel(0)

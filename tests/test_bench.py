@@ -7,11 +7,14 @@ import json
 import pytest
 
 from washenv.bench import (
+    README_END,
+    README_START,
     TARGETS,
     BenchConfig,
     format_figures,
     import_time,
     run_benchmark,
+    update_readme,
     write_json,
 )
 
@@ -25,17 +28,28 @@ def test_import_washenv_pulls_neither_torch_nor_pybullet():
 def test_benchmark_reports_every_figure(tmp_path):
     figures = run_benchmark(BenchConfig(sim_seconds=1.0, resets=10, workers=2),
                             log=lambda _m: None)
-    for key in ("bare_step_us", "full_step_us", "in_loop_step_simulation_us",
+    for key in ("engine_step_us", "full_step_us", "python_loop_step_us", "compiled_speedup",
                 "real_time_factor", "agent_steps_per_s_paper_0.6s", "agent_steps_per_s_rl_0.1s",
                 "reset_same_load_ms", "reset_new_load_ms", "rss_env_mb", "workers_1_steps_per_s",
                 "workers_2_steps_per_s", *TARGETS):
         assert figures[key] > 0 or key == "rss_growth_mb", key
-    # The full step contains a stepSimulation, so it can never be cheaper than one.
-    assert figures["full_step_us"] > figures["in_loop_step_simulation_us"]
+    # The full step contains an engine step, so it can never be cheaper than one.
+    assert figures["full_step_us"] > figures["engine_step_us"]
+    assert figures["step_loop"] == "compiled" and figures["cpu_model"] and figures["date"]
     text = format_figures(figures)
     assert "real-time factor" in text and "targets" in text
     write_json(figures, tmp_path / "b.json")
-    assert json.loads((tmp_path / "b.json").read_text())["bare_step_us"] == figures["bare_step_us"]
+    saved = json.loads((tmp_path / "b.json").read_text())
+    assert saved["engine_step_us"] == figures["engine_step_us"]
+    # The README's table is regenerated from the JSON, between its markers only.
+    readme = tmp_path / "README.md"
+    readme.write_text(f"# t\nbefore\n{README_START}\nstale 14x\n{README_END}\nafter\n")
+    update_readme(readme, saved)
+    text = readme.read_text()
+    assert "stale" not in text and text.startswith("# t\nbefore\n") and text.endswith("after\n")
+    assert saved["cpu_model"] in text and f"{saved['real_time_factor']:.1f}x" in text
+    with pytest.raises(ValueError, match="markers"):
+        update_readme(tmp_path / "b.json", saved)
 
 
 @pytest.mark.parametrize("field,value", [("sim_seconds", 0.1), ("resets", 1), ("workers", 0)])

@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
-from washenv.cli import DEFAULT_POLICIES, build_parser, expand_policies
+from pathlib import Path
+
+import pytest
+
+from washenv.cli import DEFAULT_POLICIES, MODELS_DIR, build_parser, expand_policies
 
 
 def test_shipped_expands_to_every_exported_model(tmp_path):
@@ -13,8 +17,22 @@ def test_shipped_expands_to_every_exported_model(tmp_path):
     got = expand_policies(["rule", "shipped", "rule"], models=str(tmp_path))
     assert got == ("rule", f"ppo:{(tmp_path / 'ppo-a').as_posix()}",
                    f"ppo:{(tmp_path / 'ppo-b').as_posix()}")
-    assert expand_policies(["shipped"], models=str(tmp_path / "none")) == ()
+    with pytest.warns(UserWarning, match="no exported model"):
+        assert expand_policies(["shipped"], models=str(tmp_path / "none")) == ()
     assert "shipped" in DEFAULT_POLICIES
+
+
+def test_shipped_resolves_from_package_data_in_any_directory(tmp_path, monkeypatch):
+    """The default models folder is package data (washenv.models), not ./models: short
+    ``ppo:models/NAME`` specs in the checkout, absolute ones elsewhere, found either way."""
+    names = sorted(d.name for d in MODELS_DIR.iterdir() if (d / "model.json").is_file())
+    assert len(names) >= 1
+    monkeypatch.chdir(MODELS_DIR.parent)
+    assert expand_policies(["shipped"]) == tuple(f"ppo:models/{n}" for n in names)
+    monkeypatch.chdir(tmp_path)
+    got = expand_policies(["shipped"])
+    assert got == tuple(f"ppo:{(MODELS_DIR / n).as_posix()}" for n in names)
+    assert all(Path(s[4:], "model.json").is_file() for s in got)
 
 
 def test_every_subcommand_parses():

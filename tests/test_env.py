@@ -112,7 +112,7 @@ def test_truncated_at_profile_end_with_episode_summary():
         if term or trunc:
             break
     assert trunc and not term and steps == 5
-    ep = info["episode"]
+    ep = info["episode_summary"]
     assert ep["n_samples"] == 10
     for k in metrics.SIGNALS:
         assert math.isfinite(ep[f"J_v_{k}"])
@@ -132,7 +132,7 @@ def test_walking_machine_terminates():
         if term or trunc:
             break
     assert term and set(info["termination"]) & {"walked", "lift_off", "tub_strike"}
-    assert "episode" in info
+    assert "episode_summary" in info
     env.close()
 
 
@@ -143,7 +143,7 @@ def test_unstable_simulation_is_reported_not_returned_as_numbers():
     obs, r, term, trunc, info = env.step(0)  # detected within this one control step
     assert term and not trunc and info["unstable"] and r == 0.0
     assert "max_body_speed" in info["unstable_reason"]
-    assert np.all(np.isfinite(obs)) and info["episode"]["unstable"]
+    assert np.all(np.isfinite(obs)) and info["episode_summary"]["unstable"]
     with pytest.raises(RuntimeError, match="reset"):
         env.step(0)
     env.close()
@@ -194,11 +194,168 @@ def test_paper_style_omega_walk_equals_eq19_by_hand():
     env.close()
 
 
-def test_rgb_array_render_returns_a_frame():
+def _pixels(frame: np.ndarray, colour: str) -> int:
+    """Pixels of a colour, whatever the shading: by which channels dominate."""
+    r, g, b = (frame[..., i].astype(int) for i in range(3))
+    masks = {"red": (r > 110) & (r > 2 * g) & (r > 2 * b),
+             "orange": (r > 150) & (g > 70) & (r > g + 40) & (g > b + 40),
+             "blue": (b > 100) & (b > r + 50) & (b > g + 20),
+             "green": (g > 80) & (g > r + 40) & (g > b + 40),
+             "dark": frame.max(axis=2) < 90}
+    return int(masks[colour].sum())
+
+
+def test_rgb_array_render_draws_the_machine():
+    from washenv.plant import world
+
     env = make(render_mode="rgb_array")
+    assert env.unwrapped.render() is None  # before reset: no world yet
     env.reset(seed=0)
     frame = env.render()
-    assert frame.shape == (240, 320, 3) and frame.dtype == np.uint8 and frame.std() > 1.0
+    assert frame.shape == (300, 400, 3) and frame.dtype == np.uint8 and frame.std() > 1.0
+    # the drum face, the unbalance lump, the springs, the dampers and the IMU are in view
+    # (world.DRUM_RGBA, LUMP_RGBA, SPRING_RGBA, DAMPER_BODY_RGBA, IMU_RGBA)
+    for colour, least in (("dark", 5000), ("red", 50), ("orange", 100), ("blue", 100),
+                          ("green", 20)):
+        assert _pixels(frame, colour) > least, colour
+    assert world.LUMP_RGBA[0] > 2 * world.LUMP_RGBA[1]
+    env.step(0)
+    assert not np.array_equal(env.render(), frame)  # the drum turned
+    env.close()
+
+
+def test_rendering_never_changes_the_simulation():
+    """Visual shapes only: the same observations, rewards and infos with and without frames."""
+    def run(render_mode):
+        env = make(render_mode=render_mode, load=LoadSpec(lumps=(
+            UnbalanceLump(mass=0.9), UnbalanceLump(mass=0.3, axial=0.8, angle_deg=120))))
+        obs, _ = env.reset(seed=5)
+        out = [obs]
+        for a in (0, 11, 4, 7, 2):
+            obs, r, term, trunc, info = env.step(a)
+            if render_mode:
+                assert env.render().shape == (300, 400, 3)
+            out += [obs, np.array([r, info["slip_mm"], info["excursion_mm"], info["drum_rpm"],
+                                   *info["damper_force_n"]])]
+        env.close()
+        return np.concatenate(out)
+
+    assert np.array_equal(run(None), run("rgb_array"))
+
+
+def test_human_render_mode_without_a_display_warns_and_runs_headless(monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    env = make(render_mode="human")  # the constructor no longer raises
+    with pytest.warns(RuntimeWarning, match="no display"):
+        env.reset(seed=0)
+    assert env.render() is None and env.unwrapped.plant is not None
+    env.step(0)
+    env.close()
+
+
+def test_gymnasium_env_checker_passes_with_its_render_checks_headless(monkeypatch):
+    """check_env also makes the env with every declared render mode, resets and renders."""
+    from gymnasium.utils.env_checker import check_env
+
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    env = make(render_mode="rgb_array")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(env.unwrapped)
+    # the only warning: 'human' falls back to no window
+    assert [str(w.message) for w in caught if "no display" not in str(w.message)] == []
+    assert any("no display" in str(w.message) for w in caught)
+    env.close()
+
+
+# ---- wrappers that keep their own episode statistics in info["episode"]
+
+def _last_info(env, action=0):
+    env.reset(seed=0)
+    while True:
+        _, _, term, trunc, info = env.step(action)
+        if term or trunc:
+            return info
+
+
+def _assert_both_records(info, steps: int):
+    assert set(info["episode"]) >= {"r", "l", "t"} and int(np.asarray(info["episode"]["l"])) \
+        == steps
+    summary = info["episode_summary"]
+    assert summary["n_samples"] == 2 * steps and not summary["unstable"]
+    assert "J_v_theta_x" in summary and "headline" in summary
+
+
+def test_record_episode_statistics_keeps_the_env_summary():
+    from gymnasium.wrappers import RecordEpisodeStatistics
+
+    env = RecordEpisodeStatistics(make())
+    info = _last_info(env)
+    _assert_both_records(info, 5)
+    env.close()
+
+
+def test_vector_record_episode_statistics_keeps_the_env_summary():
+    from gymnasium.wrappers.vector import RecordEpisodeStatistics
+
+    vec = RecordEpisodeStatistics(gym.vector.SyncVectorEnv([make, make]))
+    vec.reset(seed=[0, 1])
+    for _ in range(5):
+        _, _, term, trunc, info = vec.step(np.array([0, 11]))
+    assert np.all(term | trunc)
+    assert np.array_equal(info["_episode"], [True, True])
+    assert np.array_equal(info["episode"]["l"], [5, 5])
+    assert np.array_equal(info["_episode_summary"], [True, True])
+    assert np.array_equal(info["episode_summary"]["n_samples"], [10, 10])
+    vec.close()
+
+
+def test_sb3_monitor_keeps_the_env_summary():
+    from stable_baselines3.common.monitor import Monitor
+
+    env = Monitor(make())
+    info = _last_info(env, 3)
+    _assert_both_records(info, 5)
+    assert env.get_episode_lengths() == [5]
+    env.close()
+
+
+# ---- registration and the TimeLimit
+
+def test_both_ids_register_a_time_limit_as_long_as_their_episodes():
+    import washenv
+
+    for env_id, steps, period in ((washenv.ENV_ID, 100, 0.6), (washenv.RL_ENV_ID, 600, 0.1)):
+        assert gym.spec(env_id).max_episode_steps == steps
+        env = gym.make(env_id)
+        assert env.spec.max_episode_steps == steps
+        assert env.unwrapped.config.control_period == period
+        assert env.unwrapped.episode_steps == steps  # the whole 60 s ramp
+        env.reset(seed=0)
+        env.close()
+    assert gym.make(washenv.RL_ENV_ID, history=1).unwrapped.config.history == 1
+
+
+def test_a_time_limit_shorter_than_the_episode_is_refused_at_reset():
+    env = gym.make("washenv/SpinCycle-v0", config="rl")  # 600 steps under a 100-step limit
+    with pytest.raises(ValueError, match=r"max_episode_steps = 100 .* 600 control steps"
+                                         r".*max_episode_steps=600.*-1"):
+        env.reset(seed=0)
+    env.close()
+    long = {"ramp": {"duration": 90.0}}  # 150 steps at 0.6 s
+    with pytest.raises(ValueError, match="max_episode_steps = 120 .* 150"):
+        make(profile=long, max_episode_steps=120).reset(seed=0)
+    for limit in (150, -1):  # long enough, or no TimeLimit at all
+        env = make(profile=long, max_episode_steps=limit)
+        env.reset(seed=0)
+        env.close()
+    # a spec carrying a limit, on an env made directly
+    env = SpinCycleEnv(profile=long)
+    env.spec = gym.spec("washenv/SpinCycle-v0")
+    with pytest.raises(ValueError, match="max_episode_steps = 100"):
+        env.reset(seed=0)
     env.close()
 
 
@@ -264,7 +421,7 @@ def test_j_v_paper_reward_averages_to_the_episode_j_v_sum():
         rewards.append(r)
         if term or trunc:
             break
-    ep = info["episode"]
+    ep = info["episode_summary"]
     j_v_sum = sum(v for k, v in ep.items() if k.startswith("J_v_"))
     assert len(rewards) == 5 and j_v_sum > 0
     assert np.mean(rewards) == pytest.approx(-j_v_sum, rel=1e-9)

@@ -63,9 +63,9 @@ def _run_episode(env: SpinCycleEnv, actions: list[int], seed: int = 0) -> None:
     for a in actions:
         obs, r, term, trunc, info = env.step(a)
         assert np.all(np.isfinite(obs)) and math.isfinite(r)
-        assert _finite({k: v for k, v in info.items() if k != "episode"}), info
+        assert _finite({k: v for k, v in info.items() if k != "episode_summary"}), info
         if term or trunc:
-            assert _finite(info["episode"]) or info["episode"]["unstable"]
+            assert _finite(info["episode_summary"]) or info["episode_summary"]["unstable"]
             break
 
 

@@ -147,8 +147,8 @@ def _episode(level: int, **kw):
 def test_episodes_run_the_whole_profile_through_strikes_by_default() -> None:
     ret, steps, term, info = _episode(11)
     assert not term and steps == 100
-    assert info["episode"]["strikes"] > 0  # it struck, and went on
-    assert info["episode"]["max_penetration_mm"] < 5.0
+    assert info["episode_summary"]["strikes"] > 0  # it struck, and went on
+    assert info["episode_summary"]["max_penetration_mm"] < 5.0
 
 
 @pytest.mark.parametrize("reward", ["j_v", "headline"])
@@ -157,7 +157,7 @@ def test_striking_early_never_beats_the_stiffest_level(reward: str) -> None:
                                                       terminate_on=["tub_strike"])
     stiff, stiff_steps, _, _ = _episode(0, reward=reward, terminate_on=["tub_strike"])
     assert soft_term and soft_steps < stiff_steps
-    assert soft_info["episode"]["charged_steps"] == 100 - soft_steps
+    assert soft_info["episode_summary"]["charged_steps"] == 100 - soft_steps
     assert soft < stiff
 
 

@@ -199,7 +199,7 @@ def test_every_training_sample_lies_inside_the_support_and_the_bounds():
     assert 0.3 <= masses.min() and masses.max() <= 0.8
     # the angle covers the full circle, not a default value
     assert angles.min() < 30 and angles.max() > 330
-    assert loads[17].name == "train-000017"
+    assert loads[17].name == "train-s3-17"
 
 
 def test_paper_set_has_one_load_at_the_papers_radius():
@@ -274,6 +274,37 @@ def test_sampling_is_the_same_in_another_process():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, cwd=Path(__file__).resolve().parent.parent).stdout
     assert out.strip() == repr([s.to_dict() for s in TRAIN.loads_for(3, seed=11)])
+
+
+def test_every_draw_has_its_own_name_the_same_in_any_process():
+    a = TRAIN.loads_for(200, seed=3)
+    names = [s.name for s in a]
+    assert len(set(names)) == 200 and names[:2] == ["train-s3-0", "train-s3-1"]
+    assert not set(names) & {s.name for s in TRAIN.loads_for(200, seed=4)}
+    assert TRAIN.loads_for(1, seed=3)[0].name == "train-s3-0"  # the same draw, same name
+    # one draw per seed (the env's reset): different seeds, different names
+    assert len({TRAIN.loads_for(1, seed=s)[0].name for s in range(50)}) == 50
+    assert TRAIN.distribution.sample(np.random.default_rng(0), 7).name == "train-000007"
+    # fixed sets keep the names written in their files
+    assert [s.name for s in TEST.loads_for(len(TEST), seed=5)] == [s.name for s in TEST.loads]
+    assert VALIDATION.loads[0].name == "validation-00"
+
+
+def test_env_draws_from_a_load_set_are_named_apart_and_reproducibly():
+    from washenv.envs.spin_cycle_v0 import SpinCycleEnv
+
+    def names(seed: int) -> list[str]:
+        env = SpinCycleEnv(load="train", profile={"ramp": {"duration": 0.6}})
+        try:
+            out = [env.reset(seed=seed)[1]["load"]]
+            out += [env.reset()[1]["load"] for _ in range(2)]
+        finally:
+            env.close()
+        return out
+
+    first = names(0)
+    assert len(set(first)) == 3 and all(n.startswith("train-s") for n in first)
+    assert names(0) == first and names(1) != first
 
 
 def test_fixed_sets_cycle_their_loads_in_order_whatever_the_seed():

@@ -41,6 +41,8 @@ def test_smoke_run_writes_every_artefact(trained: Path):
     assert meta["train_wall_s"] > 0 and len(meta["validation"]) == 2  # at 64 and 128 steps
     assert meta["config"]["env"]["reward"] == "j_v_paper"
     assert not list(trained.rglob("*.tmp")) and not list(trained.glob(".*"))
+    run = json.loads((trained / "run.json").read_text())
+    assert run["timesteps"] == run["total_timesteps"] == run["config"]["total_timesteps"] == 128
 
 
 def test_exported_policy_acts_like_the_trained_model(trained: Path):
@@ -98,6 +100,8 @@ def test_a_signal_checkpoints_and_resume_reaches_the_same_total(tmp_path: Path, 
     assert done.returncode == 0, done.stderr
     final = json.loads((run / "run.json").read_text())
     assert final["finished"] and final["timesteps"] == 640
+    # the total given by --timesteps, not the config file's 128
+    assert final["total_timesteps"] == final["config"]["total_timesteps"] == 640
     assert final["wall_s"] > stopped["wall_s"]
 
 
@@ -120,6 +124,40 @@ def test_training_refuses_bad_configs_and_the_test_set(tmp_path: Path):
         TrainConfig.from_yaml(bad)
     with pytest.raises(ValueError, match="--resume"):
         train(TrainConfig.from_yaml(TINY), 0, tmp_path / "empty", resume=True)
+
+
+def test_a_total_below_one_rollout_is_refused(tmp_path: Path):
+    tiny = TrainConfig.from_yaml(TINY)  # n_steps 64 x 1 env
+    assert tiny.rollout_steps == 64
+    with pytest.raises(ValueError, match=r"--timesteps = 5: .*n_steps \* n_envs = 64 \* 1 = 64"):
+        train(tiny, 0, tmp_path / "run", total_timesteps=5, progress=False)
+    assert not (tmp_path / "run").exists()
+    with pytest.raises(ValueError, match=r"total_timesteps = 100: .* 2048 \* 2 = 4096"):
+        TrainConfig(name="x", total_timesteps=100)  # SB3's default n_steps
+    assert TrainConfig(name="x", total_timesteps=512, n_envs=2,
+                       ppo={"n_steps": 256}).rollout_steps == 512
+    done = subprocess.run(_train_cmd(tmp_path, "--timesteps", "5"), capture_output=True,
+                          text=True, timeout=120)
+    assert done.returncode == 2 and "--timesteps = 5" in done.stderr and "64" in done.stderr
+
+
+def test_run_json_records_the_steps_actually_trained(tmp_path: Path):
+    """A total between rollouts ends on the next whole rollout; run.json says so."""
+    out = tmp_path / "run"
+    summary = train(TrainConfig.from_yaml(TINY), 2, out, total_timesteps=100, progress=False)
+    run = json.loads((out / "run.json").read_text())
+    assert summary["timesteps"] == run["timesteps"] == 128  # two 64-step rollouts
+    assert run["total_timesteps"] == run["config"]["total_timesteps"] == 100
+    assert run["finished"]
+
+
+def test_training_envs_have_no_time_limit_shorter_than_their_episodes():
+    from agents.train import make_env
+
+    env = make_env({"config": "rl"})  # 600 steps: above SpinCycle-v0's registered 100
+    assert env.spec.max_episode_steps is None
+    env.reset(seed=0)
+    env.close()
 
 
 def test_shipped_configs_parse():

@@ -1,15 +1,31 @@
 """washenv: a PyBullet benchmark for semi-active vibration control of a washing machine.
 
-Importing the package registers ``washenv/SpinCycle-v0`` with Gymnasium; it builds no
-world and imports neither PyBullet nor torch (the entry point is a string).
+Importing the package registers two ids with Gymnasium; it builds no world and imports
+neither PyBullet nor torch (the entry points are strings):
+
+- ``washenv/SpinCycle-v0``: the default env (paper timing: 60 s ramp, 0.6 s control
+  period), ``max_episode_steps=100``;
+- ``washenv/SpinCycleRL-v0``: the same with ``config="rl"`` (0.1 s control and IMU
+  period), ``max_episode_steps=600``.
+
+The env ends every episode at the end of its spin profile itself; the TimeLimit only
+guards against runaway loops. Another profile or control period changes the episode
+length (``env.unwrapped.episode_steps``), and ``reset`` raises ValueError when the
+TimeLimit is shorter: pass ``max_episode_steps=N`` to ``gym.make`` (or -1 for none).
 """
 
-from gymnasium.envs.registration import register, registry
+from gymnasium.envs.registration import WrapperSpec, register, registry
 
 __version__ = "0.1.0"
 
 ENV_ID = "washenv/SpinCycle-v0"
+RL_ENV_ID = "washenv/SpinCycleRL-v0"
+ENTRY_POINT = "washenv.envs.spin_cycle_v0:SpinCycleEnv"
+#: Outside gym.make's TimeLimit: hands its limit to the env, which checks it at reset.
+LENGTH_CHECK = WrapperSpec("EpisodeLengthCheck",
+                           "washenv.envs.spin_cycle_v0:EpisodeLengthCheck", {})
 
-if ENV_ID not in registry:
-    register(id=ENV_ID, entry_point="washenv.envs.spin_cycle_v0:SpinCycleEnv",
-             disable_env_checker=False)
+for _id, _steps, _kwargs in ((ENV_ID, 100, {}), (RL_ENV_ID, 600, {"config": "rl"})):
+    if _id not in registry:
+        register(id=_id, entry_point=ENTRY_POINT, max_episode_steps=_steps, kwargs=_kwargs,
+                 disable_env_checker=False, additional_wrappers=(LENGTH_CHECK,))

@@ -1,9 +1,18 @@
-"""``washenv bench``: the env's throughput against PyBullet's own stepping cost.
+"""``washenv bench``: the env's throughput against the physics engine's own cost.
 
-All figures come from one run on one machine, so their ratios are meaningful even on a
-shared machine whose absolute times drift. Every measurement runs the default env
-(``gym.make("washenv/SpinCycle-v0")``: 1 ms physics, full suspension, IMU) holding damper
-level 0, after one warm-up reset so that the compiled kernels are loaded.
+All figures come from one run on one machine, labelled with its CPU model and the date,
+so their ratios are meaningful even on a shared machine whose absolute times drift, and
+figures from different machines are never compared unlabelled. Every measurement runs
+the default env (``gym.make("washenv/SpinCycle-v0")``: 1 ms physics, full suspension,
+bump stop, IMU) holding damper level 0, after a warm-up so that the compiled code is
+loaded.
+
+The reference for the step's overhead is ``engine_step_us``: the time of Bullet's step
+command alone, measured inside the compiled loop itself (a monotonic clock read around
+the one C call, on the same world in the same state), so ``full_over_engine`` is the
+cost of everything else the env does per physics step (force laws, bump stop, motor,
+state and contact reads, ground truth, IMU, the Gymnasium step). The interpreted loop
+(pybullet's Python API) is measured in the same run for the speed-up.
 """
 
 from __future__ import annotations
@@ -54,7 +63,7 @@ def _make_env(**kwargs: Any):
 
     import washenv  # noqa: F401  (registers the env)
 
-    return gym.make("washenv/SpinCycle-v0", **kwargs)
+    return gym.make("washenv/SpinCycle-v0", **{"max_episode_steps": -1, **kwargs})
 
 
 @contextmanager
@@ -82,19 +91,47 @@ def _timed_step_simulation(total: list[float]):
         pb.stepSimulation = real
 
 
-def run_env(sim_seconds: float, *, time_steps: bool = False, **env_kwargs: Any) -> dict:
-    """Run the env for ``sim_seconds`` simulated seconds (episodes back to back)."""
-    env = _make_env(**env_kwargs)
+def _start_engine_clock(plant: Any) -> None:
+    from washenv.plant.stepper import clock_gettime_address
+
+    if plant.step_loop == "compiled":
+        plant.engine_clock = clock_gettime_address()
+        plant.engine_time_ns[0] = 0.0
+
+
+def run_env(sim_seconds: float, *, time_steps: bool = False, step_loop: str = "compiled",
+            **env_kwargs: Any) -> dict:
+    """Run the env for ``sim_seconds`` simulated seconds (episodes back to back).
+
+    ``time_steps``: also time the engine's step command alone (in the compiled loop
+    with a C clock around the call; in the interpreted loop by wrapping
+    ``pybullet.stepSimulation``).
+    """
+    from washenv.plant.plant import STEP_LOOP_ENV
+
+    previous = os.environ.get(STEP_LOOP_ENV)
+    os.environ[STEP_LOOP_ENV] = step_loop
+    try:
+        env = _make_env(**env_kwargs)
+    finally:
+        if previous is None:
+            os.environ.pop(STEP_LOOP_ENV, None)
+        else:
+            os.environ[STEP_LOOP_ENV] = previous
     try:
         env.reset(seed=0)
         plant = env.unwrapped.plant
+        if time_steps:
+            _start_engine_clock(plant)
         physics_steps = agent_steps = 0
         step_time = [0.0]
+        engine_ns = 0.0
         episode = 0
         wall = 0.0
+        python_timer = time_steps and plant.step_loop == "python"
         while physics_steps * plant.dt < sim_seconds:
             t0 = time.perf_counter()
-            with _timed_step_simulation(step_time) if time_steps else nullcontext():
+            with _timed_step_simulation(step_time) if python_timer else nullcontext():
                 steps0 = plant.step_count
                 _, _, terminated, truncated, _ = env.step(0)
                 physics_steps += plant.step_count - steps0
@@ -102,10 +139,17 @@ def run_env(sim_seconds: float, *, time_steps: bool = False, **env_kwargs: Any) 
             wall += time.perf_counter() - t0
             if terminated or truncated:
                 episode += 1
+                if time_steps and plant.step_loop == "compiled":
+                    engine_ns += float(plant.engine_time_ns[0])
                 env.reset(seed=episode)
                 plant = env.unwrapped.plant
+                if time_steps:
+                    _start_engine_clock(plant)
+        if time_steps and plant.step_loop == "compiled":
+            engine_ns += float(plant.engine_time_ns[0])
+            step_time[0] = engine_ns * 1e-9
         result = {"physics_steps": physics_steps, "agent_steps": agent_steps, "wall_s": wall,
-                  "dt": plant.dt}
+                  "dt": plant.dt, "step_loop": plant.step_loop}
         if time_steps:
             result["step_simulation_s"] = step_time[0]
         return result
@@ -113,22 +157,18 @@ def run_env(sim_seconds: float, *, time_steps: bool = False, **env_kwargs: Any) 
         env.close()
 
 
-def bare_step_us(n: int = 5000) -> float:
-    """``stepSimulation`` alone on the default world, just after reset (us a step)."""
-    import pybullet as pb
+def cpu_model() -> str:
+    """The CPU's model name (Linux /proc/cpuinfo), else the platform's processor."""
+    import platform
 
-    env = _make_env()
     try:
-        env.reset(seed=0)
-        client = env.unwrapped.plant.client
-        for _ in range(200):  # warm caches
-            pb.stepSimulation(physicsClientId=client)
-        t0 = time.perf_counter()
-        for _ in range(n):
-            pb.stepSimulation(physicsClientId=client)
-        return (time.perf_counter() - t0) / n * 1e6
-    finally:
-        env.close()
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
 
 
 def reset_figures(resets: int) -> dict:
@@ -178,23 +218,29 @@ def import_time() -> dict:
 
 
 def run_benchmark(config: BenchConfig, log: Callable[[str], None] = print) -> dict:
-    figures: dict[str, Any] = {"config": asdict(config), "python": sys.version.split()[0],
-                               "cpus": os.cpu_count()}
+    import datetime
+
+    figures: dict[str, Any] = {
+        "config": asdict(config), "python": sys.version.split()[0], "cpus": os.cpu_count(),
+        "cpu_model": cpu_model(),
+        "date": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")}
     log("import washenv ...")
     figures.update(import_time())
-    log("bare stepSimulation ...")
-    _worker(1.0)  # load the compiled kernels in this process before timing anything
-    figures["bare_step_us"] = bare_step_us()
+    _worker(1.0)  # load the compiled code in this process before timing anything
     log(f"full env, {config.sim_seconds:g} s simulated ...")
     full = run_env(config.sim_seconds)
     steps = full["physics_steps"]
+    figures["step_loop"] = full["step_loop"]
     figures["full_step_us"] = full["wall_s"] / steps * 1e6
-    # A second run with stepSimulation timed (the timer's own overhead stays out of the
-    # figures above): how much of the step PyBullet itself takes inside the loop.
+    # A second run with the engine step timed (the clock's own cost stays out of the
+    # figures above): how much of the step the engine itself takes inside the loop.
     timed = run_env(config.sim_seconds, time_steps=True)
-    figures["in_loop_step_simulation_us"] = (timed["step_simulation_s"]
-                                             / timed["physics_steps"] * 1e6)
-    figures["full_over_bare"] = figures["full_step_us"] / figures["bare_step_us"]
+    figures["engine_step_us"] = timed["step_simulation_s"] / timed["physics_steps"] * 1e6
+    figures["full_over_engine"] = figures["full_step_us"] / figures["engine_step_us"]
+    log("the same env on the interpreted loop ...")
+    interpreted = run_env(config.sim_seconds, step_loop="python")
+    figures["python_loop_step_us"] = interpreted["wall_s"] / interpreted["physics_steps"] * 1e6
+    figures["compiled_speedup"] = figures["python_loop_step_us"] / figures["full_step_us"]
     figures["real_time_factor"] = steps * full["dt"] / full["wall_s"]
     figures["physics_steps_per_s"] = steps / full["wall_s"]
     figures["agent_steps_per_s_paper_0.6s"] = full["agent_steps"] / full["wall_s"]
@@ -211,8 +257,8 @@ def run_benchmark(config: BenchConfig, log: Callable[[str], None] = print) -> di
     return figures
 
 
-TARGETS = {  # issue 5's targets: (figure, comparison, bound)
-    "full_over_bare": ("<=", 1.5),
+TARGETS = {  # the performance issues' targets: (figure, comparison, bound)
+    "full_over_engine": ("<=", 1.5),
     "real_time_factor": (">=", 60.0),
     "reset_same_load_ms": ("<=", 5.0),
     "worker_scaling": (">=", 1.7),
@@ -227,10 +273,12 @@ def format_figures(f: dict) -> str:
     rows = [
         ("import washenv", f"{f['import_s']:.3f} s (torch imported: {f['import_pulls_torch']}, "
                            f"pybullet: {f['import_pulls_pybullet']})"),
-        ("bare stepSimulation", f"{f['bare_step_us']:.1f} us/step"),
-        ("stepSimulation inside the env loop", f"{f['in_loop_step_simulation_us']:.1f} us/step"),
-        ("full env", f"{f['full_step_us']:.1f} us/physics step"),
-        ("full / bare", f"{f['full_over_bare']:.2f}x"),
+        ("machine", f"{f['cpu_model']}, {f['cpus']} CPUs, {f['date']}"),
+        ("engine step inside the env loop", f"{f['engine_step_us']:.1f} us/step"),
+        (f"full env ({f['step_loop']} loop)", f"{f['full_step_us']:.1f} us/physics step"),
+        ("full / engine", f"{f['full_over_engine']:.2f}x"),
+        ("interpreted loop, same env", f"{f['python_loop_step_us']:.1f} us/physics step "
+                                       f"(compiled is {f['compiled_speedup']:.2f}x faster)"),
         ("real-time factor", f"{f['real_time_factor']:.1f}x "
                              f"({f['physics_steps_per_s']:,.0f} physics steps/s)"),
         ("agent steps/s", f"{f['agent_steps_per_s_paper_0.6s']:.1f} (paper, 0.6 s), "
@@ -246,7 +294,7 @@ def format_figures(f: dict) -> str:
     width = max(len(r[0]) for r in rows)
     lines = [f"{name:<{width}}  {value}" for name, value in rows]
     lines.append("")
-    lines.append("targets (issue 5):")
+    lines.append("targets:")
     for key, (op, bound) in TARGETS.items():
         value = f[key]
         ok = value <= bound if op == "<=" else value >= bound if op == ">=" else value < bound
@@ -258,3 +306,67 @@ def write_json(figures: dict, path: Path) -> None:
     from washenv.io import atomic_write_text
 
     atomic_write_text(path, json.dumps(figures, indent=2, sort_keys=True) + "\n")
+
+
+README_START = "<!-- bench:start (generated by washenv bench --readme; do not edit) -->"
+README_END = "<!-- bench:end -->"
+
+
+def format_markdown(f: dict) -> str:
+    """The README's performance table, from a bench's figures (its JSON)."""
+    w = f["config"]["workers"]
+
+    def target(key: str) -> str:
+        op, bound = TARGETS[key]
+        value = f[key]
+        ok = value <= bound if op == "<=" else value >= bound if op == ">=" else value < bound
+        return f"{op} {bound:g}: {'met' if ok else '**not met**'}"
+
+    rows = [
+        ("machine", f"{f['cpu_model']}, {f['cpus']} CPUs, Python {f['python']}", ""),
+        ("date", f["date"], ""),
+        ("engine step (Bullet's step command alone, timed inside the loop)",
+         f"{f['engine_step_us']:.1f} us", ""),
+        (f"full env cost per physics step ({f['step_loop']} loop)",
+         f"{f['full_step_us']:.1f} us ({f['full_over_engine']:.2f}x the engine step)",
+         target("full_over_engine")),
+        ("the same env on the interpreted loop (pybullet's Python API)",
+         f"{f['python_loop_step_us']:.1f} us (compiled: {f['compiled_speedup']:.2f}x faster)",
+         ""),
+        ("real-time factor, one core",
+         f"{f['real_time_factor']:.1f}x ({f['physics_steps_per_s']:,.0f} physics steps/s)",
+         target("real_time_factor")),
+        ("agent steps/s", f"{f['agent_steps_per_s_paper_0.6s']:.1f} (0.6 s control), "
+         f"{f['agent_steps_per_s_rl_0.1s']:.0f} (0.1 s control, `config=\"rl\"`)", ""),
+        ("reset, same load (state restore)", f"{f['reset_same_load_ms']:.2f} ms",
+         target("reset_same_load_ms")),
+        ("reset, new load (world rebuild + 1.5 s settle)", f"{f['reset_new_load_ms']:.0f} ms",
+         ""),
+        ("RSS of a process with one env", f"{f['rss_env_mb']:.0f} MB", target("rss_env_mb")),
+        (f"RSS growth over {f['resets']:,} resets", f"{f['rss_growth_mb']:+.1f} MB",
+         target("rss_growth_mb")),
+        (f"{w} worker processes vs 1", f"{f['worker_scaling']:.2f}x "
+         f"({f[f'workers_{w}_steps_per_s']:,.0f} vs {f['workers_1_steps_per_s']:,.0f} steps/s)",
+         target("worker_scaling")),
+        ("`import washenv`", f"{f['import_s']:.2f} s, imports torch: "
+         f"{f['import_pulls_torch']}, pybullet: {f['import_pulls_pybullet']}",
+         target("import_s")),
+    ]
+    lines = ["| figure | measured | target |", "|---|---|---|"]
+    lines += [f"| {a} | {b} | {c} |" for a, b, c in rows]
+    return "\n".join(lines)
+
+
+def update_readme(path: Path, figures: dict) -> None:
+    """Replace the README's generated performance table (between its markers)."""
+    from washenv.io import atomic_write_text
+
+    text = path.read_text()
+    if README_START not in text or README_END not in text:
+        raise ValueError(f"{path}: no generated performance section (markers "
+                         f"{README_START!r} ... {README_END!r})")
+    head, rest = text.split(README_START, 1)
+    _, tail = rest.split(README_END, 1)
+    atomic_write_text(path, f"{head}{README_START}\n{format_markdown(figures)}\n"
+                            f"{README_END}{tail}")
+

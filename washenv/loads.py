@@ -249,6 +249,17 @@ class ChoiceFeature:
 
 Feature = UniformFeature | ChoiceFeature
 
+
+def draw_name(name: str, index: int, seed: int | None = None) -> str:
+    """The name of draw ``index`` from distribution ``name``: ``<name>-s<seed>-<index>``.
+
+    The same draw (same distribution, seed and index) has the same name in any process;
+    different draws have different names. Without a seed: ``<name>-<index:06d>``.
+    """
+    if seed is None:
+        return f"{name}-{index:06d}"
+    return f"{name}-s{int(seed)}-{int(index)}"
+
 #: The features of a LoadDistribution, in sampling order (per lump: mass, radius, axial,
 #: angle).
 DISTRIBUTION_FEATURES: tuple[str, ...] = (
@@ -302,8 +313,13 @@ class LoadDistribution:
         return LoadSpec(self.laundry_mass.default, (lump,) * self.n_lumps.default,
                         self.foot_mu.default, f"{self.name}-default")
 
-    def sample(self, rng: np.random.Generator | int, index: int = 0) -> LoadSpec:
-        """One load drawn with ``rng``, named ``<name>-<index:06d>``."""
+    def sample(self, rng: np.random.Generator | int, index: int = 0, *,
+               seed: int | None = None) -> LoadSpec:
+        """One load drawn with ``rng``, named :func:`draw_name` (``name``, ``seed``, ``index``).
+
+        ``seed`` is the seed ``rng`` was made from, when there is one (``LoadSet.loads_for``
+        passes it): the name then identifies the draw in any process.
+        """
         g = _as_rng(rng)
         laundry = self.laundry_mass.sample(g)
         n = int(self.n_lumps.sample(g))
@@ -311,7 +327,8 @@ class LoadDistribution:
             UnbalanceLump(self.lump_mass.sample(g), self.lump_radius.sample(g),
                           self.lump_axial.sample(g), self.lump_angle_deg.sample(g))
             for _ in range(n))
-        return LoadSpec(laundry, lumps, self.foot_mu.sample(g), f"{self.name}-{index:06d}")
+        return LoadSpec(laundry, lumps, self.foot_mu.sample(g),
+                        draw_name(self.name, index, seed))
 
     def contains(self, spec: LoadSpec) -> bool:
         if not isinstance(spec, LoadSpec):
@@ -410,8 +427,9 @@ class LoadSet:
 
     ``loads_for(n_episodes, seed)`` gives the loads of an evaluation or training run:
     deterministic in ``seed`` in any process (a distribution draws with
-    ``np.random.default_rng(seed)``; a fixed set cycles its loads in order and ignores
-    the seed).
+    ``np.random.default_rng(seed)`` and names draw ``i`` ``<name>-s<seed>-<i>``, see
+    :func:`draw_name`; a fixed set cycles its loads in order, keeps their names and
+    ignores the seed).
     """
 
     name: str
@@ -468,7 +486,8 @@ class LoadSet:
             return [self.loads[i % len(self.loads)] for i in range(int(n_episodes))]
         assert self.distribution is not None
         rng = np.random.default_rng(int(seed))
-        return [self.distribution.sample(rng, index=i) for i in range(int(n_episodes))]
+        return [self.distribution.sample(rng, index=i, seed=int(seed))
+                for i in range(int(n_episodes))]
 
     def contains(self, spec: LoadSpec) -> bool:
         """Distribution: is ``spec`` in its support. Fixed: is it one of the loads (any name)."""

@@ -15,12 +15,36 @@ import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields, is_dataclass, replace
+from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import yaml
 
-CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
+
+def package_data_dir(package: str, source_folder: str) -> Path:
+    """The folder of a data package (``washenv.configs`` = the repo's ``configs/``,
+    ``washenv.models`` = ``models/``; pyproject.toml maps them) as a real directory.
+
+    Read through :mod:`importlib.resources`, so one path serves a wheel install
+    (``site-packages/washenv/configs``) and an editable one (the checkout's ``configs/``).
+    Assumes the package is installed as files on disk, as pip does, not inside a zip:
+    then ``files()`` is a directory and ``Path(str(...))`` names it. Run straight from a
+    source tree that is not installed, the checkout's folder is used."""
+    try:
+        found = Path(str(resources.files(package)))
+    except ModuleNotFoundError:
+        found = Path(__file__).resolve().parent.parent / source_folder
+    if not found.is_dir():
+        raise RuntimeError(f"{package}: package data folder {found} is not a directory "
+                           "(installed inside a zip? install washenv with pip)")
+    return found
+
+
+# Where the shipped YAML files live: presets, env, loads, ppo, score and baselines
+# (``washenv tune`` writes baselines and score calibrations here too; that only makes sense
+# in a source checkout, whose editable install resolves this to the repo's configs/).
+CONFIG_DIR: Path = package_data_dir("washenv.configs", "configs")
 PRESET_DIR = CONFIG_DIR / "presets"
 
 Vec3 = tuple[float, float, float]

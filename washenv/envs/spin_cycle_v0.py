@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 import os
+import sys
+import warnings
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
 from typing import Any
@@ -17,6 +19,7 @@ from washenv import metrics
 from washenv.loads import LoadSpec
 from washenv.params import CONFIG_DIR, N_LEVELS, MachineParams, config_file, read_yaml_mapping
 from washenv.plant import Plant, PlantUnstable, kernel
+from washenv.plant.plant import resolve_step_loop
 from washenv.profiles import SpinProfile
 from washenv.rewards import failure_cost, j_v_term, resolve_weights, walk_term
 from washenv.score import DEFAULT_SCORE, HeadlineScore
@@ -42,6 +45,12 @@ OBS_CLIP = 10.0
 TERMINATIONS = ("walked", "lift_off", "tub_strike")
 #: The catastrophe that always ends an episode: the cabinet tipped past ``max_tilt_deg``.
 TIPPED = "tipped"
+#: The info key of the end-of-episode summary (the last step's info). Not "episode":
+#: Gymnasium's RecordEpisodeStatistics and SB3's Monitor write their own record there.
+SUMMARY_KEY = "episode_summary"
+#: rgb_array frames: size (pixels) and camera (target in m, distance m, yaw and pitch deg).
+FRAME_SIZE = (400, 300)
+CAMERA = {"target": (0.03, 0.0, 0.40), "distance": 1.7, "yaw": 62.0, "pitch": -16.0}
 
 
 @dataclass(frozen=True)
@@ -73,6 +82,26 @@ def load_env_config(name_or_path: str) -> dict[str, Any]:
     """Keyword defaults from ``configs/env/<name>.yaml`` (or a YAML path)."""
     return read_yaml_mapping(config_file(name_or_path, ENV_CONFIG_DIR, "config"),
                              "env arguments")
+
+
+class EpisodeLengthCheck(gym.Wrapper, gym.utils.RecordConstructorArgs):
+    """Tells the env the step limit of the TimeLimit that ``gym.make`` put inside this
+    wrapper (washenv's registration adds it as an additional wrapper), so that ``reset``
+    refuses a limit shorter than the episode. Steps pass through untouched."""
+
+    def __init__(self, env: gym.Env) -> None:
+        gym.utils.RecordConstructorArgs.__init__(self)
+        gym.Wrapper.__init__(self, env)
+        limit = None
+        inner: Any = env
+        while isinstance(inner, gym.Wrapper):
+            if isinstance(inner, gym.wrappers.TimeLimit):
+                limit = int(inner._max_episode_steps)
+                break
+            inner = inner.env
+        base = env.unwrapped
+        if isinstance(base, SpinCycleEnv):
+            base.time_limit = limit
 
 
 class SpinCycleEnv(gym.Env):
@@ -137,9 +166,16 @@ class SpinCycleEnv(gym.Env):
     training. Always terminated: a catastrophe the plant cannot go on from, the cabinet
     tilted more than ``max_tilt_deg`` (30 deg: it has tipped over; reason "tipped"),
     and an unstable simulation (``info["unstable"] = True``; the observation stays
-    finite). The last step's info holds an ``episode`` summary: J_omega (paper and
-    measured), J_v per signal, the ground truth (dynamic floor force, cabinet vibration,
-    tub excursion, strikes, slip, drift, lift-off, tilt) and the headline score.
+    finite). The last step's info holds the summary ``info["episode_summary"]``: J_omega
+    (paper and measured), J_v per signal, the ground truth (dynamic floor force, cabinet
+    vibration, tub excursion, strikes, slip, drift, lift-off, tilt) and the headline
+    score (``info["episode"]`` is left to RecordEpisodeStatistics and SB3's Monitor).
+    An episode has ``ceil(profile.duration / control_period)`` steps
+    (``env.unwrapped.episode_steps``): 100 by default, 600 with ``config="rl"``.
+    ``washenv/SpinCycle-v0`` registers ``max_episode_steps=100`` and
+    ``washenv/SpinCycleRL-v0`` (``config="rl"``) 600; ``reset`` raises ValueError when
+    Gymnasium's TimeLimit is shorter than the episode (pass ``max_episode_steps=N`` to
+    ``gym.make``, or -1 for none).
 
     ## Arguments
     ``config`` (a file of defaults in ``configs/env/``: "paper", or "rl" for a 0.1 s
@@ -150,9 +186,15 @@ class SpinCycleEnv(gym.Env):
     ``per_side``, ``history`` (IMU samples in the observation, default 2), ``raw_imu``,
     ``window_rms``, ``terminate_on`` (default none), ``max_walk``, ``max_lift_off``,
     ``max_tilt_deg``, ``score`` (the headline score's file in ``configs/score/``, or
-    None),
+    None), ``step_loop`` ("compiled": numba over Bullet's C API, the default, or
+    "python": pybullet's Python API, for debugging; the same trajectory bit for bit;
+    default from $WASHENV_STEP_LOOP),
     ``overrides`` (any plant parameter, nested or dotted keys), ``render_mode``
-    ("rgb_array" | "human"). ``reset(options={"load": spec})`` fixes the next load.
+    ("rgb_array": a 400 x 300 frame of the cabinet frame, tub, drum face with its
+    unbalance, springs, dampers and floor, drawn by PyBullet's TinyRenderer from
+    visual-only shapes, so the dynamics do not depend on it; "human": PyBullet's GUI,
+    or, without a display, a warning and no window). ``reset(options={"load": spec})``
+    fixes the next load.
 
     ## Version History
     * v0: initial release. Since the verdict revision: whole-profile episodes by default
@@ -174,20 +216,21 @@ class SpinCycleEnv(gym.Env):
                  max_walk: float = 0.05, max_lift_off: float = 0.5,
                  overrides: Mapping[str, Any] | None = None, render_mode: str | None = None,
                  terminate_on: Any = (), max_tilt_deg: float = 30.0, window_rms: bool = False,
-                 score: str | None = DEFAULT_SCORE, **unknown: Any) -> None:
+                 score: str | None = DEFAULT_SCORE, step_loop: str | None = None,
+                 **unknown: Any) -> None:
         if unknown:
             raise TypeError(f"SpinCycleEnv got unknown argument(s) {sorted(unknown)}; allowed: "
                             "config, preset, load, profile, control_period, imu_period, "
                             "reward, per_side, history, raw_imu, window_rms, terminate_on, "
-                            "max_walk, max_lift_off, max_tilt_deg, score, overrides, "
-                            "render_mode")
+                            "max_walk, max_lift_off, max_tilt_deg, score, step_loop, "
+                            "overrides, render_mode")
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode = {render_mode!r}: must be one of "
                              f"{self.metadata['render_modes']} or None")
-        if render_mode == "human" and not os.environ.get("DISPLAY"):
-            raise RuntimeError("render_mode = 'human' opens PyBullet's GUI and needs a display "
-                               "(DISPLAY is unset); use render_mode = 'rgb_array' instead")
         self.render_mode = render_mode
+        self._gui: bool | None = None  # decided when the first world is built
+        #: Set by washenv's registration (EpisodeLengthCheck): gym.make's TimeLimit, if any.
+        self.time_limit: int | None = None
         all_overrides = dict(overrides or {})
         all_overrides["imu.sample_period"] = imu_period
         if per_side:
@@ -214,6 +257,7 @@ class SpinCycleEnv(gym.Env):
             if not isinstance(flag, bool):
                 raise ValueError(f"{name} = {flag!r}: must be true or false")
         self.score = None if score is None else HeadlineScore.load(score)
+        self.step_loop = resolve_step_loop(step_loop)
         self.profile = SpinProfile.from_spec(profile)
         self._load_source = self._resolve_load_source(load)
         self.config = SpinCycleConfig(
@@ -237,6 +281,39 @@ class SpinCycleEnv(gym.Env):
         self.plant: Plant | None = None
         self.load: LoadSpec | None = None
         self._needs_reset = True
+
+    @property
+    def episode_steps(self) -> int:
+        """Control steps of a whole-profile episode: ceil(profile duration / control period)."""
+        return math.ceil(self.profile.duration / self.config.control_period - 1e-9)
+
+    def _check_time_limit(self) -> None:
+        limit = self.time_limit
+        if limit is None and self.spec is not None:
+            limit = self.spec.max_episode_steps
+        n = self.episode_steps
+        if limit is not None and limit < n:
+            raise ValueError(
+                f"max_episode_steps = {limit} is smaller than this env's episode length, "
+                f"{n} control steps (profile {self.profile.duration:g} s / control_period "
+                f"{self.config.control_period:g} s): Gymnasium's TimeLimit would cut every "
+                f"episode short. Pass max_episode_steps={n} (or more) to gym.make, or "
+                "max_episode_steps=-1 for no TimeLimit (the env truncates at the profile's "
+                "end itself); with config='rl' use washenv/SpinCycleRL-v0")
+
+    def _use_gui(self) -> bool:
+        """render_mode 'human': PyBullet's GUI, unless there is no display (a warning)."""
+        if self._gui is None:
+            self._gui = self.render_mode == "human"
+            headless = sys.platform.startswith(("linux", "freebsd")) and not (
+                os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+            if self._gui and headless:
+                warnings.warn("render_mode = 'human': no display (DISPLAY is unset), so "
+                              "PyBullet's GUI cannot open; running without a window (use "
+                              "render_mode = 'rgb_array' for frames)", RuntimeWarning,
+                              stacklevel=3)
+                self._gui = False
+        return self._gui
 
     # ------------------------------------------------------------------ set-up helpers
     @staticmethod
@@ -280,6 +357,7 @@ class SpinCycleEnv(gym.Env):
     def reset(self, *, seed: int | None = None,
               options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
+        self._check_time_limit()
         if options and set(options) - {"load"}:
             raise ValueError(f"reset options {sorted(set(options) - {'load'})}: only 'load' "
                              "is allowed")
@@ -287,7 +365,8 @@ class SpinCycleEnv(gym.Env):
         if self.plant is None or load != self.load:
             if self.plant is not None:
                 self.plant.close()
-            self.plant = Plant(self.params, load, self.profile, gui=self.render_mode == "human")
+            self.plant = Plant(self.params, load, self.profile, gui=self._use_gui(),
+                               step_loop=self.step_loop)
             self.load = load
         plant_rng = np.random.default_rng(self.np_random.integers(2**63))
         state = self.plant.reset(plant_rng)
@@ -336,7 +415,7 @@ class SpinCycleEnv(gym.Env):
         except PlantUnstable as exc:
             self._needs_reset = True
             info = {"unstable": True, "unstable_reason": str(exc), "t": plant.t,
-                    "episode": self._episode_summary(unstable=True)}
+                    SUMMARY_KEY: self._episode_summary(unstable=True)}
             return self._last_obs.copy(), 0.0, True, False, info
 
         self._ep_omega_paper += omegas_p
@@ -374,7 +453,7 @@ class SpinCycleEnv(gym.Env):
             self._needs_reset = True
             episode = self._episode_summary(unstable=False)
             episode["charged_steps"] = charged
-            info["episode"] = episode
+            info[SUMMARY_KEY] = episode
         return obs, reward, terminated, bool(truncated and not terminated), info
 
     def _termination_reasons(self, truth: Any) -> list[str]:
@@ -391,18 +470,24 @@ class SpinCycleEnv(gym.Env):
         return reasons
 
     def _remaining_control_steps(self) -> int:
-        total = math.ceil(self.profile.duration / self.config.control_period - 1e-9)
-        return max(0, total - self._control_steps)
+        return max(0, self.episode_steps - self._control_steps)
 
     def render(self) -> np.ndarray | None:
+        """rgb_array: the machine now, a (300, 400, 3) uint8 frame (None before reset).
+
+        PyBullet's TinyRenderer on the CPU (no display needed), from visual-only shapes
+        (washenv/plant/world.py): rendering never changes the simulation.
+        """
         if self.render_mode != "rgb_array" or self.plant is None:
             return None
         kw = {"physicsClientId": self.plant.client}
-        view = pb.computeViewMatrixFromYawPitchRoll((0, 0, 0.45), 2.2, 35, -20, 0, 2, **kw)
-        proj = pb.computeProjectionMatrixFOV(50, 4 / 3, 0.1, 10, **kw)
-        w, h, rgba, _, _ = pb.getCameraImage(320, 240, view, proj, renderer=pb.ER_TINY_RENDERER,
+        w, h = FRAME_SIZE
+        view = pb.computeViewMatrixFromYawPitchRoll(
+            CAMERA["target"], CAMERA["distance"], CAMERA["yaw"], CAMERA["pitch"], 0, 2, **kw)
+        proj = pb.computeProjectionMatrixFOV(45, w / h, 0.1, 10, **kw)
+        _, _, rgba, _, _ = pb.getCameraImage(w, h, view, proj, renderer=pb.ER_TINY_RENDERER,
                                              **kw)
-        return np.asarray(rgba, dtype=np.uint8).reshape(h, w, 4)[:, :, :3]
+        return np.asarray(rgba, dtype=np.uint8).reshape(h, w, 4)[:, :, :3].copy()
 
     def close(self) -> None:
         if self.plant is not None:

@@ -14,6 +14,11 @@ unstable count and termination reasons when the summary lacks them) and writes
 * the unstable episodes per policy (excluded from every statistic, never averaged);
 * links to ``DIR/figures/*.png`` when they exist.
 
+Learned policies of one training config (``summary["groups"]``) are one column or row
+in every table of report.md, their interval a Student-t 95 % interval over the training
+seeds; the same tables with one column or row per policy (per model seed) go to
+``DIR/per_seed.md``.
+
 :func:`format_table` gives the Table 3 layout alone (the CLI prints it). Pure standard
 library; no numpy, no matplotlib.
 """
@@ -35,6 +40,7 @@ from washenv.metrics import PAPER_J_OMEGA_RPM, PAPER_TABLE3, PAPER_TABLE4, SIGNA
 __all__ = [
     "GROUND_TRUTH_METRICS",
     "format_ci",
+    "format_probability_table",
     "format_results_table",
     "format_table",
     "load_summary",
@@ -79,8 +85,14 @@ FIGURE_CAPTIONS: dict[str, str] = {
     "alpha_y.png": "alpha_y over time (cf. paper Fig. 15-16)",
     "alpha_z.png": "alpha_z over time (cf. paper Fig. 17-18)",
     "omega_walk.png": "omega_walk over time, paper-style and measured (cf. paper Fig. 19)",
-    "levels.png": "damper level over time",
-    "boxplots.png": "per-episode metrics across episodes",
+    "levels.png": "damper level over time, one panel per policy group",
+    "boxplots.png": "per-episode metrics across episodes, one box per policy group",
+    "iqm.png": "headline score IQM with 95 % stratified bootstrap CIs (rliable; lower is "
+               "better)",
+    "probability_of_improvement.png": "P(X < Y): probability that X scores a lower (better) "
+                                      "headline than baseline Y on the same load (rliable)",
+    "performance_profile.png": "headline score profiles: fraction of runs x loads below each "
+                               "threshold (rliable; higher and further left is better)",
 }
 
 _NA = "n/a"
@@ -206,6 +218,50 @@ def _policies(summary: Mapping[str, Any]) -> list[str]:
     return list(summary.get("policies", {}).keys())
 
 
+def _groups(summary: Mapping[str, Any]) -> dict[str, Mapping[str, Any]]:
+    groups = summary.get("groups")
+    if not isinstance(groups, Mapping):
+        return {}
+    return {k: g for k, g in groups.items()
+            if isinstance(g, Mapping) and isinstance(g.get("policies"), list)}
+
+
+def _entries(summary: Mapping[str, Any], grouped: bool = True) -> list[tuple[str, list[str]]]:
+    """(label, member policies): with ``grouped``, each group of learned policies as one
+    entry at its first member's place, every other policy as itself; else every policy."""
+    pols = _policies(summary)
+    if not grouped:
+        return [(p, [p]) for p in pols]
+    group_of = {m: label for label, g in _groups(summary).items() for m in g["policies"]}
+    out: list[tuple[str, list[str]]] = []
+    seen: set[str] = set()
+    for p in pols:
+        label = group_of.get(p)
+        if label is None:
+            out.append((p, [p]))
+        elif label not in seen:
+            seen.add(label)
+            out.append((label, [m for m in _groups(summary)[label]["policies"] if m in pols]))
+    return out
+
+
+def _entry_label(summary: Mapping[str, Any], label: str) -> str:
+    g = _groups(summary).get(label)
+    if g is None:
+        return label
+    return f"{label} ({len(g.get('training_seeds') or g['policies'])} seeds)"
+
+
+def _entry_stat(summary: Mapping[str, Any], label: str, metric: str
+                ) -> Mapping[str, Any] | None:
+    """A group's statistic over its training seeds, or a policy's own."""
+    g = _groups(summary).get(label)
+    if g is not None:
+        s = (g.get("metrics") or {}).get(metric)
+        return s if isinstance(s, Mapping) else None
+    return _stat(summary, label, metric)
+
+
 def _stat(summary: Mapping[str, Any], policy: str, metric: str) -> Mapping[str, Any] | None:
     stats = summary.get("policies", {}).get(policy)
     if not isinstance(stats, Mapping):
@@ -221,27 +277,31 @@ def _signal_label(sig: str) -> str:
 # --------------------------------------------------------------------------- tables
 
 
-def format_table(summary: Mapping[str, Any]) -> str:
+def format_table(summary: Mapping[str, Any], grouped: bool = True) -> str:
     """The paper's Table 3 layout: J_v per signal (rows), each policy's
     ``mean [95 % CI]`` (columns), then the paper's controlled and uncontrolled values.
+    With ``grouped``, the learned policies of one training config are one column (their
+    mean over training seeds, Student-t 95 % CI).
 
     A plain markdown table, aligned so it also reads in a terminal.
     """
-    policies = _policies(summary)
-    headers = ["signal (unit)", *policies, "paper controlled", "paper uncontrolled"]
+    entries = [label for label, _ in _entries(summary, grouped)]
+    headers = ["signal (unit)", *[_entry_label(summary, e) for e in entries],
+               "paper controlled", "paper uncontrolled"]
     rows = []
     for sig in SIGNALS:
         cells = [_signal_label(sig)]
-        cells += [format_ci(_stat(summary, p, f"J_v_{sig}")) for p in policies]
+        cells += [format_ci(_entry_stat(summary, e, f"J_v_{sig}")) for e in entries]
         controlled, uncontrolled = PAPER_TABLE3[sig]
         cells += [f"{controlled:.2f}", f"{uncontrolled:.2f}"]
         rows.append(cells)
     return _md_table(headers, rows)
 
 
-def format_improvement_table(summary: Mapping[str, Any]) -> str | None:
+def format_improvement_table(summary: Mapping[str, Any], grouped: bool = True) -> str | None:
     """The paper's Table 4 layout: improvement of J_v over ``uncontrolled`` (%) per
-    signal, each policy's ``mean [95 % CI]``, beside the paper's column.
+    signal, each policy's ``mean [95 % CI]``, beside the paper's column (with
+    ``grouped``, a group's mean of its seeds' improvements, Student-t 95 % CI).
 
     None when the summary has no ``improvement_vs_uncontrolled`` (uncontrolled was not
     evaluated).
@@ -249,52 +309,61 @@ def format_improvement_table(summary: Mapping[str, Any]) -> str | None:
     imp = summary.get("improvement_vs_uncontrolled")
     if not isinstance(imp, Mapping) or not imp:
         return None
-    policies = [p for p in imp if p != "uncontrolled"]
-    headers = ["signal", *[f"{p} (%)" for p in policies], "paper (%)"]
+    groups = _groups(summary)
+    entries = [label for label, _ in _entries(summary, grouped)
+               if label != "uncontrolled" and (label in imp or label in groups)]
+    entries += [p for p in imp if p != "uncontrolled" and p not in _policies(summary)
+                and p not in entries]
+    headers = ["signal", *[f"{_entry_label(summary, e)} (%)" for e in entries], "paper (%)"]
     rows = []
     for sig in SIGNALS:
         cells = [sig]
-        for p in policies:
-            by_sig = imp.get(p)
+        for e in entries:
+            by_sig = (groups[e].get("improvement_vs_uncontrolled") if e in groups
+                      else imp.get(e))
             cells.append(format_ci(by_sig.get(sig) if isinstance(by_sig, Mapping) else None))
         cells.append(f"{PAPER_TABLE4[sig]:.2f}")
         rows.append(cells)
     return _md_table(headers, rows)
 
 
-def format_j_omega_table(summary: Mapping[str, Any]) -> str:
-    """J_omega (eq. 22) per policy, paper-style and measured, with the paper's value."""
+def format_j_omega_table(summary: Mapping[str, Any], grouped: bool = True) -> str:
+    """J_omega (eq. 22) per policy (or group), paper-style and measured, with the paper's
+    value."""
     headers = ["policy", *J_OMEGA_METRICS.values(), "paper (controlled, printed)"]
     rows = []
-    for p in _policies(summary):
-        rows.append([p, *[format_ci(_stat(summary, p, m)) for m in J_OMEGA_METRICS], ""])
+    for e, _ in _entries(summary, grouped):
+        rows.append([_entry_label(summary, e),
+                     *[format_ci(_entry_stat(summary, e, m)) for m in J_OMEGA_METRICS], ""])
     rows.append(["paper", "", "", f"{PAPER_J_OMEGA_RPM:.1f}"])
     return _md_table(headers, rows)
 
 
 def _by_headline(summary: Mapping[str, Any], policies: Sequence[str]) -> list[str]:
-    """Policies sorted by their mean headline score, best (lowest) first."""
+    """Policies (or group labels) sorted by their mean headline score, best (lowest)
+    first."""
     def key(p: str) -> float:
-        v = _num((_stat(summary, p, "headline") or {}).get("mean"))
+        v = _num((_entry_stat(summary, p, "headline") or {}).get("mean"))
         return math.inf if v is None else v
     return sorted(policies, key=key)
 
 
-def format_ground_truth_table(summary: Mapping[str, Any]) -> str:
-    """The simulator's ground truth per policy, ``mean [95 % CI]``, sorted by the
-    headline score (best first)."""
+def format_ground_truth_table(summary: Mapping[str, Any], grouped: bool = True) -> str:
+    """The simulator's ground truth per policy (or group), ``mean [95 % CI]``, sorted by
+    the headline score (best first)."""
     metrics = list(GROUND_TRUTH_METRICS)
     listed = summary.get("metrics")
     if isinstance(listed, list) and listed:
         present = [m for m in metrics if m in listed]
         metrics = present or metrics
     headers = ["policy", *[GROUND_TRUTH_METRICS[m] for m in metrics]]
-    rows = [[p, *[format_ci(_stat(summary, p, m)) for m in metrics]]
-            for p in _by_headline(summary, _policies(summary))]
+    entries = [e for e, _ in _entries(summary, grouped)]
+    rows = [[_entry_label(summary, e), *[format_ci(_entry_stat(summary, e, m)) for m in metrics]]
+            for e in _by_headline(summary, entries)]
     return _md_table(headers, rows)
 
 
-def format_headline_table(summary: Mapping[str, Any]) -> str | None:
+def format_headline_table(summary: Mapping[str, Any], grouped: bool = True) -> str | None:
     """The verdict: the headline score per policy (sorted, best first) with its mean and
     IQM over loads (95 % bootstrap CIs), the worst load, and the paired difference from
     each baseline (negative: better than that baseline). Learned policies of one
@@ -308,21 +377,24 @@ def format_headline_table(summary: Mapping[str, Any]) -> str | None:
                          "resonance", "uncontrolled") if b in summary.get("policies", {})]
     headers = ["policy", "headline mean [95 % CI]", "IQM [95 % CI]", "worst load",
                *[f"- {b}" for b in bases]]
-    groups = summary.get("groups") or {}
-    grouped = {m for g in groups.values() for m in g.get("policies", [])}
+    groups = _groups(summary) if grouped else {}
+    members = {m for g in groups.values() for m in g.get("policies", [])}
     rows = []
     for label, g in groups.items():  # learned policies: one row per training config
         st = (g.get("metrics") or {}).get("headline")
         if st is None:
             continue
+        hi = g.get("headline_iqm") or {}
+        iqm = {"mean": hi.get("iqm"), "ci_low": hi.get("iqm_ci_low"),
+               "ci_high": hi.get("iqm_ci_high")}
         cells = [f"{label} ({len(g.get('training_seeds', []))} seeds, t-CI)", format_ci(st),
-                 "", ""]
+                 format_ci(iqm), ""]
         for b in bases:
             d = (g.get("headline_minus") or {}).get(b)
             cells.append("" if d is None else format_ci(d, 3))
         rows.append((_num(st.get("mean")) or math.inf, cells))
     for p in pols:
-        if p in grouped:
+        if p in members:
             continue
         st = _stat(summary, p, "headline") or {}
         worst = st.get("worst_load") or {}
@@ -336,6 +408,32 @@ def format_headline_table(summary: Mapping[str, Any]) -> str | None:
         rows.append((_num(st.get("mean")) or math.inf, cells))
     rows.sort(key=lambda r: r[0])
     return _md_table(headers, [cells for _, cells in rows])
+
+
+def format_probability_table(summary: Mapping[str, Any], grouped: bool = True) -> str | None:
+    """P(X < B) of each policy or group X against each baseline B, ``p [95 % CI]``:
+    the probability that X scores a lower (better) headline than B on the same load
+    (rliable's probability of improvement on the negated costs); None without it."""
+    poi = summary.get("probability_of_improvement")
+    if not isinstance(poi, Mapping) or not poi:
+        return None
+    bases = list(dict.fromkeys(b for by_b in poi.values() if isinstance(by_b, Mapping)
+                               for b in by_b))
+    entries = [e for e, _ in _entries(summary, grouped) if e in poi]
+    if not entries or not bases:
+        return None
+
+    def cell(d: Any) -> str:
+        if not isinstance(d, Mapping) or _num(d.get("p")) is None:
+            return ""
+        if d.get("ci_low") == d.get("ci_high") == d["p"]:  # one run a side: no interval
+            return format_ci({"mean": d["p"]})
+        return format_ci({"mean": d["p"], "ci_low": d.get("ci_low"),
+                          "ci_high": d.get("ci_high")})
+
+    rows = [[_entry_label(summary, e), *[cell(poi[e].get(b)) for b in bases]]
+            for e in _by_headline(summary, entries)]
+    return _md_table(["policy", *[f"P(< {b})" for b in bases]], rows)
 
 
 RESULT_COLUMNS: dict[str, str] = {
@@ -405,9 +503,9 @@ def _unstable_counts(summary: Mapping[str, Any],
 
 
 def format_unstable_table(summary: Mapping[str, Any],
-                          episodes: Sequence[Mapping[str, str]]) -> str:
-    """Unstable episodes per policy, stable episodes and seeds counted in the
-    statistics, and the termination reasons seen in episodes.csv."""
+                          episodes: Sequence[Mapping[str, str]], grouped: bool = True) -> str:
+    """Unstable episodes per policy (or group: summed over its seeds), stable episodes and
+    seeds counted in the statistics, and the termination reasons seen in episodes.csv."""
     counts = _unstable_counts(summary, episodes)
     reasons: dict[str, Counter[str]] = {}
     totals: Counter[str] = Counter()
@@ -421,22 +519,33 @@ def format_unstable_table(summary: Mapping[str, Any],
     headers = ["policy", "unstable episodes", "episodes in statistics", "seeds",
                "termination reasons"]
     rows = []
-    for p in _policies(summary):
-        n_unst = counts[p]
+    for label, members in _entries(summary, grouped):
+        unst = [counts[p] for p in members]
+        n_unst = None if any(n is None for n in unst) else sum(n for n in unst if n is not None)
         n_ep, n_seeds = _NA, _NA
-        stats = summary["policies"].get(p)
-        if isinstance(stats, Mapping):
-            for s in stats.values():
-                if isinstance(s, Mapping) and "n_episodes" in s:
-                    n_ep = str(s.get("n_episodes"))
-                    n_seeds = str(s.get("n_seeds", _NA))
-                    break
-        if totals.get(p):
-            n_unst_txt = f"{n_unst} of {totals[p]}" if n_unst is not None else _NA
+        eps = []
+        for p in members:
+            stats = summary["policies"].get(p)
+            if isinstance(stats, Mapping):
+                for s in stats.values():
+                    if isinstance(s, Mapping) and "n_episodes" in s:
+                        eps.append(int(s["n_episodes"]))
+                        n_seeds = str(s.get("n_seeds", _NA))
+                        break
+        if eps:
+            n_ep = str(sum(eps))
+        if label in _groups(summary):
+            n_seeds = f"{len(members)} training"
+        total = sum(totals.get(p, 0) for p in members)
+        if total:
+            n_unst_txt = f"{n_unst} of {total}" if n_unst is not None else _NA
         else:
             n_unst_txt = str(n_unst) if n_unst is not None else _NA
-        why = ", ".join(f"{k} x{v}" for k, v in sorted(reasons.get(p, Counter()).items()))
-        rows.append([p, n_unst_txt, n_ep, n_seeds, why or "-"])
+        why_count: Counter[str] = Counter()
+        for p in members:
+            why_count.update(reasons.get(p, Counter()))
+        why = ", ".join(f"{k} x{v}" for k, v in sorted(why_count.items()))
+        rows.append([_entry_label(summary, label), n_unst_txt, n_ep, n_seeds, why or "-"])
     return _md_table(headers, rows)
 
 
@@ -457,9 +566,17 @@ def _config_lines(summary: Mapping[str, Any]) -> list[str]:
         f"- seeds: {show(cfg.get('seeds'))}",
         f"- policies: {', '.join(_policies(summary)) or _NA}",
     ]
+    if cfg.get("load_names"):
+        lines.insert(1, f"- loads run: {show(cfg.get('load_names'))}")
     env = cfg.get("env")
     if isinstance(env, Mapping) and env:
         lines.append("- env: " + ", ".join(f"{k}={v}" for k, v in env.items()))
+    own = cfg.get("policy_env")
+    if isinstance(own, Mapping):
+        for p, kw in own.items():  # exports that run in the env their model.json records
+            if isinstance(kw, Mapping):
+                lines.append(f"- env of {p} (from its model.json): "
+                             + ", ".join(f"{k}={v}" for k, v in kw.items()))
     return lines
 
 
@@ -507,6 +624,22 @@ def render_report(out_dir: Path | str) -> str:
                "bootstrap CI]: negative means better than B. An episode that ended in a "
                "catastrophe is charged the worst score on its load.", ""]
         md += [headline, ""]
+    poi = format_probability_table(summary)
+    if poi is not None:
+        md += ["P(X < B): the probability that X scores a lower (better) headline than "
+               "baseline B on the same load, averaged over loads (rliable's probability of "
+               "improvement on the negated costs; ties count half). Above 0.5, X tends to "
+               "beat B. Runs: a baseline's one episode per load, a group's training seeds; "
+               "the 95 % interval is rliable's stratified bootstrap over runs (with one run "
+               "on each side it is the point). The IQM column above is rliable's too: the "
+               "25 % trimmed mean with a stratified bootstrap CI over runs (a group: its "
+               "seeds x loads).", ""]
+        md += [poi, ""]
+    if _groups(summary):
+        md += ["Learned policies of one training config are one row or column in every "
+               "table of this report (mean over training seeds, Student-t 95 % CI over the "
+               "seeds); the same tables per model seed are in "
+               "[per_seed.md](per_seed.md).", ""]
 
     md += ["## J_v per signal (paper Table 3 layout)", ""]
     md += ["J_v = mean |K| over the run (eq. 23; lower is better). The paper's columns "
@@ -568,19 +701,37 @@ def render_report(out_dir: Path | str) -> str:
     return "\n".join(md).rstrip("\n") + "\n"
 
 
-def write_report(out_dir: Path | str) -> Path:
-    """Write ``out_dir/report.md`` atomically and return its path.
-
-    Reads ``out_dir/summary.json`` (FileNotFoundError naming it when missing, ValueError
-    when malformed) and ``out_dir/episodes.csv`` if present. The text goes to a
-    temporary file in ``out_dir`` that replaces ``report.md`` in one
-    :func:`os.replace`, so a reader never sees a half-written report and no temporary
-    file is left behind, even on error.
-    """
+def render_per_seed(out_dir: Path | str) -> str:
+    """The text of ``per_seed.md``: the report's tables with one row or column per policy
+    (each model seed its own), for runs with groups of learned policies."""
     out_dir = Path(out_dir)
-    text = render_report(out_dir)
-    target = out_dir / "report.md"
-    fd, tmp_name = tempfile.mkstemp(prefix=".report.", suffix=".md.tmp", dir=out_dir)
+    summary = load_summary(out_dir)
+    episodes = read_episodes(out_dir)
+    md = ["# washenv evaluation: per model seed", "",
+          f"Output directory: `{out_dir.name}`. The tables of [report.md](report.md) with "
+          "every policy, each training seed of a learned config, as its own row or column; "
+          "intervals over the evaluation episodes.", ""]
+    headline = format_headline_table(summary, grouped=False)
+    if headline is not None:
+        md += ["## Headline score (lower is better)", "", headline, ""]
+    poi = format_probability_table(summary, grouped=False)
+    if poi is not None:
+        md += ["## P(X < baseline) on the same loads", "", poi, ""]
+    md += ["## J_v per signal (paper Table 3 layout)", "",
+           format_table(summary, grouped=False), ""]
+    imp = format_improvement_table(summary, grouped=False)
+    if imp is not None:
+        md += ["## Improvement of J_v over uncontrolled (paper Table 4 layout)", "", imp, ""]
+    md += ["## J_omega (eq. 22)", "", format_j_omega_table(summary, grouped=False), ""]
+    md += ["## Ground truth", "", format_ground_truth_table(summary, grouped=False), ""]
+    md += ["## Unstable episodes", "", format_unstable_table(summary, episodes, grouped=False),
+           ""]
+    return "\n".join(md).rstrip("\n") + "\n"
+
+
+def _write_atomic(target: Path, text: str) -> None:
+    fd, tmp_name = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=".md.tmp",
+                                    dir=target.parent)
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
             fh.write(text)
@@ -594,4 +745,22 @@ def write_report(out_dir: Path | str) -> Path:
         except FileNotFoundError:
             pass
         raise
+
+
+def write_report(out_dir: Path | str) -> Path:
+    """Write ``out_dir/report.md`` atomically and return its path.
+
+    Reads ``out_dir/summary.json`` (FileNotFoundError naming it when missing, ValueError
+    when malformed) and ``out_dir/episodes.csv`` if present. The text goes to a
+    temporary file in ``out_dir`` that replaces ``report.md`` in one
+    :func:`os.replace`, so a reader never sees a half-written report and no temporary
+    file is left behind, even on error. When the summary has groups of learned policies,
+    ``out_dir/per_seed.md`` (:func:`render_per_seed`) is written the same way.
+    """
+    out_dir = Path(out_dir)
+    text = render_report(out_dir)
+    target = out_dir / "report.md"
+    if _groups(load_summary(out_dir)):
+        _write_atomic(out_dir / "per_seed.md", render_per_seed(out_dir))
+    _write_atomic(target, text)
     return target

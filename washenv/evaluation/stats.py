@@ -15,14 +15,25 @@ NaN (and inf) are refused, never averaged: an unstable episode (the simulation b
 the tub struck the cabinet) has no meaningful metric value. Filter such episodes out
 before calling and report their count beside the statistics.
 
-Numpy (scipy only for :func:`t_interval`'s quantile); deterministic given the ``rng``
-(a Generator or an int seed; never the global RNG).
+Aggregates that rliable (Agarwal et al. 2021) implements come from rliable itself,
+imported inside the functions that need it (``import washenv`` never imports it): the
+IQM's stratified bootstrap interval (:func:`iqm_interval`,
+``rliable.library.get_interval_estimates`` with ``rliable.metrics.aggregate_iqm``), the
+probability of improvement (:func:`probability_of_lower`) and performance profiles
+(:func:`performance_profiles`). A score matrix is ``(runs, tasks)``: for a baseline the
+runs are its evaluation episodes (one per load) and there is one task; for a group of
+learned policies the runs are the training seeds and the tasks the loads.
+
+Everything else is numpy (scipy only for :func:`t_interval`'s quantile); deterministic
+given the ``rng`` (a Generator or an int seed). rliable's bootstraps draw from numpy's
+global RNG; it is seeded from ``rng`` for the call and restored afterwards.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
@@ -30,8 +41,9 @@ import numpy as np
 from washenv.metrics import improvement_percent
 from washenv.rng import as_rng
 
-__all__ = ["bootstrap_ci", "improvement_percent", "iqm", "iqm_bootstrap_ci", "per_seed_means",
-           "summarize", "t_interval"]
+__all__ = ["bootstrap_ci", "improvement_percent", "iqm", "iqm_bootstrap_ci", "iqm_interval",
+           "per_seed_means", "performance_profiles", "probability_of_lower", "summarize",
+           "t_interval"]
 
 ValuesBySeed = Mapping[int, Sequence[float]] | np.ndarray
 
@@ -149,16 +161,115 @@ def summarize(values_by_seed: ValuesBySeed, rng: np.random.Generator | int | Non
 
 def iqm_bootstrap_ci(means: np.ndarray, n_boot: int = 2000, confidence: float = 0.95,
                      rng: np.random.Generator | int | None = None) -> tuple[float, float]:
-    """Percentile bootstrap interval of the IQM of per-seed means (vectorised: each
-    resample is sorted and its middle half averaged, as :func:`iqm` does)."""
+    """rliable's percentile bootstrap interval of the IQM of per-seed means (the seeds are
+    the runs of a one-task score matrix; see :func:`iqm_interval`)."""
     m = _finite_array(means, "iqm_bootstrap_ci").ravel()
-    n = m.size
-    idx = _as_rng(rng).integers(0, n, size=(int(n_boot), n))
-    cut = int(0.25 * n)
-    stats = np.sort(m[idx], axis=1)[:, cut:n - cut].mean(axis=1)
-    alpha = (1.0 - confidence) / 2.0
-    low, high = np.quantile(stats, [alpha, 1.0 - alpha])
-    return float(low), float(high)
+    _, low, high = iqm_interval(m[:, None], n_boot, confidence, rng)
+    return low, high
+
+
+@contextmanager
+def _global_numpy_seed(rng: np.random.Generator | int | None) -> Iterator[None]:
+    """rliable's StratifiedBootstrap draws its indices from numpy's global RNG: seed it from
+    ``rng`` for the call, then put the caller's global state back."""
+    state = np.random.get_state()
+    np.random.seed(int(_as_rng(rng).integers(0, 2**31 - 1)))
+    try:
+        yield
+    finally:
+        np.random.set_state(state)
+
+
+def _score_matrix(scores: Any, what: str) -> np.ndarray:
+    m = _finite_array(scores, what)
+    if m.ndim != 2 or m.shape[0] == 0 or m.shape[1] == 0:
+        raise ValueError(f"{what}: a score matrix must be (runs, tasks) and non-empty, "
+                         f"got shape {m.shape}")
+    return m
+
+
+def iqm_interval(scores: Any, n_boot: int = 2000, confidence: float = 0.95,
+                 rng: np.random.Generator | int | None = None) -> tuple[float, float, float]:
+    """(IQM, low, high) of a ``(runs, tasks)`` score matrix: ``rliable.metrics.aggregate_iqm``
+    (the 25 % trimmed mean of all runs and tasks) with rliable's stratified bootstrap
+    percentile interval (runs resampled within each task,
+    ``rliable.library.get_interval_estimates``). With one run there is nothing to
+    resample and the interval is the point."""
+    from rliable import library, metrics
+
+    m = _score_matrix(scores, "iqm_interval")
+    if m.shape[0] == 1:
+        point = float(metrics.aggregate_iqm(m))
+        return point, point, point
+    with _global_numpy_seed(rng):
+        points, intervals = library.get_interval_estimates(
+            {"x": m}, lambda s: np.array([metrics.aggregate_iqm(s)]), reps=int(n_boot),
+            confidence_interval_size=confidence)
+    return float(points["x"][0]), float(intervals["x"][0, 0]), float(intervals["x"][1, 0])
+
+
+def _probability_greater(x: np.ndarray, y: np.ndarray) -> float:
+    """``rliable.metrics.probability_of_improvement(x, y)`` (P(X > Y) per task, from the
+    Mann-Whitney U statistic, 0.5 where the two columns are equal, averaged over tasks),
+    vectorised for the bootstrap: rliable's own calls scipy once per task and resample,
+    2000 x 12 times for a 12-load interval. A test checks the two agree."""
+    gt = (x[:, None, :] > y[None, :, :]).mean(axis=(0, 1))
+    eq = (x[:, None, :] == y[None, :, :]).mean(axis=(0, 1))
+    p = gt + 0.5 * eq
+    if x.shape[0] == y.shape[0]:
+        p = np.where(np.all(x == y, axis=0), 0.5, p)
+    return float(p.mean())
+
+
+def probability_of_lower(x: Any, y: Any, n_boot: int = 2000, confidence: float = 0.95,
+                         rng: np.random.Generator | int | None = None) -> dict[str, Any]:
+    """P(X < Y) for costs (lower is better): the probability that a run of X scores lower
+    than a run of Y on the same task, averaged over tasks; ties count half. It is rliable's
+    probability of improvement of X over Y on the negated scores,
+    ``rliable.metrics.probability_of_improvement(-x, -y)``, with rliable's stratified
+    independent bootstrap interval (each side's runs resampled within each task).
+
+    ``x`` and ``y`` are ``(runs, tasks)`` with the same tasks in the same order. With one
+    run on each side there is nothing to resample and the interval is the point.
+    Returns ``p``, ``ci_low``, ``ci_high``, ``n_tasks``, ``n_runs_x``, ``n_runs_y``.
+    """
+    from rliable import library, metrics
+
+    a = -_score_matrix(x, "probability_of_lower: x")
+    b = -_score_matrix(y, "probability_of_lower: y")
+    if a.shape[1] != b.shape[1]:
+        raise ValueError(f"probability_of_lower: x has {a.shape[1]} tasks, y {b.shape[1]}; "
+                         "both must be scored on the same tasks")
+    p = float(metrics.probability_of_improvement(a, b))
+    low = high = p
+    if a.shape[0] > 1 or b.shape[0] > 1:
+        with _global_numpy_seed(rng):
+            _, intervals = library.get_interval_estimates(
+                {"p": [a, b]}, lambda s, t: np.array([_probability_greater(s, t)]),
+                reps=int(n_boot), confidence_interval_size=confidence)
+        low, high = float(intervals["p"][0, 0]), float(intervals["p"][1, 0])
+    return {"p": p, "ci_low": low, "ci_high": high, "n_tasks": int(a.shape[1]),
+            "n_runs_x": int(a.shape[0]), "n_runs_y": int(b.shape[0])}
+
+
+def performance_profiles(score_dict: Mapping[str, Any], taus: Any,
+                         n_boot: int = 500, confidence: float = 0.95,
+                         rng: np.random.Generator | int | None = None
+                         ) -> dict[str, dict[str, list[float]]]:
+    """Performance profiles of costs: for each threshold tau, the fraction of all runs and
+    tasks scoring below tau, with rliable's stratified bootstrap band
+    (``rliable.library.create_performance_profile`` on the negated scores and
+    thresholds). Returns ``{name: {"fraction", "ci_low", "ci_high"}}`` over ``taus``."""
+    from rliable import library
+
+    neg = {k: -_score_matrix(v, f"performance_profiles[{k!r}]") for k, v in score_dict.items()}
+    tau = -np.asarray(taus, dtype=float)
+    with _global_numpy_seed(rng):
+        profiles, cis = library.create_performance_profile(
+            neg, tau, reps=int(n_boot), confidence_interval_size=confidence)
+    return {k: {"fraction": [float(v) for v in profiles[k]],
+                "ci_low": [float(v) for v in cis[k][0]],
+                "ci_high": [float(v) for v in cis[k][1]]} for k in neg}
 
 
 def t_interval(values: list[float]) -> dict[str, Any]:

@@ -10,6 +10,20 @@ and its paired difference from ``rule`` on the same episodes are added, and
 ``ended_early``: 100 for an episode the env terminated (walked, lift-off, tub strike),
 else 0, so its mean is the percentage of episodes ended early. An episode's ground truth
 stops accumulating where it ends, so slip and lift-off compare fairly only beside it.
+
+Aggregates of the headline score (a cost: lower is better) come from rliable
+(:mod:`washenv.evaluation.stats`), with the replication unit of each kind of policy: a
+baseline's runs are its evaluation episodes (one per load), a group's runs its training
+seeds, its score matrix seeds x loads.
+
+- ``policies[p]["headline"]["iqm", "iqm_ci_low", "iqm_ci_high"]`` and
+  ``groups[g]["headline_iqm"]``: the IQM with rliable's stratified bootstrap 95 % CI;
+- ``probability_of_improvement[X][B]``: for every policy and group X and every baseline
+  B, P(X < B): the probability that a run of X scores a lower (better) headline than a
+  run of B on the same load, averaged over the loads both ran (rliable's probability of
+  improvement on the negated costs), with its bootstrap CI; above 0.5: X tends to beat B;
+- ``performance_profile``: for each threshold tau, the fraction of runs x loads whose
+  headline is below tau, per group and per policy in no group, with bootstrap bands.
 """
 
 from __future__ import annotations
@@ -23,7 +37,13 @@ import numpy as np
 
 from washenv import metrics
 from washenv.evaluation.harness import METRIC_COLUMNS
-from washenv.evaluation.stats import summarize, t_interval
+from washenv.evaluation.stats import (
+    iqm_interval,
+    performance_profiles,
+    probability_of_lower,
+    summarize,
+    t_interval,
+)
 from washenv.io import atomic_write_text
 
 BOOT_SEED = 12345  # the bootstrap's own stream: the same rows give the same CIs
@@ -145,6 +165,20 @@ def build_groups(stable: dict[str, list[dict[str, Any]]]) -> dict[str, Any]:
         for col in (*METRIC_COLUMNS, *DERIVED_COLUMNS):
             means = [float(np.mean([float(r[col]) for r in stable[p]])) for p in policies]
             entry["metrics"][col] = t_interval(means)
+        if unc := {(r["load"], r["seed"]): r for r in stable.get("uncontrolled", [])}:
+            entry["improvement_vs_uncontrolled"] = {}
+            for sig in metrics.SIGNALS:
+                col = f"J_v_{sig}"
+                per_seed = []
+                for p in policies:
+                    pairs = [(float(r[col]), float(unc[(r["load"], r["seed"])][col]))
+                             for r in stable[p] if (r["load"], r["seed"]) in unc]
+                    if pairs:
+                        per_seed.append(metrics.improvement_percent(
+                            float(np.mean([c for c, _ in pairs])),
+                            float(np.mean([u for _, u in pairs]))))
+                if len(per_seed) == len(policies):
+                    entry["improvement_vs_uncontrolled"][sig] = t_interval(per_seed)
         if rule:
             diffs = []
             for p in policies:
@@ -201,7 +235,98 @@ def build_summary(rows: list[dict[str, Any]], config: dict[str, Any]) -> dict[st
     groups = build_groups(stable)
     if groups:
         summary["groups"] = groups
+    add_rliable_aggregates(summary, stable, groups, rng)
     return summary
+
+
+STATISTICS_NOTE = {
+    "headline": "a cost: lower is better",
+    "replication_unit": "baselines and other single policies: their evaluation episodes "
+                        "(one per load); groups: training seeds (score matrix seeds x loads)",
+    "iqm": "rliable.metrics.aggregate_iqm with rliable.library.get_interval_estimates "
+           "(stratified percentile bootstrap over runs, 95 %)",
+    "probability_of_improvement": "P(X < Y): a run of X scores a lower (better) headline "
+                                  "than a run of Y on the same load, averaged over loads; "
+                                  "rliable.metrics.probability_of_improvement on the "
+                                  "negated scores; > 0.5: X tends to beat Y; one run on "
+                                  "each side: the interval is the point",
+    "performance_profile": "fraction of runs x loads with headline < tau "
+                           "(rliable.library.create_performance_profile on negated scores)",
+}
+
+
+def _per_load(rows: list[dict[str, Any]], col: str = HEADLINE) -> dict[str, float]:
+    """The mean of ``col`` per load over the finite rows, in the rows' load order."""
+    out: dict[str, list[float]] = {}
+    for r in rows:
+        v = float(r[col])
+        if math.isfinite(v):
+            out.setdefault(r["load"], []).append(v)
+    return {k: float(np.mean(v)) for k, v in out.items()}
+
+
+def _matrix(runs: list[dict[str, float]], loads: list[str]) -> np.ndarray:
+    return np.array([[run[ld] for ld in loads] for run in runs], dtype=float)
+
+
+def _common_loads(*sides: list[dict[str, float]]) -> list[str]:
+    runs = [run for side in sides for run in side]
+    if not runs:
+        return []
+    return [ld for ld in runs[0] if all(ld in run for run in runs)]
+
+
+def add_rliable_aggregates(summary: dict[str, Any], stable: dict[str, list[dict[str, Any]]],
+                           groups: dict[str, Any], rng: np.random.Generator) -> None:
+    """The headline score's rliable aggregates (module docstring): group IQMs,
+    P(improvement) of every policy and group over every baseline, performance profiles."""
+    runs: dict[str, list[dict[str, float]]] = {}  # per load, one dict per run
+    for p, rows in stable.items():
+        if (by_load := _per_load(rows)):
+            runs[p] = [by_load]
+    for label, g in groups.items():
+        members = [_per_load(stable[p]) for p in g["policies"]]
+        loads = _common_loads(members)
+        if not loads:
+            continue
+        runs[label] = members
+        iqm, lo, hi = iqm_interval(_matrix(members, loads), N_BOOT, rng=rng)
+        g["headline_iqm"] = {"iqm": iqm, "iqm_ci_low": lo, "iqm_ci_high": hi,
+                             "n_runs": len(members), "n_tasks": len(loads)}
+    baselines = [b for b in BASELINES if b in runs]
+    poi: dict[str, dict[str, Any]] = {}
+    for x, x_runs in runs.items():
+        for b in baselines:
+            if b == x:
+                continue
+            loads = _common_loads(x_runs, runs[b])
+            if loads:
+                poi.setdefault(x, {})[b] = probability_of_lower(
+                    _matrix(x_runs, loads), _matrix(runs[b], loads), N_BOOT, rng=rng)
+    if poi:
+        summary["probability_of_improvement"] = poi
+    grouped = {m for g in groups.values() for m in g["policies"]}
+    profile_scores: dict[str, np.ndarray] = {}
+    for label in groups:
+        if label in runs:
+            profile_scores[label] = _matrix(runs[label], _common_loads(runs[label]))
+    for p, rows in stable.items():
+        vals = [float(r[HEADLINE]) for r in rows if math.isfinite(float(r[HEADLINE]))]
+        if p not in grouped and vals:
+            means = [float(np.mean(v)) for _, v in sorted(_by_seed(
+                [r for r in rows if math.isfinite(float(r[HEADLINE]))], HEADLINE).items())]
+            profile_scores[p] = np.array(means)[:, None]
+    if profile_scores:
+        cells = np.concatenate([m.ravel() for m in profile_scores.values()])
+        lo, hi = float(cells.min()), float(cells.max())
+        # Headline scores span orders of magnitude across loads: log-spaced thresholds.
+        scale = "log" if lo > 0 else "linear"
+        taus = (np.geomspace(0.98 * lo, 1.02 * hi, 60) if scale == "log"
+                else np.linspace(lo, hi + 1e-9 + 0.02 * (hi - lo), 60))
+        summary["performance_profile"] = {
+            "metric": HEADLINE, "tau": [float(t) for t in taus], "tau_scale": scale,
+            "profiles": performance_profiles(profile_scores, taus, rng=rng)}
+    summary["statistics"] = STATISTICS_NOTE
 
 
 def write_summary(out: Path, rows: list[dict[str, Any]], config: dict[str, Any]) -> Path:

@@ -54,6 +54,12 @@ class StepMotor:
                                  "actuator.per_side = true")
         self._pending.append((t + self.params.latency_s, left, right))
 
+    def idle_through(self, t_end: float) -> bool:
+        """True when the levels cannot change before ``t_end``: both sides at their
+        targets and no command acting by then."""
+        return (self.level == self.target
+                and (not self._pending or self._pending[0][0] > t_end + 1e-12))
+
     def update(self, t: float) -> tuple[int, int]:
         """Advance the motor to time ``t`` and return the current (left, right) levels."""
         pending = self._pending

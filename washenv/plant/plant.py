@@ -10,6 +10,8 @@ and the IMU's biases).
 from __future__ import annotations
 
 import math
+import os
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -18,7 +20,7 @@ import pybullet as pb
 
 from washenv.loads import LoadSpec
 from washenv.params import MachineParams
-from washenv.plant import kernel
+from washenv.plant import capi, kernel, stepper
 from washenv.plant.actuator import StepMotor
 from washenv.plant.kernel import quat_to_mat
 from washenv.plant.kinematics import Quat, Vec, cross, rot, rot_t
@@ -28,6 +30,10 @@ from washenv.plant.world import WorldIds, build_world
 from washenv.profiles import SpinProfile
 from washenv.sensors import Imu, ImuSample
 
+#: The inner step loop: "compiled" (numba over Bullet's C API, stepper.py) or "python"
+#: (pybullet's Python API, for debugging); the environment variable sets the default.
+STEP_LOOPS = ("compiled", "python")
+STEP_LOOP_ENV = "WASHENV_STEP_LOOP"
 SETTLE_SECONDS = 1.5
 SETTLE_DAMPING = (2000.0, 100.0)  # N s/m, N m s/rad: about critical for the 3-7 Hz modes
 
@@ -48,9 +54,20 @@ class PlantState:
     imu_samples: list[ImuSample] = field(default_factory=list)
 
 
+def resolve_step_loop(step_loop: str | None) -> str:
+    """``step_loop``, else $WASHENV_STEP_LOOP, else "compiled"; ValueError otherwise."""
+    value = step_loop if step_loop is not None else os.environ.get(STEP_LOOP_ENV, "compiled")
+    if value not in STEP_LOOPS:
+        source = "step_loop" if step_loop is not None else f"${STEP_LOOP_ENV}"
+        raise ValueError(f"{source} = {value!r}: must be one of {list(STEP_LOOPS)}")
+    return value
+
+
 class Plant:
     def __init__(self, params: MachineParams, load: LoadSpec,
-                 profile: SpinProfile, *, gui: bool = False) -> None:
+                 profile: SpinProfile, *, gui: bool = False,
+                 step_loop: str | None = None) -> None:
+        self.step_loop = resolve_step_loop(step_loop)
         self.params = params
         self.load = load
         self.profile = profile
@@ -72,6 +89,8 @@ class Plant:
             self._bump = kernel.new_bump_state()
             self._settle()
             self._saved_state = pb.saveState(physicsClientId=self.client)
+            if self.step_loop == "compiled":
+                self._init_compiled()
         except Exception:
             self.close()
             raise
@@ -159,6 +178,89 @@ class Plant:
     def advance(self, duration: float) -> PlantState:
         """Run ``duration`` seconds of physics (rounded to whole steps)."""
         n = max(1, int(round(duration / self.dt)))
+        if self.step_loop == "compiled":
+            return self._advance_compiled(n)
+        return self._advance_python(n)
+
+    def _init_compiled(self) -> None:
+        ids = self.ids
+        kw = {"physicsClientId": self.client}
+        try:
+            self._capi = capi.handle(self.client, ids.cabinet,
+                                     pb.getBasePositionAndOrientation(ids.cabinet, **kw)[0])
+            self._fn = capi.function_table()
+        except capi.CApiUnavailable as exc:
+            warnings.warn(f"the compiled step loop is unavailable ({exc}); using the "
+                          "interpreted one", RuntimeWarning, stacklevel=3)
+            self.step_loop = "python"
+            return
+        drum_u = pb.getJointInfo(ids.tub, ids.drum_joint, **kw)[4]
+        self._ids = np.array([ids.cabinet, ids.tub, ids.floor, drum_u], dtype=np.int64)
+        bps = self.profile.breakpoints
+        self._times = np.array([b[0] for b in bps])
+        self._rpms = np.array([b[1] for b in bps])
+        self._raw_arr, self._scratch, self._pointers, self._contact = stepper.new_buffers()
+        # The bench sets engine_clock to clock_gettime's address to time the engine step.
+        self.engine_clock = 0
+        self.engine_time_ns = np.zeros(1)
+
+    def _force_schedule(self, n: int) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int]]]:
+        """The damper force limits of the next n steps, and their levels: the motor is
+        advanced to each step's start time exactly as the interpreted loop does."""
+        motor, t, dt = self.motor, self.t, self.dt
+        if motor.idle_through(t + n * dt):
+            levels = motor.update(t)
+            f_left, f_right = self._force_limits(levels)
+            return np.full(n, f_left), np.full(n, f_right), [levels]
+        fl, fr, all_levels = np.empty(n), np.empty(n), []
+        for k in range(n):
+            levels = motor.update(t)
+            fl[k], fr[k] = self._force_limits(levels)
+            all_levels.append(levels)
+            t += dt
+        return fl, fr, all_levels
+
+    def _advance_compiled(self, n: int) -> PlantState:
+        sim = self.params.sim
+        f_left, f_right, levels = self._force_schedule(n)
+        raw = self._raw_arr
+        raw[:] = [v for part in self._raw for v in part]
+        gyro, accel = self._gyro_buf, self._accel_buf
+        new_samples: list[ImuSample] = []
+        t, row, done = self.t, self._buf_i, 0
+        while done < n:
+            k, code, t, row, speed2 = stepper.run_steps(
+                self._fn, self._capi, self._ids, n - done, t, self.dt, sim.gravity,
+                sim.max_body_speed ** 2, self.params.drum.motor_torque_limit,
+                sim.suspension_locked, sim.cabinet_fixed, f_left[done:], f_right[done:],
+                self._times, self._rpms, self.suspension.constants, self._geometry, self._out,
+                self._bump, self.truth.acc, gyro, accel, row, raw, self._scratch,
+                self._pointers, self._contact, self.engine_clock, self.engine_time_ns)
+            done += k
+            self.levels = levels[min(done, len(levels)) - 1]
+            if code == stepper.UNSTABLE:
+                self.t = t
+                raise PlantUnstable(
+                    f"body speed {math.sqrt(speed2) if speed2 == speed2 else speed2} m/s "
+                    f"exceeds sim.max_body_speed = {sim.max_body_speed} m/s at t = {t:.3f} s")
+            if code == stepper.API_ERROR:
+                self.t = t
+                raise PlantUnstable(f"Bullet's C API returned an unexpected status at t = "
+                                    f"{t:.3f} s (state or contact query failed)")
+            if code == stepper.IMU_SAMPLE:
+                new_samples.append(self.imu.process(gyro, accel))
+                row = 0
+        self.t = t
+        self.step_count += n
+        v = raw.tolist()
+        self._raw = ((v[0], v[1], v[2]), (v[3], v[4], v[5], v[6]), (v[7], v[8], v[9]),
+                     (v[10], v[11], v[12]), (v[13], v[14], v[15]), (v[16], v[17], v[18], v[19]),
+                     (v[20], v[21], v[22]), (v[23], v[24], v[25]))
+        self._buf_i = row
+        self.imu_samples.extend(new_samples)
+        return self.snapshot(new_samples)
+
+    def _advance_python(self, n: int) -> PlantState:
         new_samples: list[ImuSample] = []
         client = self.client
         ids = self.ids

@@ -12,6 +12,14 @@ Bodies:
   from the excursion and the clearance), carrying the drum on a revolute joint about x;
 - drum link: drum + laundry + unbalance lumps combined into one rigid link whose centre
   of mass and principal axes are computed here (fewer links keep the step cheap).
+
+What ``render`` draws are visual shapes only (no collision shape, no mass, no extra link,
+so the dynamics are the same with and without a camera): the floor; the cabinet as a
+frame of thin edges and a back panel (PyBullet's TinyRenderer ignores
+alpha, so solid panels would hide the tub); the springs and dampers as rods fixed to the
+cabinet along their design lines (static: the tub moves by millimetres); the IMU; the
+tub; the drum's front face with a stripe, and each unbalance lump as a red ball on that
+face at its radius and angle, sized by its mass, turning with the drum.
 """
 
 from __future__ import annotations
@@ -101,7 +109,11 @@ def build_world(client: int, params: MachineParams, load: LoadSpec,
                                  enableConeFriction=1, **kw)
 
     plane = pb.createCollisionShape(pb.GEOM_PLANE, **kw)
-    floor = pb.createMultiBody(0, plane, **kw)
+    # A plain visual box: the plane's default checkerboard costs 6 ms of texture per build.
+    floor_visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=(20.0, 20.0, 0.001),
+                                        visualFramePosition=(0, 0, -0.001),
+                                        rgbaColor=FLOOR_RGBA, **kw)
+    floor = pb.createMultiBody(0, plane, floor_visual, **kw)
     pb.changeDynamics(floor, -1, lateralFriction=1.0, rollingFriction=0.0,
                       spinningFriction=0.0, restitution=0.0, **kw)
 
@@ -111,10 +123,8 @@ def build_world(client: int, params: MachineParams, load: LoadSpec,
     feet_centres = [(sx * fx, sy * fy, fr - cab.com_height) for sx in (1, -1) for sy in (1, -1)]
     feet_shape = pb.createCollisionShapeArray(
         [pb.GEOM_SPHERE] * 4, radii=[fr] * 4, collisionFramePositions=feet_centres, **kw)
-    half = (cab.depth / 2, cab.width / 2, cab.height / 2)
-    cab_visual = pb.createVisualShape(
-        pb.GEOM_BOX, halfExtents=half, rgbaColor=(0.92, 0.92, 0.95, 0.35),
-        visualFramePosition=(0, 0, cab.height / 2 - cab.com_height), **kw)
+    tub_com = (tub_p.center_x, 0.0, tub_p.center_height)
+    cab_visual = _create_visuals(client, cabinet_visuals(params, cab_com, tub_com))
     cab_mass = 0.0 if sim.cabinet_fixed else cab.mass
     cabinet = pb.createMultiBody(cab_mass, feet_shape, cab_visual, basePosition=cab_com, **kw)
     pb.changeDynamics(cabinet, -1, localInertiaDiagonal=cab.principal_inertia(),
@@ -123,20 +133,27 @@ def build_world(client: int, params: MachineParams, load: LoadSpec,
                       contactStiffness=cab.foot_stiffness, contactDamping=cab.foot_damping,
                       **kw)
 
-    tub_com = (tub_p.center_x, 0.0, tub_p.center_height)
     drum = drum_mass_properties(params, load)
-    tub_visual = pb.createVisualShape(pb.GEOM_CYLINDER, radius=tub_p.outer_radius,
-                                      length=tub_p.length, rgbaColor=(0.55, 0.57, 0.6, 1),
-                                      visualFrameOrientation=pb.getQuaternionFromEuler(
-                                          (0, math.pi / 2, 0)), **kw)
-    lump_visual = pb.createVisualShape(pb.GEOM_SPHERE, radius=0.03, rgbaColor=(0.8, 0.1, 0.1, 1),
-                                       **kw)
+    tub_visual = _create_visuals(client, [Visual(
+        pb.GEOM_CYLINDER, TUB_RGBA, orientation=ALONG_X, radius=tub_p.outer_radius,
+        length=tub_p.length)])
+    face_x = tub_p.length / 2 + 0.002  # the drum's face, just proud of the tub's front
+    drum_visual = _create_visuals(client, [
+        Visual(pb.GEOM_CYLINDER, DRUM_RGBA, (face_x, 0, 0), ALONG_X,
+               radius=params.drum.radius, length=0.004),
+        Visual(pb.GEOM_BOX, STRIPE_RGBA, (face_x + 0.003, 0, params.drum.radius / 2),
+               half_extents=(0.001, 0.012, params.drum.radius / 2))])
+    lump_visuals = [
+        _create_visuals(client, [Visual(
+            pb.GEOM_SPHERE, LUMP_RGBA, (face_x + 0.004 - pos[0], 0, 0),
+            radius=0.02 * (m / 0.5) ** (1 / 3) + 0.01)])
+        for m, pos in zip(drum.lump_masses, drum.lump_positions, strict=True)]
     n_lumps = len(drum.lump_masses)
     tub = pb.createMultiBody(
         tub_p.mass, -1, tub_visual, basePosition=tub_com,
         linkMasses=[drum.mass, *drum.lump_masses],
         linkCollisionShapeIndices=[-1] * (1 + n_lumps),
-        linkVisualShapeIndices=[-1] + [lump_visual] * n_lumps,
+        linkVisualShapeIndices=[drum_visual, *lump_visuals],
         linkPositions=[(0, 0, 0), *drum.lump_positions],
         linkOrientations=[(0, 0, 0, 1)] * (1 + n_lumps),
         linkInertialFramePositions=[(0, 0, 0)] * (1 + n_lumps),
@@ -174,6 +191,116 @@ def build_world(client: int, params: MachineParams, load: LoadSpec,
     imu_local = (ip[0] - cab_com[0], ip[1] - cab_com[1], ip[2] - cab_com[2])
     return WorldIds(client, floor, cabinet, tub, 0, feet_local, cab_com, tub_com, imu_local,
                     drum, lock)
+
+
+# ---------------------------------------------------------------- visual shapes
+FLOOR_RGBA = (0.78, 0.76, 0.72, 1.0)
+CABINET_RGBA = (0.93, 0.93, 0.96, 0.4)  # alpha: seen in the GUI, ignored by TinyRenderer
+PANEL_RGBA = (0.80, 0.82, 0.86, 1.0)
+SPRING_RGBA = (0.95, 0.65, 0.10, 1.0)
+DAMPER_BODY_RGBA = (0.10, 0.35, 0.75, 1.0)
+DAMPER_ROD_RGBA = (0.75, 0.78, 0.82, 1.0)
+IMU_RGBA = (0.10, 0.70, 0.20, 1.0)
+TUB_RGBA = (0.52, 0.55, 0.60, 1.0)
+DRUM_RGBA = (0.22, 0.24, 0.28, 1.0)
+STRIPE_RGBA = (0.90, 0.90, 0.90, 1.0)
+LUMP_RGBA = (0.85, 0.10, 0.10, 1.0)
+ALONG_X = (0.0, math.sqrt(0.5), 0.0, math.sqrt(0.5))  # turns a cylinder's z axis onto x
+EDGE = 0.008  # half thickness of the cabinet's frame edges (m)
+MAX_VISUALS = 16  # shapes per createVisualShapeArray call
+
+
+@dataclass(frozen=True)
+class Visual:
+    """One visual-only shape in a body's frame (PyBullet quaternion order x, y, z, w)."""
+
+    shape: int
+    rgba: tuple[float, float, float, float]
+    position: Vec = (0.0, 0.0, 0.0)
+    orientation: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
+    half_extents: Vec = (0.0, 0.0, 0.0)
+    radius: float = 0.0
+    length: float = 0.0
+
+
+def _create_visuals(client: int, visuals: list[Visual]) -> int:
+    if not 1 <= len(visuals) <= MAX_VISUALS:  # PyBullet 3.2.7 segfaults beyond 16
+        raise ValueError(f"{len(visuals)} visual shapes: PyBullet takes 1 to {MAX_VISUALS}")
+    return pb.createVisualShapeArray(
+        [v.shape for v in visuals], radii=[v.radius for v in visuals],
+        halfExtents=[v.half_extents for v in visuals], lengths=[v.length for v in visuals],
+        visualFramePositions=[v.position for v in visuals],
+        visualFrameOrientations=[v.orientation for v in visuals],
+        rgbaColors=[v.rgba for v in visuals], physicsClientId=client)
+
+
+def _rod(a: Vec, b: Vec, radius: float, rgba: tuple[float, float, float, float]) -> Visual:
+    """A cylinder from ``a`` to ``b``."""
+    d = (b[0] - a[0], b[1] - a[1], b[2] - a[2])
+    length = math.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
+    ux, uy, uz = (c / length for c in d)
+    # the rotation taking z onto u: axis z x u = (-uy, ux, 0), angle acos(uz)
+    s = math.hypot(ux, uy)
+    if s < 1e-12:
+        quat = (0.0, 0.0, 0.0, 1.0) if uz > 0 else (1.0, 0.0, 0.0, 0.0)
+    else:
+        half = math.acos(max(-1.0, min(1.0, uz))) / 2
+        k = math.sin(half) / s
+        quat = (-uy * k, ux * k, 0.0, math.cos(half))
+    mid = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2)
+    return Visual(pb.GEOM_CYLINDER, rgba, mid, quat, radius=radius, length=length)
+
+
+def suspension_lines(params: MachineParams, tub_com: Vec) -> list[tuple[str, Vec, Vec]]:
+    """(name, cabinet anchor, tub anchor) of each spring and damper at the design pose,
+    machine frame: the anchors suspension.Suspension resolves."""
+    sp, dp = params.spring, params.damper
+    cx = tub_com[0]
+    reach = (dp.tub_anchor_z - dp.cabinet_anchor_z) / math.tan(math.radians(dp.angle_deg))
+    lines = []
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        lines.append((f"spring_{side}", (cx, sign * sp.cabinet_anchor_y, sp.cabinet_anchor_z),
+                      (cx, sign * sp.tub_anchor_y, sp.tub_anchor_z)))
+        lines.append((f"damper_{side}",
+                      (cx, sign * (dp.tub_anchor_y + reach), dp.cabinet_anchor_z),
+                      (cx, sign * dp.tub_anchor_y, dp.tub_anchor_z)))
+    return lines
+
+
+def cabinet_visuals(params: MachineParams, cab_com: Vec, tub_com: Vec) -> list[Visual]:
+    """The cabinet's visual shapes, in its centre-of-mass frame (at most 16: no feet, which
+    are 12 mm spheres)."""
+    cab = params.cabinet
+    hx, hy, h = cab.depth / 2, cab.width / 2, cab.height
+    z0 = -cab.com_height  # the cabinet's bottom, COM frame
+
+    def local(p: Vec) -> Vec:
+        return (p[0] - cab_com[0], p[1] - cab_com[1], p[2] - cab_com[2])
+
+    # The back panel, then the frame's other 8 edges (the panel covers the back 4).
+    out = [Visual(pb.GEOM_BOX, PANEL_RGBA, (-hx + EDGE, 0, z0 + h / 2),
+                  half_extents=(EDGE, hy, h / 2))]
+    for y in (-hy, hy):
+        for z in (z0 + EDGE, z0 + h - EDGE):
+            out.append(Visual(pb.GEOM_BOX, CABINET_RGBA, (0, y, z), half_extents=(hx, EDGE, EDGE)))
+        out.append(Visual(pb.GEOM_BOX, CABINET_RGBA, (hx - EDGE, y, z0 + h / 2),
+                          half_extents=(EDGE, EDGE, h / 2)))
+    for z in (z0 + EDGE, z0 + h - EDGE):
+        out.append(Visual(pb.GEOM_BOX, CABINET_RGBA, (hx - EDGE, 0, z),
+                          half_extents=(EDGE, hy, EDGE)))
+    for name, a, b in suspension_lines(params, tub_com):
+        a, b = local(a), local(b)
+        if name.startswith("spring"):
+            out.append(_rod(a, b, 0.013, SPRING_RGBA))
+        else:  # the damper's body on the cabinet, its rod up to the tub
+            mid = tuple(a[i] + 0.55 * (b[i] - a[i]) for i in range(3))
+            out.append(_rod(a, mid, 0.022, DAMPER_BODY_RGBA))  # type: ignore[arg-type]
+            out.append(_rod(mid, b, 0.009, DAMPER_ROD_RGBA))  # type: ignore[arg-type]
+    imu = local(params.imu.position)
+    out.append(Visual(pb.GEOM_BOX, IMU_RGBA, (imu[0] - 0.01, imu[1], imu[2]),
+                      half_extents=(0.01, 0.02, 0.015)))
+    assert len(out) <= MAX_VISUALS
+    return out
 
 
 def _check_inertia(client: int, body: int, link: int, expected) -> None:

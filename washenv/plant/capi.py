@@ -1,0 +1,202 @@
+"""Bullet's client C API, reached from compiled code on pybullet's own clients.
+
+The ``pybullet`` extension module is a build of Bullet with its client C API
+(``PhysicsClientC_API.h``) exported from the same shared object: ``nm -D`` lists
+``b3SubmitClientCommandAndWaitStatus``, ``b3InitStepSimulationCommand``, ... So the
+inner step loop can run in numba against the very world that ``washenv.plant.world``
+built through pybullet's Python API, with no second world to keep in step:
+
+- the C handle of a pybullet client id is entry ``id`` of pybullet's static array
+  ``sPhysicsClients1``; its address is read from the module's ELF symbol table (a
+  local symbol, present in the wheel), relative to an exported symbol's address;
+- functions are called through their addresses with :func:`call_i64`,
+  :func:`call_i32` and :func:`call_void`, numba intrinsics that cast an int64 to a
+  function pointer of the arguments' types. Addresses are runtime data, so the
+  compiled loop stays cacheable across processes (ASLR moves them every run).
+
+C ``int`` arguments are passed as ``np.int32``, pointers and handles as ``np.int64``,
+``double`` as ``float``. :func:`handle` checks the handle it finds before handing it
+out; :class:`CApiUnavailable` says why when it cannot (the caller then falls back to
+the interpreted loop).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import functools
+import struct
+from typing import Any
+
+import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.core.extending import intrinsic
+
+# Functions the step loop calls, in the order of the address table (FN_* below).
+FUNCTIONS = (
+    "b3SubmitClientCommandAndWaitStatus",
+    "b3InitStepSimulationCommand",
+    "b3RequestActualStateCommandInit",
+    "b3GetStatusActualState",
+    "b3ApplyExternalForceCommandInit",
+    "b3ApplyExternalForce",
+    "b3ApplyExternalTorque",
+    "b3InitRequestContactPointInformation",
+    "b3SetContactFilterBodyA",
+    "b3SetContactFilterBodyB",
+    "b3GetContactPointInformation",
+    "b3JointControlCommandInit2",
+    "b3JointControlSetDesiredVelocity",
+    "b3JointControlSetKd",
+    "b3JointControlSetMaximumForce",
+    "b3GetStatusType",
+)
+(FN_SUBMIT, FN_STEP_INIT, FN_STATE_INIT, FN_GET_STATE, FN_FORCE_INIT, FN_APPLY_FORCE,
+ FN_APPLY_TORQUE, FN_CONTACT_INIT, FN_FILTER_A, FN_FILTER_B, FN_GET_CONTACTS,
+ FN_JOINT_INIT, FN_JOINT_VELOCITY, FN_JOINT_KD, FN_JOINT_MAX_FORCE,
+ FN_STATUS_TYPE) = range(len(FUNCTIONS))
+
+# SharedMemoryPublic.h
+EF_WORLD_FRAME = 2
+CONTROL_MODE_VELOCITY = 0
+CMD_ACTUAL_STATE_UPDATE_COMPLETED = 21
+CMD_CONTACT_POINT_INFORMATION_COMPLETED = 39
+# struct b3ContactPointData as doubles: five ints padded to 24 bytes, then 19 doubles.
+CONTACT_STRIDE = 22
+CONTACT_POSITION_ON_A = 3
+CONTACT_NORMAL_ON_B = 9
+CONTACT_NORMAL_FORCE = 13
+CONTACT_FRICTION_1 = 14
+CONTACT_FRICTION_2 = 15
+CONTACT_FRICTION_DIR_1 = 16
+CONTACT_FRICTION_DIR_2 = 19
+
+_CLIENTS_SYMBOL = "sPhysicsClients1"
+_ANCHOR_SYMBOL = "b3ConnectPhysicsDirect"
+MAX_CLIENTS = 1024  # pybullet's MAX_PHYSICS_CLIENTS
+
+
+class CApiUnavailable(RuntimeError):
+    """Bullet's C API cannot be reached from this pybullet build."""
+
+
+def _elf_symbols(path: str, names: set[str]) -> dict[str, int]:
+    """Values of the named symbols in an ELF64 shared object (symtab and dynsym)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    if data[:4] != b"\x7fELF" or data[4] != 2 or data[5] != 1:
+        raise CApiUnavailable(f"{path}: not a little-endian ELF64 shared object")
+    shoff, = struct.unpack_from("<Q", data, 0x28)
+    shentsize, shnum = struct.unpack_from("<HH", data, 0x3A)
+    sections = [struct.unpack_from("<IIQQQQIIQQ", data, shoff + i * shentsize)
+                for i in range(shnum)]
+    found: dict[str, int] = {}
+    for _, kind, _, _, offset, size, link, _, _, _ in sections:
+        if kind not in (2, 11):  # SHT_SYMTAB, SHT_DYNSYM
+            continue
+        strtab = sections[link][4]
+        for i in range(size // 24):
+            st_name, _, _, _, value, _ = struct.unpack_from("<IBBHQQ", data, offset + 24 * i)
+            end = data.index(b"\0", strtab + st_name)
+            name = data[strtab + st_name:end].decode(errors="replace")
+            if name in names and value:
+                found[name] = value
+    return found
+
+
+@functools.lru_cache(maxsize=1)
+def _library() -> tuple[ctypes.CDLL, int, np.ndarray]:
+    """pybullet's shared object, the address of its client array, the function table."""
+    import pybullet
+
+    path = pybullet.__file__
+    try:
+        lib = ctypes.CDLL(path)  # the already-loaded module: dlopen returns it
+        anchor = ctypes.cast(getattr(lib, _ANCHOR_SYMBOL), ctypes.c_void_p).value
+        table = np.array([ctypes.cast(getattr(lib, name), ctypes.c_void_p).value
+                          for name in FUNCTIONS], dtype=np.int64)
+    except (OSError, AttributeError) as exc:
+        raise CApiUnavailable(f"{path}: Bullet's C API is not exported ({exc})") from None
+    symbols = _elf_symbols(path, {_CLIENTS_SYMBOL, _ANCHOR_SYMBOL})
+    if set(symbols) != {_CLIENTS_SYMBOL, _ANCHOR_SYMBOL} or anchor is None:
+        raise CApiUnavailable(f"{path}: no {_CLIENTS_SYMBOL} in its symbol table")
+    clients = anchor - symbols[_ANCHOR_SYMBOL] + symbols[_CLIENTS_SYMBOL]
+    return lib, clients, table
+
+
+def function_table() -> np.ndarray:
+    """Addresses of :data:`FUNCTIONS` (int64), for the compiled loop."""
+    return _library()[2]
+
+
+def handle(client: int, body: int, expected_pos: Any) -> int:
+    """The C handle of pybullet client ``client``, checked: the C API must report
+    ``body``'s base position as ``expected_pos`` (pybullet's own reading)."""
+    lib, clients, table = _library()
+    if not 0 <= client < MAX_CLIENTS:
+        raise CApiUnavailable(f"client id {client} outside pybullet's table")
+    h = ctypes.c_int64.from_address(clients + 8 * client).value
+    if h == 0:
+        raise CApiUnavailable(f"pybullet client {client} has no C handle")
+    pos = read_base_position(h, body, table)
+    if pos is None or tuple(pos) != tuple(expected_pos):
+        raise CApiUnavailable(f"the C handle of client {client} reads body {body} at {pos}, "
+                              f"pybullet at {tuple(expected_pos)}")
+    return h
+
+
+def read_base_position(h: int, body: int, table: np.ndarray) -> tuple[float, ...] | None:
+    """A body's base position through the C API (ctypes; for the handle check)."""
+    fn = ctypes.CFUNCTYPE
+    i64, i32 = ctypes.c_int64, ctypes.c_int
+    submit = fn(i64, i64, i64)(int(table[FN_SUBMIT]))
+    init = fn(i64, i64, i32)(int(table[FN_STATE_INIT]))
+    status_type = fn(i32, i64)(int(table[FN_STATUS_TYPE]))
+    get = fn(i32, i64, i64, i64, i64, i64, i64, i64, i64)(int(table[FN_GET_STATE]))
+    status = submit(h, init(h, body))
+    if status_type(status) != CMD_ACTUAL_STATE_UPDATE_COMPLETED:
+        return None
+    q = ctypes.POINTER(ctypes.c_double)()
+    get(status, 0, 0, 0, 0, ctypes.addressof(q), 0, 0)
+    return (q[0], q[1], q[2])
+
+
+# ----------------------------------------------------------------- numba intrinsics
+def _caller(result: Any) -> Any:
+    @intrinsic
+    def call(typingctx: Any, address: Any, args: Any) -> Any:
+        if not isinstance(address, types.Integer) or not isinstance(args, types.BaseTuple):
+            return None
+        sig = result(types.int64, args)
+
+        def codegen(context: Any, builder: Any, signature: Any, llargs: Any) -> Any:
+            addr, packed = llargs
+            arg_types = list(signature.args[1])
+            values = [builder.extract_value(packed, i) for i in range(len(arg_types))]
+            ret = ir.VoidType() if result is types.void else context.get_value_type(result)
+            fnty = ir.FunctionType(ret, [context.get_value_type(t) for t in arg_types])
+            ptr = builder.inttoptr(addr, fnty.as_pointer())
+            out = builder.call(ptr, values)
+            return context.get_dummy_value() if result is types.void else out
+
+        return sig, codegen
+
+    return call
+
+
+call_i64 = _caller(types.int64)
+call_i32 = _caller(types.int32)
+call_void = _caller(types.void)
+
+
+@intrinsic
+def double_pointer(typingctx: Any, address: Any) -> Any:
+    """An int64 address as a ``double*`` (for ``numba.carray``)."""
+    if not isinstance(address, types.Integer):
+        return None
+    target = types.CPointer(types.float64)
+
+    def codegen(context: Any, builder: Any, signature: Any, llargs: Any) -> Any:
+        return builder.inttoptr(llargs[0], context.get_value_type(target))
+
+    return target(types.int64), codegen

@@ -1,0 +1,203 @@
+"""The whole physics step, compiled: force laws, bump stop, motor, step, states, contacts,
+ground truth and the IMU buffer, in one numba loop over Bullet's C API (capi.py).
+
+:func:`run_steps` does for each physics step exactly what ``Plant._advance_python``
+does through pybullet's Python API, with the same C calls in the same order on the
+same doubles, so both paths give the same trajectory (a test compares them bit for
+bit). It returns to Python only when an IMU host sample is complete (the sensor model
+is numpy), when the requested steps are done, or when the state blows up.
+
+The body state lives in one float64 array ``raw``: cabinet position (3), quaternion
+(4), velocity (3), angular velocity (3), then the same for the tub (RAW_* below).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import carray, njit
+
+from washenv.plant import capi
+from washenv.plant.capi import call_i32, call_i64, call_void, double_pointer
+from washenv.plant.kernel import post_step_kernel, suspension_kernel
+
+RAW_CAB = 0
+RAW_TUB = 13
+N_RAW = 26
+# ids array: cabinet, tub, floor, the drum joint's velocity index (u index)
+ID_CAB, ID_TUB, ID_FLOOR, ID_DRUM_U = range(4)
+# Return codes of run_steps.
+DONE, IMU_SAMPLE, UNSTABLE, API_ERROR = range(4)
+N_SCRATCH = 32
+CLOCK_MONOTONIC = 1  # Linux
+
+_FORCE = capi.FN_FORCE_INIT
+_STATE_DONE = capi.CMD_ACTUAL_STATE_UPDATE_COMPLETED
+_CONTACT_DONE = capi.CMD_CONTACT_POINT_INFORMATION_COMPLETED
+
+
+@njit(cache=True)
+def _rad_s_at(times, rpms, t):  # pragma: no cover - compiled
+    # SpinProfile.rad_s_at, operation for operation.
+    if t <= 0.0:
+        rpm = rpms[0]
+    else:
+        i = np.searchsorted(times, t, side="right")
+        if i >= times.size:
+            rpm = rpms[-1]
+        else:
+            t0, r0, t1, r1 = times[i - 1], rpms[i - 1], times[i], rpms[i]
+            rpm = r0 + (r1 - r0) * (t - t0) / (t1 - t0)
+    return rpm * math.pi / 30.0
+
+
+@njit(cache=True)
+def _apply(fn, h, body, force_at, position_at, torque_at, scratch):  # pragma: no cover
+    """Force at a point and a torque on a body's base, world frame: two commands, as
+    pybullet's applyExternalForce and applyExternalTorque send them."""
+    base = scratch.ctypes.data
+    for i in range(3):
+        scratch[i] = force_at[i]
+        scratch[3 + i] = position_at[i]
+        scratch[6 + i] = torque_at[i]
+    b = np.int32(body)
+    cmd = call_i64(fn[_FORCE], (h,))
+    call_void(fn[capi.FN_APPLY_FORCE], (cmd, b, np.int32(-1), base, base + 24,
+                                        np.int32(capi.EF_WORLD_FRAME)))
+    call_i64(fn[capi.FN_SUBMIT], (h, cmd))
+    cmd = call_i64(fn[_FORCE], (h,))
+    call_void(fn[capi.FN_APPLY_TORQUE], (cmd, b, np.int32(-1), base + 48,
+                                         np.int32(capi.EF_WORLD_FRAME)))
+    call_i64(fn[capi.FN_SUBMIT], (h, cmd))
+
+
+@njit(cache=True)
+def _read_body(fn, h, body, raw, at, pointers):  # pragma: no cover - compiled
+    status = call_i64(fn[capi.FN_SUBMIT], (h, call_i64(fn[capi.FN_STATE_INIT],
+                                                      (h, np.int32(body)))))
+    if call_i32(fn[capi.FN_STATUS_TYPE], (status,)) != _STATE_DONE:
+        return False
+    p = pointers.ctypes.data
+    call_i32(fn[capi.FN_GET_STATE], (status, np.int64(0), np.int64(0), np.int64(0),
+                                     np.int64(0), p, p + 8, np.int64(0)))
+    q = carray(double_pointer(pointers[0]), 7)
+    qd = carray(double_pointer(pointers[1]), 6)
+    for i in range(7):
+        raw[at + i] = q[i]
+    for i in range(6):
+        raw[at + 7 + i] = qd[i]
+    return True
+
+
+@njit(cache=True)
+def _floor_contact(fn, h, cab, floor, raw, pointers, contact):  # pragma: no cover
+    """plant._floor_contact from the C API's contact points: each foot's normal force,
+    then the floor's total reaction on the cabinet (world frame)."""
+    cmd = call_i64(fn[capi.FN_CONTACT_INIT], (h,))
+    call_void(fn[capi.FN_FILTER_A], (cmd, np.int32(cab)))
+    call_void(fn[capi.FN_FILTER_B], (cmd, np.int32(floor)))
+    status = call_i64(fn[capi.FN_SUBMIT], (h, cmd))
+    if call_i32(fn[capi.FN_STATUS_TYPE], (status,)) != _CONTACT_DONE:
+        return False
+    call_void(fn[capi.FN_GET_CONTACTS], (h, pointers.ctypes.data))
+    count = pointers[0] & 0xFFFFFFFF  # struct b3ContactInformation {int n; ...* points}
+    for i in range(7):
+        contact[i] = 0.0
+    if count == 0:
+        return True
+    pts = carray(double_pointer(pointers[1]), count * capi.CONTACT_STRIDE)
+    x, y, z, w = raw[RAW_CAB + 3], raw[RAW_CAB + 4], raw[RAW_CAB + 5], raw[RAW_CAB + 6]
+    ax0, ax1, ax2 = 1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)
+    ay0, ay1, ay2 = 2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)
+    fx = fy = fz = 0.0
+    for k in range(count):
+        c = k * capi.CONTACT_STRIDE
+        p = c + capi.CONTACT_POSITION_ON_A
+        d0 = pts[p] - raw[RAW_CAB]
+        d1 = pts[p + 1] - raw[RAW_CAB + 1]
+        d2 = pts[p + 2] - raw[RAW_CAB + 2]
+        front = d0 * ax0 + d1 * ax1 + d2 * ax2 > 0.0
+        left = d0 * ay0 + d1 * ay1 + d2 * ay2 > 0.0
+        fn_ = pts[c + capi.CONTACT_NORMAL_FORCE]
+        f1 = pts[c + capi.CONTACT_FRICTION_1]
+        f2 = pts[c + capi.CONTACT_FRICTION_2]
+        n, u, v = c + capi.CONTACT_NORMAL_ON_B, c + capi.CONTACT_FRICTION_DIR_1, \
+            c + capi.CONTACT_FRICTION_DIR_2
+        contact[(0 if front else 2) + (0 if left else 1)] += fn_
+        fx += fn_ * pts[n] + f1 * pts[u] + f2 * pts[v]
+        fy += fn_ * pts[n + 1] + f1 * pts[u + 1] + f2 * pts[v + 1]
+        fz += fn_ * pts[n + 2] + f1 * pts[u + 2] + f2 * pts[v + 2]
+    contact[4], contact[5], contact[6] = fx, fy, fz
+    return True
+
+
+@njit(cache=True)
+def _now(clock, timespec):  # pragma: no cover - compiled
+    call_i32(clock, (np.int32(CLOCK_MONOTONIC), timespec.ctypes.data))
+    return timespec[0] * 1e9 + timespec[1]
+
+
+@njit(cache=True)
+def run_steps(fn, h, ids, n, t, dt, gravity, max_speed2, torque, locked, cabinet_fixed,
+              f_left, f_right, times, rpms, constants, geometry, out, bump, acc, gyro,
+              accel, row, raw, scratch, pointers, contact, clock,
+              timing):  # pragma: no cover - compiled
+    """Up to ``n`` physics steps from time ``t``; returns (steps done, code, t, row,
+    squared body speed). Step k takes the damper force limits f_left[k], f_right[k].
+
+    With ``clock`` the address of libc's clock_gettime (0: off), ``timing[0]``
+    accumulates the nanoseconds spent in Bullet's step command alone (for the bench).
+    """
+    block = gyro.shape[0]
+    cab, tub, floor, drum_u = ids[ID_CAB], ids[ID_TUB], ids[ID_FLOOR], ids[ID_DRUM_U]
+    speed2 = 0.0
+    for k in range(n):
+        suspension_kernel(constants, raw[0:3], raw[3:7], raw[7:10], raw[10:13], raw[13:16],
+                          raw[16:20], raw[20:23], raw[23:26], f_left[k], f_right[k], bump,
+                          out)
+        if not locked:
+            _apply(fn, h, tub, out[0:3], raw[13:16], out[3:6], scratch)
+            if not cabinet_fixed:
+                _apply(fn, h, cab, out[6:9], raw[0:3], out[9:12], scratch)
+        target = _rad_s_at(times, rpms, t + dt)
+        u = np.int32(drum_u)
+        cmd = call_i64(fn[capi.FN_JOINT_INIT], (h, np.int32(tub),
+                                                np.int32(capi.CONTROL_MODE_VELOCITY)))
+        call_i32(fn[capi.FN_JOINT_VELOCITY], (cmd, u, target))
+        call_i32(fn[capi.FN_JOINT_KD], (cmd, u, 1.0))
+        call_i32(fn[capi.FN_JOINT_MAX_FORCE], (cmd, u, torque))
+        call_i64(fn[capi.FN_SUBMIT], (h, cmd))
+        if clock != 0:
+            start = _now(clock, pointers[2:4])
+            call_i64(fn[capi.FN_SUBMIT], (h, call_i64(fn[capi.FN_STEP_INIT], (h,))))
+            timing[0] += _now(clock, pointers[2:4]) - start
+        else:
+            call_i64(fn[capi.FN_SUBMIT], (h, call_i64(fn[capi.FN_STEP_INIT], (h,))))
+        t += dt
+        if not (_read_body(fn, h, cab, raw, RAW_CAB, pointers)
+                and _read_body(fn, h, tub, raw, RAW_TUB, pointers)
+                and _floor_contact(fn, h, cab, floor, raw, pointers, contact)):
+            return k + 1, API_ERROR, t, row, speed2
+        speed2 = post_step_kernel(geometry, raw[0:3], raw[3:7], raw[7:10], raw[10:13],
+                                  raw[20:23], contact, out, acc, gyro, accel, row, dt, gravity)
+        if not speed2 < max_speed2:  # also catches NaN
+            return k + 1, UNSTABLE, t, row, speed2
+        row += 1
+        if row == block:
+            return k + 1, IMU_SAMPLE, t, row, speed2
+    return n, DONE, t, row, speed2
+
+
+def new_buffers() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """raw state, scratch doubles, pointer and timespec slots, floor contact."""
+    return (np.zeros(N_RAW), np.zeros(N_SCRATCH), np.zeros(4, dtype=np.int64), np.zeros(7))
+
+
+def clock_gettime_address() -> int:
+    """libc's clock_gettime, for the bench's in-loop timing of the engine step."""
+    import ctypes
+    import ctypes.util
+
+    libc = ctypes.CDLL(ctypes.util.find_library("c"))
+    return int(ctypes.cast(libc.clock_gettime, ctypes.c_void_p).value or 0)

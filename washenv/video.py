@@ -1,0 +1,134 @@
+"""Episode videos: the env's rgb_array frames of one episode, written as an animated GIF.
+
+``episode_frames(job, env_kwargs)`` runs the episode of an evaluation job (the same
+policy, load and seed as ``washenv.evaluation.harness.run_episode``, so the same episode:
+rendering draws visual-only shapes and never changes the simulation) and returns one
+frame at reset and one after every ``every`` control steps, with a caption each;
+``write_episode_gif(frames, path, fps)`` writes them with matplotlib's PillowWriter
+(pillow, no other dependency). Imports neither matplotlib nor PyBullet until called.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+#: Frames per second of a GIF by default: the env's ``metadata["render_fps"]``; with one
+#: frame per 0.6 s control step that is 6 times faster than real time.
+DEFAULT_FPS = 10
+
+
+def episode_frames(job: Any, env_kwargs: Mapping[str, Any] | None = None, *,
+                   trust_model: bool = False, every: int = 1
+                   ) -> tuple[list[np.ndarray], list[str]]:
+    """Frames (H x W x 3 uint8) and captions of the episode of ``job`` (a harness Job).
+
+    ``env_kwargs`` are gym.make's (``job.env`` wins when set, as in the harness); the
+    env is made with ``render_mode="rgb_array"`` and no TimeLimit (it ends at its
+    profile's end itself).
+    """
+    import gymnasium as gym
+
+    from agents.base import PolicyContext
+    from agents.registry import make_policy
+    from washenv.loads import LoadSpec
+
+    if isinstance(every, bool) or not isinstance(every, int) or every < 1:
+        raise ValueError(f"every = {every!r}: must be a positive integer (control steps "
+                         "per frame)")
+    own = getattr(job, "env", None)
+    kwargs = {"max_episode_steps": -1,
+              **dict(own if own is not None else (env_kwargs or {})),
+              "render_mode": "rgb_array"}
+    policy = make_policy(job.policy, trust_model=trust_model)
+    env = gym.make("washenv/SpinCycle-v0", **kwargs)
+    try:
+        load = LoadSpec.from_dict(job.load)
+        obs, info = env.reset(seed=job.seed, options={"load": load})
+        policy.reset(job.seed, PolicyContext.from_env(env))
+        frames = [_frame(env)]
+        captions = [_caption(job.policy, load.name, info)]
+        steps = 0
+        while True:
+            obs, _, term, trunc, info = env.step(policy.act(obs, info))
+            steps += 1
+            if term or trunc or steps % every == 0:
+                frames.append(_frame(env))
+                captions.append(_caption(job.policy, load.name, info))
+            if term or trunc:
+                break
+    finally:
+        env.close()
+    return frames, captions
+
+
+def _frame(env: Any) -> np.ndarray:
+    frame = env.render()
+    assert isinstance(frame, np.ndarray)
+    return frame
+
+
+def _caption(policy: str, load: str, info: Mapping[str, Any]) -> str:
+    if info.get("unstable"):
+        return f"{policy}  {load}\nt = {info.get('t', float('nan')):5.1f} s  unstable"
+    level = info.get("level", (0, 0))
+    lv = str(level[0]) if level[0] == level[1] else f"{level[0]}/{level[1]}"
+    return (f"{policy}  {load}\nt = {info['t']:5.1f} s  {info['drum_rpm']:4.0f} rpm  "
+            f"level {lv}  slip {info['slip_mm']:.1f} mm")
+
+
+def write_episode_gif(frames: Sequence[np.ndarray], path: str | Path,
+                      fps: int = DEFAULT_FPS, *,
+                      captions: Sequence[str] | None = None) -> Path:
+    """Write ``frames`` (H x W x 3 uint8, all one size) as a looping GIF at ``fps``.
+
+    ``captions`` (optional, one per frame) are printed on the frames' top edge. The file
+    is written atomically (a reader never sees a partial GIF); returns its path.
+    """
+    from matplotlib.animation import PillowWriter
+    from matplotlib.figure import Figure
+
+    path = Path(path)
+    if path.suffix.lower() != ".gif":
+        raise ValueError(f"path = {str(path)!r}: must end in .gif")
+    if isinstance(fps, bool) or not isinstance(fps, int | np.integer) or not 1 <= fps <= 100:
+        raise ValueError(f"fps = {fps!r}: must be an integer in [1, 100] (frames per second)")
+    arrays = [np.asarray(f) for f in frames]
+    if not arrays:
+        raise ValueError("frames: no frames to write")
+    shape = arrays[0].shape
+    if len(shape) != 3 or shape[2] != 3 or any(a.shape != shape for a in arrays) or any(
+            a.dtype != np.uint8 for a in arrays):
+        raise ValueError(f"frames: must all be H x W x 3 uint8 arrays of one size "
+                         f"(first: {shape}, {arrays[0].dtype})")
+    if captions is not None and len(captions) != len(arrays):
+        raise ValueError(f"captions: {len(captions)} for {len(arrays)} frames")
+
+    h, w = shape[:2]
+    dpi = 100
+    fig = Figure(figsize=(w / dpi, h / dpi), dpi=dpi)
+    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
+    ax.set_axis_off()
+    image = ax.imshow(arrays[0], interpolation="nearest")
+    text = fig.text(0.01, 0.985, "", ha="left", va="top", fontsize=7, family="monospace")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".gif")
+    os.close(fd)
+    try:
+        writer = PillowWriter(fps=int(fps))
+        with writer.saving(fig, tmp, dpi):
+            for i, frame in enumerate(arrays):
+                image.set_data(frame)
+                text.set_text(captions[i] if captions is not None else "")
+                writer.grab_frame()
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
