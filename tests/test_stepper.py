@@ -14,7 +14,8 @@ from washenv.profiles import SpinProfile
 TEST_LOADS = {ld.name: ld for ld in load_set("test").loads}
 
 
-def _episode(load: LoadSpec, step_loop: str, overrides: dict | None = None):
+def _episode(load: LoadSpec, step_loop: str, overrides: dict | None = None,
+             level=lambda k: (5 * k) % 12):
     """A 12 s ramp with a level change every 0.6 s; everything the plant records."""
     params = MachineParams.from_preset("realistic", overrides or {})
     plant = Plant(params, load, SpinProfile.ramp(200.0, 900.0, 12.0), step_loop=step_loop)
@@ -23,7 +24,7 @@ def _episode(load: LoadSpec, step_loop: str, overrides: dict | None = None):
         plant.reset(np.random.default_rng(7))
         levels, samples = [], []
         for k in range(20):
-            plant.command((5 * k) % 12)
+            plant.command(level(k))
             state = plant.advance(0.6)
             levels.append(state.levels)
             samples += [np.concatenate([s.theta_deg, s.alpha_dps2, s.gyro_rms_dps])
@@ -43,6 +44,19 @@ def test_compiled_and_interpreted_loops_give_the_same_episode(name: str) -> None
     np.testing.assert_array_equal(compiled[1], interpreted[1])
     assert compiled[2:] == interpreted[2:]
     assert compiled[0][0:4].sum() > 0  # the feet carried load: contacts were read
+
+
+def test_a_repeated_command_takes_the_idle_motor_shortcut_and_changes_nothing() -> None:
+    # The same level commanded every step leaves the motor idle, so the compiled path
+    # computes the step's force limits once; a level change part-way must still act.
+    def level(k: int) -> int:
+        return 2 if k < 9 else 9
+
+    load = TEST_LOADS["front-0.9"]
+    a = _episode(load, "compiled", level=level)
+    b = _episode(load, "python", level=level)
+    np.testing.assert_array_equal(a[0], b[0])
+    assert a[3] == b[3] and a[3][-1] == (9, 9) and a[3][8] == (2, 2)
 
 
 def test_the_loops_agree_through_strikes_and_a_locked_suspension() -> None:

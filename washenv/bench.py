@@ -236,7 +236,9 @@ def run_benchmark(config: BenchConfig, log: Callable[[str], None] = print) -> di
     # figures above): how much of the step the engine itself takes inside the loop.
     timed = run_env(config.sim_seconds, time_steps=True)
     figures["engine_step_us"] = timed["step_simulation_s"] / timed["physics_steps"] * 1e6
-    figures["full_over_engine"] = figures["full_step_us"] / figures["engine_step_us"]
+    # The ratio from that one run (both times from the same steps), so machine drift
+    # between runs cannot enter it; the clock reads add about 0.05 us a step.
+    figures["full_over_engine"] = timed["wall_s"] / timed["step_simulation_s"]
     log("the same env on the interpreted loop ...")
     interpreted = run_env(config.sim_seconds, step_loop="python")
     figures["python_loop_step_us"] = interpreted["wall_s"] / interpreted["physics_steps"] * 1e6

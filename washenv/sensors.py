@@ -47,11 +47,11 @@ the last :meth:`Imu.reset`, so a seeded reset reproduces an episode bit for bit.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.signal import butter, lfilter, lfilter_zi
+from numba import njit
+from scipy.signal import butter, lfilter_zi
 
 from washenv.params import ImuParams
 
@@ -62,10 +62,42 @@ _RAD2DEG = 180.0 / math.pi
 # 9.81 is SimParams.gravity's default. Pass ``g_ms2`` when the world uses another value.
 DEFAULT_G_MS2 = 9.81
 
-# Row-wise dot product of two (rows, n) arrays: np.vecdot (numpy >= 2.0) is ~3x cheaper
-# than einsum at (6, 300).
-_row_dot: Callable[[np.ndarray, np.ndarray], np.ndarray] = getattr(
-    np, "vecdot", lambda a, b: np.einsum("ij,ij->i", a, b))
+_NO_NOISE = np.zeros((6, 0))
+
+
+@njit(cache=True)
+def _filter_block(gyro, sf, noise, to_code, noise_code, bias_code, b, a, zi, lo, hi, total,
+                  squares):  # pragma: no cover - compiled
+    """Steps 1-3 of the chain and the window sums, channel by channel (0-2 gyro, 3-5
+    accelerometer), in ADC codes: noise and bias, the DLPF (direct form II transposed,
+    state ``zi`` updated in place), rounding and saturation; then each channel's sum
+    and the sum of squared deviations from its mean (two passes over the codes, so no
+    cancellation at large means: the accelerometer's z sits at 2048 codes)."""
+    n = gyro.shape[0]
+    codes = np.empty(n)
+    b0, b1, b2, a1, a2 = b[0], b[1], b[2], a[1], a[2]
+    for c in range(6):
+        z0, z1 = zi[c, 0], zi[c, 1]
+        s = 0.0
+        for k in range(n):
+            x = (gyro[k, c] if c < 3 else sf[k, c - 3]) * to_code[c]
+            if noise.shape[1] > 0:
+                x += noise[c, k] * noise_code[c]
+            x += bias_code[c]
+            y = b0 * x + z0
+            z0 = b1 * x - a1 * y + z1
+            z1 = b2 * x - a2 * y
+            q = min(max(np.rint(y), lo), hi)
+            codes[k] = q
+            s += q
+        zi[c, 0], zi[c, 1] = z0, z1
+        total[c] = s
+        mean = s / n
+        d2 = 0.0
+        for k in range(n):
+            d = codes[k] - mean
+            d2 += d * d
+        squares[c] = d2
 
 
 @dataclass(frozen=True)
@@ -132,7 +164,7 @@ class Imu:
         self._code_lo = float(-half)
         self._code_hi = float(half - 1)
         # A single 2nd-order section is well conditioned in (b, a) form at these ratios, and
-        # lfilter is ~4x cheaper per call than sosfilt, which matters at one call per sample.
+        # One 2nd-order section in (b, a) form, run by _filter_block (compiled).
         b, a = butter(2, params.dlpf_hz, btype="low", fs=1.0 / self._dt)
         self._b: np.ndarray = np.asarray(b, dtype=float)
         self._a: np.ndarray = np.asarray(a, dtype=float)
@@ -219,33 +251,21 @@ class Imu:
                              f"{gyro.shape}")
         n = gyro.shape[0]
 
-        x = np.empty((6, n))
-        x[:3] = gyro.T
-        x[3:] = sf.T
-        x *= self._si_to_code
-        if self._has_noise:
-            z = self._rng.standard_normal((6, n))
-            z *= self._noise_code
-            x += z
-        x += self._bias_code
-        y, zi = lfilter(self._b, self._a, x, axis=-1, zi=self._zi)
+        noise = (self._rng.standard_normal((6, n)) if self._has_noise
+                 else _NO_NOISE)
+        zi = self._zi.copy()
+        total, squares = np.empty(6), np.empty(6)
+        _filter_block(gyro, sf, noise, self._si_to_code[:, 0], self._noise_code[:, 0],
+                      self._bias_code[:, 0], self._b, self._a, zi, self._code_lo,
+                      self._code_hi, total, squares)
         # Every coefficient of the IIR DLPF is non-zero, so a NaN or inf anywhere in the
         # block (or a finite value that overflows) ends up in its state: checking 12 numbers
         # here replaces two passes over the inputs. The state is committed only after.
         if not math.isfinite(float(np.add.reduce(zi, axis=None))):
             self._raise_non_finite(gyro, sf)
         self._zi = zi
-        np.rint(y, out=y)
-        np.minimum(y, self._code_hi, out=y)  # two ufuncs are cheaper than np.clip here
-        np.maximum(y, self._code_lo, out=y)
-        total = np.add.reduce(y, axis=1)
         host = total * (self._lsb / n)
-        # Window AC RMS on the same codes. Taking the deviations from the block mean
-        # (in place: y is not needed any more) before squaring avoids the cancellation
-        # of mean(y^2) - mean(y)^2 at large means (accel z sits at 2048 codes); the
-        # mean of the deviations is then zero to rounding, so the sum of squares is it.
-        y -= (total * (1.0 / n))[:, None]
-        rms = np.sqrt(_row_dot(y, y) * (1.0 / n)) * self._lsb
+        rms = np.sqrt(squares * (1.0 / n)) * self._lsb
 
         period = n * self._dt
         rate = host[:3]  # views of a fresh array, so they may be handed out read-only

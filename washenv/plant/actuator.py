@@ -56,9 +56,17 @@ class StepMotor:
 
     def idle_through(self, t_end: float) -> bool:
         """True when the levels cannot change before ``t_end``: both sides at their
-        targets and no command acting by then."""
-        return (self.level == self.target
-                and (not self._pending or self._pending[0][0] > t_end + 1e-12))
+        targets, and every command acting by then asks for those same targets (a
+        controller that repeats its level each step leaves the motor idle)."""
+        if self.level != self.target:
+            return False
+        target = (self.target[0], self.target[1])
+        for t_act, left, right in self._pending:
+            if t_act > t_end + 1e-12:
+                break
+            if (left, right) != target:
+                return False
+        return True
 
     def update(self, t: float) -> tuple[int, int]:
         """Advance the motor to time ``t`` and return the current (left, right) levels."""

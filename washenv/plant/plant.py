@@ -164,7 +164,7 @@ class Plant:
         if getattr(self, "client", None) is not None:
             try:
                 pb.disconnect(physicsClientId=self.client)
-            except pb.error:
+            except Exception:  # noqa: BLE001  pb.error, or pb half torn down at exit
                 pass
         self.client = None
 
