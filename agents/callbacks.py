@@ -1,7 +1,15 @@
-"""The training callback: progress, checkpoints, validation, export, curves, interruption."""
+"""The training callback: progress, checkpoints, validation, export, curves, interruption.
+
+A checkpoint is only ever consistent with a rollout boundary: at each boundary the
+callback records the step count and a copy of VecNormalize's running statistics; a run
+stopped inside a rollout (a signal, or a dead env worker) saves the weights as last
+trained (PPO trains between rollouts, never inside one) with the step count and the
+statistics of that boundary, and drops the partial rollout's episodes from episodes.csv.
+"""
 
 from __future__ import annotations
 
+import copy
 import json
 import os
 import shutil
@@ -38,13 +46,14 @@ class TrainingCallback(BaseCallback):
         self._next_checkpoint = 0
         self._next_validation = 0
         self._rollout_boundary = 0
+        self._boundary_stats: tuple[Any, Any] | None = None  # VecNormalize obs_rms, ret_rms
         self.aborted = False
         self._eval_env: Any = None
 
     # ------------------------------------------------------------ SB3 hooks
     def _on_training_start(self) -> None:
         n = self.model.num_timesteps
-        self._rollout_boundary = n
+        self.mark_rollout_boundary(self.model)
         every_c, every_v = self.config.checkpoint_every, self.config.validation_every
         self._next_checkpoint = (n // every_c + 1) * every_c
         self._next_validation = (n // every_v + 1) * every_v
@@ -76,7 +85,7 @@ class TrainingCallback(BaseCallback):
         # Between rollouts the weights are trained on exactly the steps counted, so this
         # is where a checkpoint is consistent: a resumed run then ends on the same total.
         n = self.model.num_timesteps
-        self._rollout_boundary = n
+        self.mark_rollout_boundary(self.model)
         if n >= self._next_validation:
             self._next_validation += self.config.validation_every
             self.validate()
@@ -88,6 +97,13 @@ class TrainingCallback(BaseCallback):
     @property
     def wall_s(self) -> float:
         return self.wall_before + time.perf_counter() - self.t_start
+
+    def mark_rollout_boundary(self, model: Any) -> None:
+        """Record a consistent point: the steps trained on and the normalisation stats."""
+        self._rollout_boundary = model.num_timesteps
+        venv = model.get_vec_normalize_env()
+        self._boundary_stats = (None if venv is None else
+                                (copy.deepcopy(venv.obs_rms), copy.deepcopy(venv.ret_rms)))
 
     def learn_returned(self, model: Any) -> None:
         """After ``learn``: unless a rollout was aborted, every counted step was trained on."""
@@ -101,6 +117,14 @@ class TrainingCallback(BaseCallback):
         it): the checkpoint counts the steps up to the last completed one.
         """
         model.num_timesteps = min(model.num_timesteps, self._rollout_boundary)
+        venv = model.get_vec_normalize_env()
+        if self.aborted:
+            # The partial rollout's steps updated the running statistics; PPO never trained
+            # on them, and a resume takes those steps again.
+            if venv is not None and self._boundary_stats is not None:
+                venv.obs_rms, venv.ret_rms = (copy.deepcopy(x) for x in self._boundary_stats)
+            self.episodes = [e for e in self.episodes
+                             if e["timesteps"] <= model.num_timesteps]
         for name, save in (("checkpoint.zip", model.save),
                            ("checkpoint_vecnormalize.pkl", model.get_vec_normalize_env().save)):
             tmp = self.out / f".{name}.tmp"
@@ -156,11 +180,15 @@ class TrainingCallback(BaseCallback):
             "timesteps": int(model.num_timesteps), "train_wall_s": round(self.wall_s, 1),
             "validation": self.validation, "validation_loads": self.config.validation_loads})
 
-    def write_summary(self, model: Any, *, interrupted: bool, final: bool = True) -> dict:
-        summary = {"config": self.config.to_dict(), "seed": self.seed,
-                   "timesteps": int(model.num_timesteps), "total_timesteps": self.total,
-                   "wall_s": round(self.wall_s, 1), "interrupted": interrupted,
-                   "finished": final and not interrupted, "validation": self.validation}
+    def write_summary(self, model: Any, *, interrupted: bool, final: bool = True,
+                      worker_died: str | None = None) -> dict:
+        summary: dict[str, Any] = {
+            "config": self.config.to_dict(), "seed": self.seed,
+            "timesteps": int(model.num_timesteps), "total_timesteps": self.total,
+            "wall_s": round(self.wall_s, 1), "interrupted": interrupted,
+            "finished": final and not interrupted, "validation": self.validation}
+        if worker_died is not None:
+            summary["worker_died"] = worker_died
         atomic_write_text(self.out / "run.json", json.dumps(summary, indent=2))
         if final:
             from agents.curves import plot_curves

@@ -19,7 +19,9 @@ from __future__ import annotations
 
 import json
 import math
+import pickle
 import tempfile
+import zipfile
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -147,7 +149,12 @@ def read_metadata(path: Path) -> dict[str, Any]:
     dim = _field(meta, "observation_dim", int, path)
     if not 1 <= dim <= 100_000:
         raise ValueError(f"{path}: observation_dim = {dim}: must be in [1, 100000]")
-    lo, hi = _field(meta, "observation_bounds", list, path)
+    bounds = _field(meta, "observation_bounds", list, path)
+    if not (len(bounds) == 2 and all(isinstance(b, int | float) and not isinstance(b, bool)
+                                     for b in bounds) and bounds[0] < bounds[1]):
+        raise ValueError(f"{path}: observation_bounds = {bounds!r}: must be [low, high], "
+                         "two numbers with low < high")
+    lo, hi = bounds
     action = _field(meta, "action_space", dict, path)
     if action.get("type") == "Discrete":
         if not isinstance(action.get("n"), int) or not 1 <= action["n"] <= 1000:
@@ -159,8 +166,10 @@ def read_metadata(path: Path) -> dict[str, Any]:
     else:
         raise ValueError(f"{path}: action_space.type must be 'Discrete' or 'MultiDiscrete'")
     arch = _field(meta, "net_arch", (list, dict), path)
-    widths = arch if isinstance(arch, list) else [n for v in arch.values() for n in v]
-    if not all(isinstance(n, int) and 1 <= n <= 4096 for n in widths):
+    lists = [arch] if isinstance(arch, list) else list(arch.values())
+    if not all(isinstance(v, list) for v in lists) or not all(
+            isinstance(n, int) and not isinstance(n, bool) and 1 <= n <= 4096
+            for v in lists for n in v):
         raise ValueError(f"{path}: net_arch must hold layer widths in [1, 4096]")
     if _field(meta, "activation", str, path) not in ACTIVATIONS:
         raise ValueError(f"{path}: activation must be one of {list(ACTIVATIONS)}")
@@ -179,8 +188,38 @@ def read_metadata(path: Path) -> dict[str, Any]:
     return meta
 
 
+def _check_torch_archive(weights: Path, name: str) -> None:
+    """A ``policy.pt`` that starts like torch's zip format must be a complete zip archive
+    (torch reports a truncated one as ``OSError: [Errno 22] Invalid argument``)."""
+    try:
+        with weights.open("rb") as f:
+            head = f.read(4)
+    except FileNotFoundError:
+        raise ValueError(f"policy {name!r}: {weights} does not exist") from None
+    except OSError as exc:
+        raise ValueError(f"policy {name!r}: {weights} cannot be read ({exc})") from None
+    if head[:1] == b"\x80":
+        return  # a pickle (torch's legacy format): the weights-only unpickler judges it
+    if head != b"PK\x03\x04":
+        raise ValueError(f"policy {name!r}: {weights} is not a torch weights file (neither "
+                         "torch's zip format nor a pickle: empty, garbage or another format); "
+                         "refused")
+    try:
+        with zipfile.ZipFile(weights) as z:
+            bad = z.testzip()
+    except (zipfile.BadZipFile, OSError, EOFError) as exc:
+        raise ValueError(f"policy {name!r}: {weights} is truncated or corrupt (not a complete "
+                         f"zip archive, torch's weights-only format: {exc}); refused") from None
+    if bad is not None:
+        raise ValueError(f"policy {name!r}: {weights} is corrupt (member {bad!r} fails its "
+                         "CRC check); refused")
+
+
 def load_weights_policy(where: Path, name: str) -> PPOPolicy:
-    """Rebuild an exported policy from ``model.json`` and ``policy.pt``, unpickling nothing."""
+    """Rebuild an exported policy from ``model.json`` and ``policy.pt``, unpickling nothing.
+
+    A missing, truncated, garbage or half-written file raises ValueError naming it and
+    what is wrong (nothing is written: loading reads only)."""
     import gymnasium as gym
     import torch
     from stable_baselines3.common.policies import ActorCriticPolicy
@@ -188,13 +227,19 @@ def load_weights_policy(where: Path, name: str) -> PPOPolicy:
     where = Path(where)
     meta = read_metadata(where / METADATA)
     weights = where / WEIGHTS
+    _check_torch_archive(weights, name)
     try:
         state = torch.load(weights, map_location="cpu", weights_only=True)
     except FileNotFoundError:
         raise ValueError(f"policy {name!r}: {weights} does not exist") from None
-    except Exception as exc:  # UnpicklingError and friends: refuse, run nothing
+    except pickle.UnpicklingError as exc:  # an object other than tensors: refuse, run nothing
         raise ValueError(f"policy {name!r}: {weights} is not a weights-only tensor file; "
                          f"refused ({type(exc).__name__}: {str(exc).splitlines()[0]})") from None
+    except Exception as exc:  # garbage: torch fails with OSError, IndexError, RuntimeError...
+        first = str(exc).splitlines()[0] if str(exc) else ""
+        raise ValueError(f"policy {name!r}: {weights} cannot be read as a weights-only tensor "
+                         f"file: corrupt or not a torch file; refused "
+                         f"({type(exc).__name__}: {first})") from None
     if not isinstance(state, dict) or not all(isinstance(v, torch.Tensor)
                                               for v in state.values()):
         raise ValueError(f"policy {name!r}: {weights} must hold a state_dict of tensors")

@@ -20,12 +20,10 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from agents.base import Policy
 from agents.baselines import FixedLevel, RandomLevel, ResonanceSwitch, ScheduleLevel
 from agents.rule import GradientRule
-from washenv.params import CONFIG_DIR
+from washenv.params import CONFIG_DIR, read_yaml
 
 SPECS = ("uncontrolled", "fixed:K", "fixed:best", "random", "rule", "rule:bin=W",
          "rule:calibrated", "resonance", "resonance:margin=M", "schedule:L0@R1,L1@R2,L2",
@@ -55,9 +53,9 @@ def read_tuned(alias: str) -> Mapping[str, Any]:
         raise ValueError(f"policy {alias!r}: {path} does not exist; it is written by "
                          f"`{TUNE_COMMAND}` (agents.tune.tune_baselines)")
     try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise ValueError(f"policy {alias!r}: {path}: not valid YAML: {exc}") from None
+        data = read_yaml(path)
+    except ValueError as exc:
+        raise ValueError(f"policy {alias!r}: {exc}") from None
     if not isinstance(data, Mapping) or key not in data:
         raise ValueError(f"policy {alias!r}: {path}: must be a mapping with key {key!r}; "
                          f"rewrite it with `{TUNE_COMMAND}`")

@@ -7,6 +7,10 @@ initialisation and PPO's sampling. A run directory holds:
 - ``checkpoint.zip`` + ``checkpoint_vecnormalize.pkl``: the latest state, written
   atomically every ``checkpoint_every`` steps and when the run is interrupted (SIGINT or
   SIGTERM); ``--resume`` continues from it to the same total timesteps;
+- ``workers.pids``: while training with ``n_envs > 1``, the env worker processes' pids
+  (one a line, in rank order); removed when the run ends. If a worker dies, the
+  checkpoint of the last complete rollout is saved and ``washenv train`` exits with 3
+  (EXIT_WORKER_DIED), naming the worker; ``--resume`` finishes the run;
 - ``best/``: the model with the best validation score, exported weights-only
   (``policy.pt`` + ``model.json``, see agents/ppo.py);
 - ``final/``: the same export at the end of the run;
@@ -31,6 +35,7 @@ from pathlib import Path
 from typing import Any
 
 from agents.ppo import ACTIVATIONS, activation_class
+from washenv.io import atomic_write_text
 from washenv.params import CONFIG_DIR, check_range, config_file, read_yaml_mapping
 
 PPO_CONFIG_DIR = CONFIG_DIR / "ppo"
@@ -103,9 +108,18 @@ class TrainConfig:
         unknown = set(data) - allowed
         if unknown:
             raise ValueError(f"{path}: unknown keys {sorted(unknown)}; allowed: {sorted(allowed)}")
+        for key in ("env", "ppo"):
+            if key in data and not isinstance(data[key], Mapping):
+                raise ValueError(f"{path}: {key} = {data[key]!r}: must be a mapping")
         if "net_arch" in data:
+            if not isinstance(data["net_arch"], list):
+                raise ValueError(f"{path}: net_arch = {data['net_arch']!r}: a list of layer "
+                                 "widths in [1, 4096]")
             data["net_arch"] = tuple(data["net_arch"])
-        return cls(name=path.stem, **data)
+        try:
+            return cls(name=path.stem, **data)
+        except ValueError as exc:  # a wrong type or range (``n_steps: "many"``): name the file
+            raise ValueError(f"{path}: {exc}") from None
 
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)
@@ -144,6 +158,107 @@ class StopFlag:
         return {s: signal.signal(s, self) for s in (signal.SIGINT, signal.SIGTERM)}
 
 
+class EnvWorkerDied(RuntimeError):
+    """A ``SubprocVecEnv`` worker process died while training (killed, out of memory, a
+    crash in PyBullet). :func:`train` has saved the checkpoint of the last complete
+    rollout before raising it; ``--resume`` continues from there (the CLI exits with
+    ``EXIT_WORKER_DIED``). ``summary`` is the run.json written."""
+
+    def __init__(self, message: str, summary: dict[str, Any]) -> None:
+        super().__init__(message)
+        self.summary = summary
+
+
+EXIT_WORKER_DIED = 3  # `washenv train`'s exit status when an env worker died
+WORKER_PIDS = "workers.pids"  # the env workers' pids, one a line in rank order, while training
+# What SB3's SubprocVecEnv raises from step/reset when a worker's end of the pipe is gone.
+PIPE_ERRORS = (EOFError, BrokenPipeError, ConnectionResetError)
+
+
+def _dead_workers(subproc: Any) -> list[str]:
+    """``rank N (pid P, exit code C)`` for each dead worker of a SubprocVecEnv (waits up
+    to 2 s: a worker whose pipe just broke may not have been reaped yet)."""
+    import time
+
+    deadline = time.monotonic() + 2.0
+    while True:
+        dead = [(rank, p) for rank, p in enumerate(subproc.processes) if not p.is_alive()]
+        if dead or time.monotonic() > deadline:
+            break
+        time.sleep(0.05)
+    out = []
+    for rank, p in dead:
+        code = p.exitcode
+        how = (f"killed by {signal.Signals(-code).name}" if code is not None and code < 0
+               else f"exit code {code}")
+        out.append(f"env worker {rank} (pid {p.pid}, {how})")
+    return out
+
+
+def _close_after_worker_death(subproc: Any) -> None:
+    """Stop the surviving workers without talking to the dead one (SubprocVecEnv.close
+    would wait on its pipe and raise EOFError again)."""
+    for remote in subproc.remotes:
+        try:
+            remote.close()
+        except OSError:
+            pass
+    for p in subproc.processes:
+        if p.is_alive():
+            p.terminate()
+        p.join(5)
+        if p.is_alive():
+            p.kill()
+            p.join(5)
+    subproc.waiting = False
+    subproc.closed = True
+
+
+def _load_checkpoint(out: Path, vec: Any) -> tuple[Any, float]:
+    """The checkpoint's model (on a VecNormalize over ``vec``) and the wall time so far.
+
+    A truncated or corrupt ``checkpoint.zip``, ``checkpoint_vecnormalize.pkl`` or
+    ``run.json`` raises ValueError naming the file and the problem; nothing is written
+    before every file has been read, so a failed resume leaves the run as it was.
+    """
+    import zipfile
+
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    checkpoint = out / "checkpoint.zip"
+    stats = out / "checkpoint_vecnormalize.pkl"
+    hint = "; the run directory is left as it was: restore the file or train afresh"
+    try:
+        with zipfile.ZipFile(checkpoint) as z:
+            bad = z.testzip()
+            missing = {"data", "policy.pth"} - set(z.namelist())
+        if bad is not None:
+            raise zipfile.BadZipFile(f"member {bad!r} fails its CRC check")
+        if missing:  # cut inside policy.pth, the inner zip's directory can pass for ours
+            raise zipfile.BadZipFile(f"members {sorted(missing)} missing")
+    except (OSError, zipfile.BadZipFile, EOFError) as exc:
+        raise ValueError(f"--resume: {checkpoint} is not a complete SB3 checkpoint "
+                         f"(truncated or corrupt: {type(exc).__name__}: {exc}){hint}") from None
+    try:
+        venv = VecNormalize.load(str(stats), vec)
+    except Exception as exc:  # UnpicklingError, EOFError, AttributeError...: all corrupt
+        raise ValueError(f"--resume: {stats} cannot be read (truncated or corrupt: "
+                         f"{type(exc).__name__}: {exc}){hint}") from None
+    try:
+        model = PPO.load(str(checkpoint), env=venv, device="cpu")
+    except Exception as exc:
+        raise ValueError(f"--resume: {checkpoint} cannot be loaded as an SB3 PPO checkpoint "
+                         f"(truncated or corrupt? {type(exc).__name__}: {exc}){hint}") from None
+    try:
+        previous = json.loads((out / "run.json").read_text())
+        wall_before = float(previous.get("wall_s", 0.0))
+    except (OSError, UnicodeDecodeError, ValueError, TypeError, AttributeError) as exc:
+        raise ValueError(f"--resume: {out / 'run.json'} cannot be read "
+                         f"({type(exc).__name__}: {exc}){hint}") from None
+    return model, wall_before
+
+
 # ---------------------------------------------------------------- the run
 def make_env(env_kwargs: Mapping[str, Any]) -> Any:
     """The training env: gym.make's kwargs; no TimeLimit unless the config names one (the
@@ -178,6 +293,17 @@ def train(config: TrainConfig, seed: int, out: Path, *, resume: bool = False,
 
     Interrupted by ``stop`` (a signal), it saves a checkpoint and returns with
     ``summary["interrupted"]`` set; rerun with ``resume=True`` to finish.
+
+    If an env worker process dies (``SubprocVecEnv`` raises EOFError, BrokenPipeError or
+    ConnectionResetError), the checkpoint of the last complete rollout is saved (the
+    weights as last trained, the normalisation statistics as they were at that rollout
+    boundary, the partial rollout's steps and episodes dropped), run.json records
+    ``interrupted`` and ``worker_died``, and :class:`EnvWorkerDied` is raised naming the
+    worker; ``resume=True`` then reaches the same total. While the workers run, their
+    pids are in ``out/workers.pids`` (one a line, in rank order; removed at the end).
+
+    With ``resume=True`` a truncated or corrupt checkpoint raises ValueError naming the
+    file before anything in ``out`` is written.
     """
     import torch
     from stable_baselines3 import PPO
@@ -207,17 +333,15 @@ def train(config: TrainConfig, seed: int, out: Path, *, resume: bool = False,
     torch.set_num_threads(1)  # the envs own the cores; PPO's small MLP does not need them
 
     env_fns = [make_env_fn(config.env, rank, seed) for rank in range(config.n_envs)]
-    vec: VecEnv = (SubprocVecEnv(env_fns, start_method="spawn") if config.n_envs > 1
-                   else DummyVecEnv(env_fns))
-    vec = VecMonitor(vec)
+    subproc = (SubprocVecEnv(env_fns, start_method="spawn") if config.n_envs > 1
+               else None)
+    vec: VecEnv = VecMonitor(subproc if subproc is not None else DummyVecEnv(env_fns))
     vec.seed(seed)
     stop = stop or StopFlag()
+    pids_file = out / WORKER_PIDS
     try:
         if resume:
-            venv = VecNormalize.load(str(out / "checkpoint_vecnormalize.pkl"), vec)
-            model = PPO.load(str(checkpoint), env=venv, device="cpu")
-            previous = json.loads((out / "run.json").read_text())
-            wall_before = float(previous.get("wall_s", 0.0))
+            model, wall_before = _load_checkpoint(out, vec)
         else:
             venv = VecNormalize(vec, norm_obs=config.normalize_obs,
                                 norm_reward=config.normalize_reward,
@@ -231,10 +355,29 @@ def train(config: TrainConfig, seed: int, out: Path, *, resume: bool = False,
             wall_before = 0.0
         callback = TrainingCallback(config, seed, out, total, stop, progress=progress,
                                     wall_before=wall_before)
+        callback.mark_rollout_boundary(model)
+        if subproc is not None:
+            atomic_write_text(pids_file, "".join(f"{p.pid}\n" for p in subproc.processes))
         remaining = total - model.num_timesteps
         if remaining > 0:
-            model.learn(remaining, callback=callback, reset_num_timesteps=False,
-                        tb_log_name="ppo")
+            try:
+                model.learn(remaining, callback=callback, reset_num_timesteps=False,
+                            tb_log_name="ppo")
+            except PIPE_ERRORS as exc:
+                dead = _dead_workers(subproc) if subproc is not None else []
+                if not dead:
+                    raise
+                _close_after_worker_death(subproc)
+                callback.aborted = True  # the rollout in progress is dropped
+                callback.save_checkpoint(model)
+                message = (f"{', '.join(dead)} died during training "
+                           f"({type(exc).__name__} from SubprocVecEnv); checkpoint of the "
+                           f"last complete rollout ({model.num_timesteps} of {total} steps) "
+                           f"saved in {out}; rerun with --resume to finish")
+                summary = callback.write_summary(model, interrupted=True,
+                                                 worker_died=", ".join(dead))
+                callback.close()
+                raise EnvWorkerDied(message, summary) from None
         callback.learn_returned(model)
         callback.save_checkpoint(model)
         interrupted = stop.signal is not None and model.num_timesteps < total
@@ -249,6 +392,7 @@ def train(config: TrainConfig, seed: int, out: Path, *, resume: bool = False,
         callback.close()
         return summary
     finally:
+        pids_file.unlink(missing_ok=True)
         vec.close()
 
 

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import datetime as _dt
 import math
-import os
 import tempfile
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
@@ -190,22 +189,11 @@ def _refuse_test_split(split: str) -> None:
 
 
 def atomic_write_yaml(path: Path, data: Mapping[str, Any], header: str = "") -> None:
-    """Write YAML so that readers see the old file or the new one, never a part: a temp
-    file in the same directory, then os.replace."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    """Write YAML so that readers see the old file or the new one, never a part."""
+    from washenv.io import atomic_write_text
+
     text = header + yaml.safe_dump(dict(data), sort_keys=False, default_flow_style=False)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    atomic_write_text(Path(path), text)
 
 
 def _harness_evaluate(workers: int, env_kwargs: Mapping[str, Any],

@@ -57,3 +57,31 @@ def test_training_sweep_runs_seeds_as_ray_tasks(tmp_path, local_ray):
     assert curve(local) == curve(summaries[0])
     on_ray = run_dir(tmp_path / "ray", config, 1) / "final" / "policy.pt"
     assert on_ray.read_bytes() == (tmp_path / "local" / "final" / "policy.pt").read_bytes()
+
+
+def test_a_ray_task_whose_worker_is_killed_is_retried(tmp_path, local_ray):
+    import json
+    import time
+
+    import _faults
+    from _faults import KillWorker
+
+    local_ray.cloudpickle.register_pickle_by_value(_faults)  # Ray workers lack tests/
+    env = {"profile": {"ramp": {"duration": 3.0}}}
+    config = EvalConfig(policies=("uncontrolled", "fixed:11"), loads="test", episodes=2,
+                        seed=0, env_kwargs=env, workers=2, backend="ray")
+    t0 = time.perf_counter()
+    plain = evaluate(config, tmp_path / "plain")
+    t1 = time.perf_counter()
+    kill = KillWorker("uncontrolled", 1, tmp_path / "kills")
+    killed = evaluate(config, tmp_path / "killed", episode_fn=kill)
+    t2 = time.perf_counter()
+    assert len(kill.kills()) == 1  # a Ray worker process really died
+    def strip(rows):
+        return [{k: v for k, v in r.items() if k != "wall_s"} for r in rows]
+
+    assert strip(killed) == strip(plain)
+    retries = json.loads((tmp_path / "killed" / "summary.json").read_text())["retries"]
+    assert retries["count"] == 1 and retries["episodes"] == [
+        {"policy": "uncontrolled", "load": "heavy-1.4kg", "seed": 1, "retries": 1}]
+    print(f"\nray: undisturbed {t1 - t0:.1f} s, one worker killed {t2 - t1:.1f} s")

@@ -63,7 +63,7 @@ def parse_env_pairs(pairs: Sequence[str]) -> dict:
     ``window_rms=true``, ``terminate_on=[walked]``). A dotted key nests
     (``profile.ramp.duration=3``), except below ``overrides``, which takes dotted plant
     parameter names itself (``overrides.cabinet.foot_mu=0.4``)."""
-    import yaml
+    from washenv.params import load_yaml_text
 
     out: dict = {}
     for pair in pairs:
@@ -71,10 +71,8 @@ def parse_env_pairs(pairs: Sequence[str]) -> dict:
         key = key.strip()
         if not sep or not key:
             raise ValueError(f"--env {pair!r}: expected KEY=VALUE (e.g. --env history=3)")
-        try:
-            value = _yaml_numbers(yaml.safe_load(text))
-        except yaml.YAMLError as exc:
-            raise ValueError(f"--env {pair!r}: VALUE is not valid YAML ({exc})") from None
+        # the project's one YAML parser: a duplicate key in a flow mapping is refused too
+        value = _yaml_numbers(load_yaml_text(text, f"--env {pair!r}: VALUE"))
         head, _, rest = key.partition(".")
         parts = [head, rest] if head == "overrides" and rest else key.split(".")
         node = out
@@ -123,7 +121,8 @@ def _evaluate(args: argparse.Namespace) -> int:
                         episodes=args.episodes, seed=args.seed, env_kwargs=_env_kwargs(args),
                         workers=args.workers, trust_model=args.trust_model,
                         backend=args.backend, ray_address=args.ray_address,
-                        model_env=args.model_env == "recorded")
+                        model_env=args.model_env == "recorded",
+                        max_retries=args.max_retries)
     # The bar appears with the first finished episode (planning errors come before any),
     # and is cleared before an error is printed, so the message stands on its own line.
     bars: list = []
@@ -200,11 +199,12 @@ def _report(args: argparse.Namespace) -> int:
     import json
     from pathlib import Path
 
-    from washenv.evaluation.harness import read_episodes
+    from washenv.evaluation.harness import check_summary_file, read_episodes
     from washenv.evaluation.summary import write_summary
 
     out = Path(args.dir)
     rows = read_episodes(out / "episodes.csv")
+    check_summary_file(out / "summary.json")  # a damaged one is left for inspection
     if not rows:
         raise ValueError(f"{out / 'episodes.csv'}: no such file or no episodes in it")
     config_path = out / "config.json"
@@ -345,7 +345,15 @@ def _list(args: argparse.Namespace) -> int:
 def _train(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from agents.train import StopFlag, TrainConfig, run_dir, train, train_sweep_on_ray
+    from agents.train import (
+        EXIT_WORKER_DIED,
+        EnvWorkerDied,
+        StopFlag,
+        TrainConfig,
+        run_dir,
+        train,
+        train_sweep_on_ray,
+    )
 
     config = TrainConfig.from_yaml(args.config)
     seeds = args.seed or [0]
@@ -361,8 +369,12 @@ def _train(args: argparse.Namespace) -> int:
     try:
         for seed in seeds:
             out = run_dir(base, config, seed)
-            s = train(config, seed, out, resume=args.resume, total_timesteps=args.timesteps,
-                      progress=not args.quiet, stop=stop)
+            try:
+                s = train(config, seed, out, resume=args.resume,
+                          total_timesteps=args.timesteps, progress=not args.quiet, stop=stop)
+            except EnvWorkerDied as exc:  # the last complete rollout is checkpointed
+                print(f"washenv: error: {exc}", file=sys.stderr)
+                return EXIT_WORKER_DIED
             if s["interrupted"]:
                 print(f"interrupted at {s['timesteps']} of {s['total_timesteps']} steps: "
                       f"checkpoint saved in {out}; rerun with --resume to finish",
@@ -479,6 +491,9 @@ def build_parser() -> argparse.ArgumentParser:
                          "draws of a distribution; a fixed set cycles its loads)")
     ev.add_argument("--workers", type=int, default=2,
                     help="worker processes (with a new local Ray instance: its CPUs)")
+    ev.add_argument("--max-retries", type=int, default=2,
+                    help="reruns of an episode whose worker process died (default 2); "
+                         "summary.json's 'retries' counts them")
     ev.add_argument("--backend", default="process", choices=("process", "ray"),
                     help="where episodes run: local worker processes, or Ray tasks")
     ev.add_argument("--ray-address", default=None,
@@ -508,7 +523,12 @@ def build_parser() -> argparse.ArgumentParser:
                          "models: the shipped models")
     ls.set_defaults(func=_list)
 
-    tr = sub.add_parser("train", help="train PPO agents (stable-baselines3) from configs/ppo/")
+    tr = sub.add_parser("train", help="train PPO agents (stable-baselines3) from configs/ppo/",
+                        description="Exit status: 0 finished; 2 bad input (a config, or a "
+                                    "truncated/corrupt checkpoint on --resume: nothing is "
+                                    "overwritten); 3 an env worker process died (the last "
+                                    "complete rollout is checkpointed: --resume); 130 SIGINT "
+                                    "or SIGTERM (checkpointed: --resume).")
     tr.add_argument("--config", default="j_v", help="a name in configs/ppo/ or a YAML path")
     tr.add_argument("--seed", type=int, action="append",
                     help="repeatable: one run per seed (default 0)")
@@ -563,7 +583,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args))
-    except ValueError as exc:
+    except (ValueError, OSError) as exc:
+        # Bad input, a full disk or read-only directory (the message names the file), a
+        # busy output directory, an episode lost to worker deaths: a message, no traceback.
+        print(f"washenv: error: {exc}", file=sys.stderr)
+        return 2
+    except RuntimeError as exc:
+        from washenv.evaluation.harness import EpisodeLost
+
+        if not isinstance(exc, EpisodeLost):
+            raise
         print(f"washenv: error: {exc}", file=sys.stderr)
         return 2
 

@@ -19,9 +19,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
-from washenv.params import CONFIG_DIR, CabinetParams, check_range, config_file
+from washenv.params import CONFIG_DIR, CabinetParams, check_range, config_file, read_yaml
 from washenv.rng import as_rng
 
 MAX_LUMPS = 4
@@ -532,10 +531,7 @@ def load_set(name_or_path: str | Path) -> LoadSet:
     """
     path = _resolve_load_set(name_or_path)
     src = str(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise ValueError(f"{src}: not valid YAML: {exc}") from None
+    data = read_yaml(path)  # ValueError naming the file: invalid YAML, duplicate keys
     if not isinstance(data, Mapping):
         raise ValueError(f"{src}: must hold a mapping with key 'kind', "
                          f"got {type(data).__name__}")

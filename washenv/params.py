@@ -68,12 +68,70 @@ def check_range(name: str, value: float, lo: float, hi: float, *, lo_open: bool 
         raise ValueError(f"{name} = {value!r}: must be a number in {bracket}{lo}, {hi}]{suffix}")
 
 
-def read_yaml_mapping(path: Path, what: str) -> dict[str, Any]:
-    """The mapping a YAML file holds (empty file: {}); ValueError naming the file."""
+class StrictYAMLLoader(yaml.SafeLoader):
+    """PyYAML's SafeLoader, except that a mapping with the same key twice is an error.
+
+    (``yaml.safe_load`` silently keeps the last of two equal keys, so a config that sets
+    ``n_steps`` twice would train with whichever comes last.) Merge keys (``<<``) keep
+    their meaning: an explicit key may override a merged one.
+    """
+
+    source = "<yaml>"
+
+
+def _construct_strict_mapping(loader: StrictYAMLLoader, node: yaml.MappingNode,
+                              deep: bool = False) -> dict[Any, Any]:
+    seen: dict[Any, int] = {}
+    for key_node, _ in node.value:
+        if key_node.tag == "tag:yaml.org,2002:merge":
+            continue
+        key = loader.construct_object(key_node, deep=True)
+        line = key_node.start_mark.line + 1
+        try:
+            first = seen.get(key)
+        except TypeError:  # an unhashable key: construct_mapping says so below
+            continue
+        if first is not None:
+            raise ValueError(f"{loader.source}: duplicate key {key!r} at lines {first} and "
+                             f"{line} (YAML would silently keep only the last; remove one)")
+        seen[key] = line
+    return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+
+
+StrictYAMLLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG,
+                                 _construct_strict_mapping)
+
+
+def load_yaml_text(text: str, source: str) -> Any:
+    """One YAML document, parsed with :class:`StrictYAMLLoader` (safe: plain data only;
+    duplicate keys refused); any error is a ValueError naming ``source``."""
+    loader = StrictYAMLLoader(text)
+    loader.source = source
     try:
-        data = yaml.safe_load(path.read_text()) or {}
+        return loader.get_single_data()
     except yaml.YAMLError as exc:
-        raise ValueError(f"{path}: not valid YAML ({exc})") from None
+        raise ValueError(f"{source}: not valid YAML ({exc})") from None
+    finally:
+        loader.dispose()
+
+
+def read_yaml(path: Path) -> Any:
+    """The YAML document in ``path``: the project's one YAML file reader (every config,
+    preset, load set and tuned-choice file is read through it). Unreadable files,
+    invalid YAML and duplicate keys raise ValueError naming the file (and the key and
+    both lines for a duplicate)."""
+    try:
+        text = Path(path).read_text()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path}: cannot be read ({exc})") from None
+    return load_yaml_text(text, str(path))
+
+
+def read_yaml_mapping(path: Path, what: str) -> dict[str, Any]:
+    """The mapping a YAML file holds (empty file: {}) via :func:`read_yaml`; ValueError
+    naming the file when it is unreadable, not YAML, has a duplicate key or is not a
+    mapping."""
+    data = read_yaml(path) or {}
     if not isinstance(data, dict):
         raise ValueError(f"{path}: must hold a mapping of {what}")
     return data
@@ -139,10 +197,15 @@ class CabinetParams:
                 raise ValueError(f"cabinet.inertia = {self.inertia!r}: must be 3 numbers or null")
             for i, v in enumerate(self.inertia):
                 check_range(f"cabinet.inertia[{i}]", v, 0, 100, lo_open=True, unit="kg m^2")
-        check_range("cabinet.foot_half_spacing_x", self.foot_half_spacing_x, 0.05,
-                    self.depth / 2, unit="m")
-        check_range("cabinet.foot_half_spacing_y", self.foot_half_spacing_y, 0.05,
-                    self.width / 2, unit="m")
+        # The feet stand inside the cabinet's footprint: the bound is half the cabinet's
+        # size, so the message names both fields (either override can break it).
+        for spacing, size in (("foot_half_spacing_x", "depth"), ("foot_half_spacing_y", "width")):
+            try:
+                check_range(f"cabinet.{spacing}", getattr(self, spacing), 0.05,
+                            getattr(self, size) / 2, unit="m")
+            except ValueError as exc:
+                raise ValueError(f"{exc} (half of cabinet.{size} = {getattr(self, size)!r} "
+                                 f"m: the feet stand inside the cabinet)") from None
         check_range("cabinet.foot_radius", self.foot_radius, 0.002, 0.05, unit="m")
         check_range("cabinet.foot_mu", self.foot_mu, 0, 3.0, lo_open=True)
         check_range("cabinet.foot_stiffness", self.foot_stiffness, 1e4, 1e8, unit="N/m")

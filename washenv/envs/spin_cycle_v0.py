@@ -8,6 +8,7 @@ import sys
 import warnings
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -78,10 +79,14 @@ class SpinCycleConfig:
 ENV_CONFIG_DIR = CONFIG_DIR / "env"
 
 
+def env_config_path(name_or_path: str) -> Path:
+    """The file of ``configs/env/<name>.yaml`` (or a YAML path); ValueError if none."""
+    return config_file(name_or_path, ENV_CONFIG_DIR, "config")
+
+
 def load_env_config(name_or_path: str) -> dict[str, Any]:
     """Keyword defaults from ``configs/env/<name>.yaml`` (or a YAML path)."""
-    return read_yaml_mapping(config_file(name_or_path, ENV_CONFIG_DIR, "config"),
-                             "env arguments")
+    return read_yaml_mapping(env_config_path(name_or_path), "env arguments")
 
 
 class EpisodeLengthCheck(gym.Wrapper, gym.utils.RecordConstructorArgs):
@@ -205,9 +210,19 @@ class SpinCycleEnv(gym.Env):
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
 
     def __init__(self, *, config: str | None = None, **kwargs: Any) -> None:
-        if config is not None:
-            kwargs = {**load_env_config(config), **kwargs}
-        self._init(**kwargs)
+        if config is None:
+            self._init(**kwargs)
+            return
+        path = env_config_path(config)
+        from_file = read_yaml_mapping(path, "env arguments")
+        try:
+            self._init(**{**from_file, **kwargs})
+        except (ValueError, TypeError) as exc:
+            # A bad value that came from the file (``history: 2.5``): name the file.
+            field = str(exc).split(" ", 1)[0].split(".", 1)[0].split("[", 1)[0]
+            if field in set(from_file) - set(kwargs):
+                raise ValueError(f"{path}: {exc}") from None
+            raise
 
     def _init(self, *, preset: str = "realistic", load: LoadSpec | Mapping | str = "default",
                  profile: SpinProfile | Mapping | None = None, control_period: float = 0.6,

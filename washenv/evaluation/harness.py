@@ -11,18 +11,45 @@ processes; each finished episode is written at once (atomically: a temp file the
 ``os.replace``), so an interrupted run keeps what it finished and ``resume`` skips it.
 Unstable episodes are recorded as unstable with empty metrics: the statistics exclude
 them and say how many there were.
+
+Faults (issue 17):
+
+- **A worker dies** (SIGKILL, OOM, segfault) on the process backend (``workers`` > 1) or
+  on Ray: its episode is run again, at most ``EvalConfig.max_retries`` times (default 2);
+  a broken ``ProcessPoolExecutor`` is replaced by a fresh pool for the jobs not yet
+  finished, and the episodes that were running beside the dead one are rerun without
+  being charged. A job's seed fixes its episode, so episodes.csv is the same as an
+  undisturbed run's except ``wall_s``; summary.json's ``retries`` records each retried
+  episode. An episode that exhausts the budget makes the run fail
+  (:class:`EpisodeLost`, naming it and the budget) after every other episode finished
+  and was written; ``resume`` runs it again. With ``workers`` = 1 episodes run in the
+  calling process: nothing is left to retry. An exception raised by the episode itself
+  is not retried (it would fail again).
+- **Two runs into one directory**: ``OUT/.lock`` is held (``fcntl.flock``) for the whole
+  run; a second run refuses at once, naming the holder's pid (:func:`output_lock`).
+- **A full disk or a read-only directory**: the write raises OSError naming the file and
+  the errno text (:func:`washenv.io.atomic_write_bytes`), no temp file is left, and the
+  files already written stay as they were.
+- **A corrupt episodes.csv or summary.json** (truncated, wrong header, not JSON):
+  ``resume`` refuses with a ValueError naming the file, the line and what is wrong, and
+  writes nothing (:func:`read_episodes`, :func:`check_summary_file`).
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import errno
+import fcntl
 import io
 import json
 import os
 import shutil
+import signal
 import time
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from multiprocessing import get_context
 from pathlib import Path
@@ -84,6 +111,7 @@ class EvalConfig:
     ray_address: str | None = None  # None: $RAY_ADDRESS, else a local Ray instance
     load_names: tuple[str, ...] = ()  # run only these loads of the set (empty: all)
     model_env: bool = True  # ppo:DIR exports observe and act as their model.json records
+    max_retries: int = 2  # reruns of an episode whose worker process died
 
     def __post_init__(self) -> None:
         if not self.policies:
@@ -94,6 +122,12 @@ class EvalConfig:
             raise ValueError(f"episodes = {self.episodes}: must be in [1, 100000]")
         if not 1 <= self.workers <= 256:
             raise ValueError(f"workers = {self.workers}: must be in [1, 256]")
+        if not 0 <= self.max_retries <= 100:
+            raise ValueError(f"max_retries = {self.max_retries}: must be in [0, 100]")
+
+
+class EpisodeLost(RuntimeError):
+    """An episode whose worker died more often than ``EvalConfig.max_retries`` allows."""
 
 
 def slug(policy: str) -> str:
@@ -288,48 +322,147 @@ def rows_to_csv(rows: Iterable[Mapping[str, Any]],
 
 
 def read_episodes(path: Path) -> list[dict[str, Any]]:
+    """The rows of an episodes.csv written by :func:`evaluate`; [] if it is absent.
+
+    ValueError naming the file (and the line) for a file this harness did not write or
+    that was cut short: other columns, a row with too few or too many fields (truncated
+    mid-row), a seed or metric that is not a number. The file is only read.
+    """
     if not path.is_file():
         return []
+    hint = "fix or remove it, or rerun with --overwrite"
     with path.open(newline="") as f:
         reader = csv.DictReader(f)
         if tuple(reader.fieldnames or ()) != EPISODE_COLUMNS:
-            raise ValueError(f"{path}: not an episodes.csv of this harness (columns differ)")
+            raise ValueError(f"{path}: not an episodes.csv of this harness (columns differ: "
+                             f"{len(reader.fieldnames or ())} columns, expected "
+                             f"{len(EPISODE_COLUMNS)} starting {','.join(EPISODE_COLUMNS[:3])})"
+                             f"; {hint}")
         rows = []
         for r in reader:
+            where = f"{path}: line {reader.line_num}"
+            extra, missing = r.get(None), [k for k, v in r.items() if v is None]
+            if extra or missing:
+                n = len(EPISODE_COLUMNS) + len(extra or ()) - len(missing)
+                raise ValueError(f"{where}: {n} fields, expected {len(EPISODE_COLUMNS)} "
+                                 f"(a truncated or damaged row); {hint}")
             r = dict(r)
-            r["seed"] = int(r["seed"])
-            r["unstable"] = r["unstable"] == "True"
-            for c in METRIC_COLUMNS:
-                r[c] = float(r[c]) if r[c] != "" else float("nan")
+            try:
+                r["seed"] = int(r["seed"])
+                r["unstable"] = {"True": True, "False": False}[r["unstable"]]
+                for c in METRIC_COLUMNS:
+                    r[c] = float(r[c]) if r[c] != "" else float("nan")
+            except (ValueError, KeyError) as exc:
+                raise ValueError(f"{where}: not a row of numbers ({exc}); {hint}") from None
             rows.append(r)
         return rows
 
 
+def check_summary_file(path: Path) -> None:
+    """ValueError naming ``path`` when it exists but is not a JSON object (truncated or
+    damaged): it is left as it is for inspection, and is rebuilt once removed."""
+    if not path.is_file():
+        return
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (ValueError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path}: not valid JSON ({exc}); left as it is: it is rebuilt "
+                         "from episodes.csv once you remove it") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: not a JSON object; left as it is: it is rebuilt from "
+                         "episodes.csv once you remove it")
+
+
+LOCK_NAME = ".lock"
+
+
+@contextlib.contextmanager
+def output_lock(out: Path) -> Iterator[None]:
+    """Hold ``out/.lock`` (an exclusive ``fcntl.flock``) for the block; ValueError naming
+    the holder's pid when another process holds it. The file is never removed (removing
+    a lock file lets two processes lock different files); it holds the last pid."""
+    path = out / LOCK_NAME
+    try:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+        writable = True
+    except OSError as exc:  # a read-only directory: lock an existing file for reading
+        if exc.errno not in (errno.EROFS, errno.EACCES, errno.EPERM) or not path.is_file():
+            raise OSError(exc.errno, exc.strerror, str(path)) from exc
+        fd, writable = os.open(path, os.O_RDONLY), False
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "unknown"
+            raise ValueError(f"--out {out}: another evaluation (pid {holder}) is writing to "
+                             f"this directory ({path} is locked); wait for it to finish or "
+                             "give another --out") from None
+        if writable:
+            with contextlib.suppress(OSError):  # the pid is for messages only
+                os.ftruncate(fd, 0)
+                os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        yield
+    finally:
+        os.close(fd)
+
+
 def prepare_out_dir(out: Path, *, overwrite: bool, resume: bool) -> None:
+    """Check (and with ``overwrite`` empty) ``out``; the caller holds its lock, which is
+    not counted as content and is kept."""
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out}: exists and is not a directory")
-    if out.exists() and any(out.iterdir()) and not (overwrite or resume):
+    contents = [p for p in out.iterdir() if p.name != LOCK_NAME] if out.is_dir() else []
+    if contents and not (overwrite or resume):
         raise ValueError(f"--out {out}: directory exists and is not empty; pass --overwrite to "
                          "replace it or --resume to continue an interrupted run")
-    if overwrite and out.exists():
-        shutil.rmtree(out)
+    if overwrite:
+        for p in contents:
+            if p.is_dir() and not p.is_symlink():
+                shutil.rmtree(p)
+            else:
+                p.unlink()
     out.mkdir(parents=True, exist_ok=True)
 
 
+EpisodeFn = Callable[..., "Result"]
+
+
 def evaluate(config: EvalConfig, out: Path, *, overwrite: bool = False, resume: bool = False,
-             progress: Callable[[int, int], Any] | None = None) -> list[dict[str, Any]]:
-    """Run every job not yet in ``out/episodes.csv``; write summary, report, figures."""
+             progress: Callable[[int, int], Any] | None = None,
+             episode_fn: EpisodeFn | None = None) -> list[dict[str, Any]]:
+    """Run every job not yet in ``out/episodes.csv``; write summary, report, figures.
+
+    ``out/.lock`` is held for the whole run (:func:`output_lock`). ``episode_fn`` replaces
+    :func:`run_episode` (same arguments; picklable) for fault-injection tests.
+    """
     from washenv.evaluation.summary import write_summary
 
     out = Path(out)
     jobs = plan_jobs(config)  # validates policies and loads before touching the disk
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {out}: exists and is not a directory")
+    out.mkdir(parents=True, exist_ok=True)
+    with output_lock(out):
+        return _evaluate_locked(config, out, jobs, overwrite, resume, progress,
+                                episode_fn or run_episode, write_summary)
+
+
+def _evaluate_locked(config: EvalConfig, out: Path, jobs: list[Job], overwrite: bool,
+                     resume: bool, progress: Callable[[int, int], Any] | None,
+                     episode_fn: EpisodeFn, write_summary: Callable[..., Any]
+                     ) -> list[dict[str, Any]]:
     prepare_out_dir(out, overwrite=overwrite, resume=resume)
     csv_path = out / "episodes.csv"
     rows = read_episodes(csv_path) if resume else []
+    if resume:
+        check_summary_file(out / "summary.json")  # refuse before anything is written
     done = {(r["policy"], r["load"], r["seed"]) for r in rows}
     todo = [j for j in jobs if j.key not in done]
     env_kwargs = dict(config.env_kwargs)
-    atomic_write_text(out / "config.json", json.dumps(_config_dict(config), indent=2))
+    config_text = json.dumps(_config_dict(config), indent=2)
+    config_path = out / "config.json"
+    if not (config_path.is_file() and config_path.read_text() == config_text):
+        atomic_write_text(config_path, config_text)
 
     order = {j.key: i for i, j in enumerate(jobs)}
 
@@ -343,38 +476,134 @@ def evaluate(config: EvalConfig, out: Path, *, overwrite: bool = False, resume: 
         if progress is not None:
             progress(len(rows), len(jobs))
 
-    for job, (row, trace) in run_jobs(todo, env_kwargs, config):
+    retries: dict[tuple[str, str, int], int] = {}
+    for job, (row, trace) in run_jobs(todo, env_kwargs, config, retries=retries,
+                                      episode_fn=episode_fn):
         finish(job, row, trace)
-    write_summary(out, rows, _config_dict(config))
+    write_summary(out, rows, _config_dict(config), retries=retry_record(retries, config))
     return rows
+
+
+def retry_record(retries: Mapping[tuple[str, str, int], int], config: EvalConfig
+                 ) -> dict[str, Any]:
+    """summary.json's ``retries``: how many reruns of episodes whose worker died this
+    invocation made (``count``), the budget, and each such episode."""
+    return {"count": sum(retries.values()), "max_retries": config.max_retries,
+            "episodes": [{"policy": p, "load": ld, "seed": s, "retries": n}
+                         for (p, ld, s), n in retries.items()]}
 
 
 Result = tuple[dict[str, Any], dict[str, np.ndarray] | None]
 
 
-def run_jobs(jobs: list[Job], env_kwargs: Mapping[str, Any], config: EvalConfig
-             ) -> Iterator[tuple[Job, Result]]:
+def run_jobs(jobs: list[Job], env_kwargs: Mapping[str, Any], config: EvalConfig, *,
+             retries: dict[tuple[str, str, int], int] | None = None,
+             episode_fn: EpisodeFn | None = None) -> Iterator[tuple[Job, Result]]:
     """Run the jobs on the configured backend, yielding each as it finishes.
 
     Results do not depend on the backend: a job's seed fixes its episode whichever
-    process or machine runs it.
+    process or machine runs it. A job whose worker died is rerun up to
+    ``config.max_retries`` times (counted in ``retries``, by job key); one that dies
+    more often raises :class:`EpisodeLost` once every other job has been yielded.
     """
+    fn = episode_fn or run_episode
+    counts: dict[tuple[str, str, int], int] = {} if retries is None else retries
     if config.backend == "ray":
-        yield from _run_on_ray(jobs, env_kwargs, config)
+        yield from _run_on_ray(jobs, env_kwargs, config, counts, fn)
     elif config.workers == 1:
         for job in jobs:
-            yield job, run_episode(job, env_kwargs, config.trust_model)
+            yield job, fn(job, env_kwargs, config.trust_model)
     else:
-        with ProcessPoolExecutor(config.workers, mp_context=get_context("spawn")) as pool:
-            futures = {pool.submit(run_episode, job, env_kwargs, config.trust_model): job
-                       for job in jobs}
+        yield from _run_in_processes(jobs, env_kwargs, config, counts, fn)
+
+
+def _lost(job: Job, config: EvalConfig, lost: list[Job], how: str) -> EpisodeLost:
+    names = ", ".join(f"{j.policy} on {j.key[1]} seed {j.seed}" for j in lost)
+    return EpisodeLost(f"episode {names}: its worker {how} {config.max_retries + 1} times "
+                       f"(--max-retries {config.max_retries}); the other episodes are "
+                       "written; rerun with --resume to run it again")
+
+
+def _charge(job: Job, config: EvalConfig, counts: dict[tuple[str, str, int], int],
+            lost: list[Job]) -> bool:
+    """Count one more death of ``job``'s worker; True when it may run again."""
+    if counts.get(job.key, 0) >= config.max_retries:
+        lost.append(job)
+        return False
+    counts[job.key] = counts.get(job.key, 0) + 1
+    return True
+
+
+_STARTED: Any = None  # in a pool worker: job index -> pid of the worker that took it
+
+
+def _init_worker(started: Any) -> None:
+    global _STARTED
+    _STARTED = started
+
+
+def _tracked(fn: EpisodeFn, index: int, job: Job, env_kwargs: Mapping[str, Any],
+             trust_model: bool) -> Result:
+    _STARTED[index] = os.getpid()
+    return fn(job, env_kwargs, trust_model)
+
+
+def _run_in_processes(jobs: list[Job], env_kwargs: Mapping[str, Any], config: EvalConfig,
+                      counts: dict[tuple[str, str, int], int], fn: EpisodeFn
+                      ) -> Iterator[tuple[Job, Result]]:
+    """A pool of ``config.workers`` processes; when one dies the pool breaks, the job
+    that ran on the dead worker is charged a retry (those running beside it are not),
+    and a fresh pool runs every job not yet finished. A pool whose workers die before
+    taking any job (they cannot start) is retried as often, then :class:`EpisodeLost`."""
+    ctx = get_context("spawn")
+    todo = list(range(len(jobs)))
+    lost: list[Job] = []
+    idle_breaks = 0  # pools that broke before any worker took a job
+    while todo:
+        started = ctx.Array("i", len(jobs), lock=False)
+        finished: set[int] = set()
+        broken = False
+        with ProcessPoolExecutor(min(config.workers, len(todo)), mp_context=ctx,
+                                 initializer=_init_worker, initargs=(started,)) as pool:
+            futures = {pool.submit(_tracked, fn, i, jobs[i], env_kwargs, config.trust_model): i
+                       for i in todo}
+            procs = dict(getattr(pool, "_processes", None) or {})
             try:
                 for fut in as_completed(futures):
-                    yield futures[fut], fut.result()
+                    procs.update(getattr(pool, "_processes", None) or {})
+                    i = futures[fut]
+                    try:
+                        result = fut.result()
+                    except BrokenProcessPool:
+                        broken = True
+                        continue
+                    finished.add(i)
+                    yield jobs[i], result
             except BaseException:
                 for f in futures:
                     f.cancel()
                 raise
+        todo = [i for i in todo if i not in finished]
+        if not broken:
+            break
+        running = [i for i in todo if started[i]]
+        if not running:
+            idle_breaks += 1
+            if idle_breaks > config.max_retries:
+                raise EpisodeLost(f"worker processes died before running any episode, "
+                                  f"{idle_breaks} times (--max-retries "
+                                  f"{config.max_retries}); {len(todo)} episodes not run; "
+                                  "rerun with --resume to run them")
+            continue
+        # The executor SIGTERMs the survivors after a death: the dead worker is the one
+        # that did not end by SIGTERM (all running jobs are suspects when none is known).
+        dead = [i for i in running if (p := procs.get(started[i])) is not None
+                and p.exitcode not in (None, -signal.SIGTERM)]
+        for i in dead or running:
+            if not _charge(jobs[i], config, counts, lost):
+                todo.remove(i)
+    if lost:
+        raise _lost(lost[0], config, lost, "died")
 
 
 def connect_ray(address: str | None, num_cpus: int | None = None) -> Any:
@@ -394,20 +623,45 @@ def connect_ray(address: str | None, num_cpus: int | None = None) -> Any:
     return ray
 
 
-def _run_on_ray(jobs: list[Job], env_kwargs: Mapping[str, Any], config: EvalConfig
+def _run_on_ray(jobs: list[Job], env_kwargs: Mapping[str, Any], config: EvalConfig,
+                counts: dict[tuple[str, str, int], int], fn: EpisodeFn
                 ) -> Iterator[tuple[Job, Result]]:
+    """One Ray task per job (Ray's own retries off); a task whose worker crashed is
+    submitted again within ``config.max_retries``."""
     ray = connect_ray(config.ray_address, config.workers)
-    remote = ray.remote(num_cpus=1, max_retries=0)(run_episode)
-    pending = {remote.remote(job, dict(env_kwargs), config.trust_model): job for job in jobs}
+    from ray.exceptions import NodeDiedError, WorkerCrashedError
+
+    remote = ray.remote(num_cpus=1, max_retries=0)(_call)
+    kwargs = dict(env_kwargs)
+
+    def submit(job: Job) -> Any:
+        return remote.remote(fn, job, kwargs, config.trust_model)
+
+    pending = {submit(job): job for job in jobs}
+    lost: list[Job] = []
     try:
         while pending:
             done, _ = ray.wait(list(pending), num_returns=1)
             for ref in done:
-                yield pending.pop(ref), ray.get(ref)
+                job = pending.pop(ref)
+                try:
+                    result = ray.get(ref)
+                except (WorkerCrashedError, NodeDiedError):
+                    if _charge(job, config, counts, lost):
+                        pending[submit(job)] = job
+                    continue
+                yield job, result
     except BaseException:
         for ref in pending:
             ray.cancel(ref, force=True)
         raise
+    if lost:
+        raise _lost(lost[0], config, lost, "crashed")
+
+
+def _call(fn: EpisodeFn, job: Job, env_kwargs: Mapping[str, Any], trust_model: bool
+          ) -> Result:
+    return fn(job, env_kwargs, trust_model)
 
 
 def _config_dict(config: EvalConfig) -> dict[str, Any]:

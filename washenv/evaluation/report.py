@@ -28,8 +28,6 @@ from __future__ import annotations
 import csv
 import json
 import math
-import os
-import tempfile
 from collections import Counter
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
@@ -124,12 +122,24 @@ def load_summary(out_dir: Path | str) -> dict[str, Any]:
 
 
 def read_episodes(out_dir: Path | str) -> list[dict[str, str]]:
-    """The rows of ``out_dir/episodes.csv`` as dicts of strings; [] when it is absent."""
+    """The rows of ``out_dir/episodes.csv`` as dicts of strings; [] when it is absent.
+
+    ValueError naming the file and line for a row with more or fewer fields than the
+    header (a truncated or damaged file); the file is only read.
+    """
     path = Path(out_dir) / "episodes.csv"
     if not path.is_file():
         return []
     with path.open(encoding="utf-8", newline="") as fh:
-        return list(csv.DictReader(fh))
+        reader = csv.DictReader(fh)
+        rows = []
+        for row in reader:
+            if None in row or any(v is None for v in row.values()):
+                raise ValueError(f"{path}: line {reader.line_num}: the number of fields "
+                                 f"differs from the header's {len(reader.fieldnames or ())} "
+                                 "(a truncated or damaged row)")
+            rows.append(row)
+        return rows
 
 
 def _is_unstable(row: Mapping[str, str]) -> bool:
@@ -730,21 +740,9 @@ def render_per_seed(out_dir: Path | str) -> str:
 
 
 def _write_atomic(target: Path, text: str) -> None:
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=".md.tmp",
-                                    dir=target.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.chmod(tmp_name, 0o644)
-        os.replace(tmp_name, target)
-    except BaseException:
-        try:
-            os.unlink(tmp_name)
-        except FileNotFoundError:
-            pass
-        raise
+    from washenv.io import atomic_write_text
+
+    atomic_write_text(target, text)
 
 
 def write_report(out_dir: Path | str) -> Path:

@@ -329,8 +329,14 @@ def add_rliable_aggregates(summary: dict[str, Any], stable: dict[str, list[dict[
     summary["statistics"] = STATISTICS_NOTE
 
 
-def write_summary(out: Path, rows: list[dict[str, Any]], config: dict[str, Any]) -> Path:
+def write_summary(out: Path, rows: list[dict[str, Any]], config: dict[str, Any],
+                  retries: dict[str, Any] | None = None) -> Path:
+    """Write ``out/summary.json``; ``retries`` (the harness's
+    :func:`~washenv.evaluation.harness.retry_record`: ``count``, ``max_retries``,
+    ``episodes``) records episodes rerun because their worker died."""
     summary = build_summary(rows, config)
+    if retries is not None:
+        summary["retries"] = retries
     path = Path(out) / "summary.json"
     atomic_write_text(path, json.dumps(summary, indent=2, allow_nan=True))
     return path
