@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import ctypes
 import functools
+import mmap
 import struct
 from typing import Any
 
@@ -81,9 +82,15 @@ class CApiUnavailable(RuntimeError):
 
 
 def _elf_symbols(path: str, names: set[str]) -> dict[str, int]:
-    """Values of the named symbols in an ELF64 shared object (symtab and dynsym)."""
-    with open(path, "rb") as f:
-        data = f.read()
+    """Values of the named symbols in an ELF64 shared object (symtab and dynsym).
+
+    The file (about 140 MB for pybullet) is mapped, not read: only its section headers
+    and symbol tables are touched."""
+    with open(path, "rb") as f, mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ) as data:
+        return _symbols_in(data, path, names)
+
+
+def _symbols_in(data: Any, path: str, names: set[str]) -> dict[str, int]:
     if data[:4] != b"\x7fELF" or data[4] != 2 or data[5] != 1:
         raise CApiUnavailable(f"{path}: not a little-endian ELF64 shared object")
     shoff, = struct.unpack_from("<Q", data, 0x28)
@@ -97,8 +104,8 @@ def _elf_symbols(path: str, names: set[str]) -> dict[str, int]:
         strtab = sections[link][4]
         for i in range(size // 24):
             st_name, _, _, _, value, _ = struct.unpack_from("<IBBHQQ", data, offset + 24 * i)
-            end = data.index(b"\0", strtab + st_name)
-            name = data[strtab + st_name:end].decode(errors="replace")
+            start = strtab + st_name
+            name = data[start:data.find(b"\0", start)].decode(errors="replace")
             if name in names and value:
                 found[name] = value
     return found
