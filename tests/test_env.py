@@ -141,7 +141,13 @@ def test_unstable_simulation_is_reported_not_returned_as_numbers():
     env = make(overrides={"gasket.rotational_stiffness": [1e7, 1e7, 1e7]})
     obs0, _ = env.reset(seed=0)
     obs, r, term, trunc, info = env.step(0)  # detected within this one control step
-    assert term and not trunc and info["unstable"] and r == 0.0
+    assert term and not trunc and info["unstable"]
+    # Blowing up is charged like any early end: the whole episode at the failure cost.
+    from washenv.rewards import FAILURE_COST
+
+    steps = env.unwrapped.episode_steps  # this step and every one after it
+    assert info["episode_summary"]["charged_steps"] == steps
+    assert r == -steps * FAILURE_COST["j_v"]
     assert "max_body_speed" in info["unstable_reason"]
     assert np.all(np.isfinite(obs)) and info["episode_summary"]["unstable"]
     with pytest.raises(RuntimeError, match="reset"):

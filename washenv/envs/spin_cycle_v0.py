@@ -429,9 +429,15 @@ class SpinCycleEnv(gym.Env):
                     omegas_m.append(self._omega_measured(st.suspension))
         except PlantUnstable as exc:
             self._needs_reset = True
+            # A blow-up ends the episode like any early end: this step and the rest are
+            # charged, so driving the plant unstable never pays.
+            charged = self._remaining_control_steps()
+            summary = self._episode_summary(unstable=True)
+            summary["charged_steps"] = charged
             info = {"unstable": True, "unstable_reason": str(exc), "t": plant.t,
-                    SUMMARY_KEY: self._episode_summary(unstable=True)}
-            return self._last_obs.copy(), 0.0, True, False, info
+                    SUMMARY_KEY: summary}
+            return (self._last_obs.copy(), charged * (self._worst_reward - self._failure_cost),
+                    True, False, info)
 
         self._ep_omega_paper += omegas_p
         self._ep_omega_measured += omegas_m
@@ -451,7 +457,9 @@ class SpinCycleEnv(gym.Env):
         self._worst_reward = min(self._worst_reward, reward)
         obs = self._observation()
         self._last_obs = obs
-        truncated = plant.t >= self.profile.duration - 1e-9
+        # A count, not the accumulated time: t drifts by ~1e-11 s a step, which over a
+        # long profile would run one control step past its end.
+        truncated = self._control_steps >= self.episode_steps
         reasons = self._termination_reasons(truth)
         terminated = bool(reasons)
         charged = 0

@@ -629,7 +629,7 @@ def _run_on_ray(jobs: list[Job], env_kwargs: Mapping[str, Any], config: EvalConf
     """One Ray task per job (Ray's own retries off); a task whose worker crashed is
     submitted again within ``config.max_retries``."""
     ray = connect_ray(config.ray_address, config.workers)
-    from ray.exceptions import NodeDiedError, WorkerCrashedError
+    from ray.exceptions import NodeDiedError, OutOfMemoryError, WorkerCrashedError
 
     remote = ray.remote(num_cpus=1, max_retries=0)(_call)
     kwargs = dict(env_kwargs)
@@ -646,7 +646,7 @@ def _run_on_ray(jobs: list[Job], env_kwargs: Mapping[str, Any], config: EvalConf
                 job = pending.pop(ref)
                 try:
                     result = ray.get(ref)
-                except (WorkerCrashedError, NodeDiedError):
+                except (WorkerCrashedError, NodeDiedError, OutOfMemoryError):
                     if _charge(job, config, counts, lost):
                         pending[submit(job)] = job
                     continue

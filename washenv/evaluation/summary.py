@@ -104,8 +104,9 @@ def charge_catastrophes(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
     for r in rows:
         ended = str(r.get("termination") or "").strip() and not r["unstable"]
         if ended and r["load"] in worst:
-            r = {**r, HEADLINE: max(float(r[HEADLINE] or "nan"), worst[r["load"]]),
-                 "charged": True}
+            own = float(r.get(HEADLINE, "nan") or "nan")
+            charged = max(worst[r["load"]], own) if math.isfinite(own) else worst[r["load"]]
+            r = {**r, HEADLINE: charged, "charged": True}
         out.append(r)
     return out
 

@@ -340,7 +340,11 @@ def post_step_kernel(geometry, cp, cq, cv, cw, tv, contact, forces, acc, gyro_bu
     accel_buf[row, 0], accel_buf[row, 1], accel_buf[row, 2] = _rot_t(m, a0, a1, a2)
     sc = cv[0] * cv[0] + cv[1] * cv[1] + cv[2] * cv[2]
     st = tv[0] * tv[0] + tv[1] * tv[1] + tv[2] * tv[2]
-    if sc != sc or st != st:
+    # Any non-finite state, the cabinet's angular rate and pose included (they feed the
+    # IMU), is reported as unstable (NaN), never handed on.
+    check = (sc + st + cw[0] + cw[1] + cw[2] + cp[0] + cp[1] + cp[2]
+             + cq[0] + cq[1] + cq[2] + cq[3])
+    if not math.isfinite(check):
         return math.nan
     return max(sc, st)
 
