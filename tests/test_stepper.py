@@ -116,3 +116,11 @@ def test_an_env_episode_is_the_same_on_both_loops() -> None:
         env.close()
     np.testing.assert_array_equal(runs[0][0], runs[1][0])
     assert runs[0][1] == runs[1][1]
+
+
+def test_a_closed_plant_refuses_to_advance() -> None:
+    plant = Plant(MachineParams.from_preset(), LoadSpec(), SpinProfile.ramp(duration=2.0))
+    plant.reset(np.random.default_rng(0))
+    plant.close()
+    with pytest.raises(RuntimeError, match="closed"):
+        plant.advance(0.1)

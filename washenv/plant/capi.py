@@ -124,7 +124,10 @@ def _library() -> tuple[ctypes.CDLL, int, np.ndarray]:
                           for name in FUNCTIONS], dtype=np.int64)
     except (OSError, AttributeError) as exc:
         raise CApiUnavailable(f"{path}: Bullet's C API is not exported ({exc})") from None
-    symbols = _elf_symbols(path, {_CLIENTS_SYMBOL, _ANCHOR_SYMBOL})
+    try:
+        symbols = _elf_symbols(path, {_CLIENTS_SYMBOL, _ANCHOR_SYMBOL})
+    except (OSError, ValueError, struct.error) as exc:
+        raise CApiUnavailable(f"{path}: its symbol table cannot be read ({exc})") from None
     if set(symbols) != {_CLIENTS_SYMBOL, _ANCHOR_SYMBOL} or anchor is None:
         raise CApiUnavailable(f"{path}: no {_CLIENTS_SYMBOL} in its symbol table")
     clients = anchor - symbols[_ANCHOR_SYMBOL] + symbols[_CLIENTS_SYMBOL]

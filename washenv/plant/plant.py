@@ -178,6 +178,8 @@ class Plant:
     def advance(self, duration: float) -> PlantState:
         """Run ``duration`` seconds of physics (rounded to whole steps)."""
         n = max(1, int(round(duration / self.dt)))
+        if self.client is None:  # the compiled loop would use a freed C handle
+            raise RuntimeError("advance() on a closed plant")
         if self.step_loop == "compiled":
             return self._advance_compiled(n)
         return self._advance_python(n)
