@@ -285,6 +285,7 @@ class SpinCycleEnv(gym.Env):
             window_rms=window_rms, score=None if self.score is None else self.score.name)
         if "headline" in self.config.reward and self.score is None:
             raise ValueError("reward 'headline' needs a score; score = None was given")
+        self._failure_cost = failure_cost(self.config.reward)
 
         self.action_space: spaces.Space = (spaces.MultiDiscrete([N_LEVELS, N_LEVELS])
                                            if per_side else spaces.Discrete(N_LEVELS))
@@ -395,7 +396,6 @@ class SpinCycleEnv(gym.Env):
         self._prev_truth = self._truth_sums()
         self._worst_reward = 0.0
         self._control_steps = 0
-        self._failure_cost = failure_cost(self.config.reward)
         self._last_obs = self._observation()
         self._needs_reset = False
         self._geometry = self._walk_geometry()
@@ -431,13 +431,12 @@ class SpinCycleEnv(gym.Env):
             self._needs_reset = True
             # A blow-up ends the episode like any early end: this step and the rest are
             # charged, so driving the plant unstable never pays.
-            charged = self._remaining_control_steps()
+            charged, charge = self._charge_rest()
             summary = self._episode_summary(unstable=True)
             summary["charged_steps"] = charged
             info = {"unstable": True, "unstable_reason": str(exc), "t": plant.t,
                     SUMMARY_KEY: summary}
-            return (self._last_obs.copy(), charged * (self._worst_reward - self._failure_cost),
-                    True, False, info)
+            return self._last_obs.copy(), charge, True, False, info
 
         self._ep_omega_paper += omegas_p
         self._ep_omega_measured += omegas_m
@@ -464,9 +463,8 @@ class SpinCycleEnv(gym.Env):
         terminated = bool(reasons)
         charged = 0
         if terminated and not truncated:
-            # The rest of the episode, at the worst step so far: ending early never pays.
-            charged = self._remaining_control_steps()
-            reward += charged * (self._worst_reward - self._failure_cost)
+            charged, charge = self._charge_rest()
+            reward += charge
         info = self._base_info(plant.last_output, j=j_now, g=g,
                                omega_paper=omegas_p[-1] if omegas_p else float("nan"),
                                omega_measured=omegas_m[-1] if omegas_m else float("nan"))
@@ -492,8 +490,12 @@ class SpinCycleEnv(gym.Env):
             reasons.append("tub_strike")
         return reasons
 
-    def _remaining_control_steps(self) -> int:
-        return max(0, self.episode_steps - self._control_steps)
+    def _charge_rest(self) -> tuple[int, float]:
+        """The control steps an early end cuts off (those not yet rewarded) and their
+        charge: each at the worst reward so far (if negative) minus the failure cost,
+        so that ending early never raises the return."""
+        steps = max(0, self.episode_steps - self._control_steps)
+        return steps, steps * (self._worst_reward - self._failure_cost)
 
     def render(self) -> np.ndarray | None:
         """rgb_array: the machine now, a (300, 400, 3) uint8 frame (None before reset).

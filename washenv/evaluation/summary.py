@@ -113,15 +113,11 @@ def charge_catastrophes(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
 def worst_load(rows: list[dict[str, Any]], col: str) -> dict[str, Any] | None:
     """The load with the highest (worst) mean of a cost column, and that mean."""
-    by_load: dict[str, list[float]] = {}
-    for r in rows:
-        v = float(r[col])
-        if math.isfinite(v):
-            by_load.setdefault(r["load"], []).append(v)
+    by_load = _per_load(rows, col)
     if not by_load:
         return None
-    name = max(by_load, key=lambda k: float(np.mean(by_load[k])))
-    return {"load": name, "value": float(np.mean(by_load[name]))}
+    name = max(by_load, key=by_load.__getitem__)
+    return {"load": name, "value": by_load[name]}
 
 
 def paired_difference(a: list[dict[str, Any]], b: list[dict[str, Any]], col: str,
@@ -180,30 +176,29 @@ def build_groups(stable: dict[str, list[dict[str, Any]]]) -> dict[str, Any]:
                             float(np.mean([u for _, u in pairs]))))
                 if len(per_seed) == len(policies):
                     entry["improvement_vs_uncontrolled"][sig] = t_interval(per_seed)
-        if rule:
-            diffs = []
-            for p in policies:
-                d = [r[J_V_SUM] - rule[(r["load"], r["seed"])][J_V_SUM] for r in stable[p]
-                     if (r["load"], r["seed"]) in rule]
-                if d:
-                    diffs.append(float(np.mean(d)))
-            if len(diffs) == len(policies):
-                entry["J_v_sum_minus_rule"] = t_interval(diffs)
+        if rule and (d := _seed_paired(stable, policies, rule, J_V_SUM)) is not None:
+            entry["J_v_sum_minus_rule"] = d
         for base in BASELINES:
             ref = {(r["load"], r["seed"]): r for r in stable.get(base, [])}
-            if not ref:
-                continue
-            diffs = []
-            for p in policies:
-                d = [float(r[HEADLINE]) - float(ref[(r["load"], r["seed"])][HEADLINE])
-                     for r in stable[p] if (r["load"], r["seed"]) in ref]
-                d = [v for v in d if math.isfinite(v)]
-                if d:
-                    diffs.append(float(np.mean(d)))
-            if len(diffs) == len(policies):
-                entry.setdefault("headline_minus", {})[base] = t_interval(diffs)
+            if ref and (d := _seed_paired(stable, policies, ref, HEADLINE)) is not None:
+                entry.setdefault("headline_minus", {})[base] = d
         groups[label] = entry
     return groups
+
+
+def _seed_paired(stable: dict[str, list[dict[str, Any]]], policies: list[str],
+                 ref: dict[tuple[str, int], dict[str, Any]], col: str) -> dict[str, Any] | None:
+    """A group's ``col`` minus a reference's on the same (load, seed) episodes: each
+    training seed's mean difference over its finite pairs, then a t-interval over the
+    seeds; None unless every seed has a pair."""
+    diffs = []
+    for p in policies:
+        d = [float(r[col]) - float(ref[(r["load"], r["seed"])][col]) for r in stable[p]
+             if (r["load"], r["seed"]) in ref]
+        d = [v for v in d if math.isfinite(v)]
+        if d:
+            diffs.append(float(np.mean(d)))
+    return t_interval(diffs) if len(diffs) == len(policies) else None
 
 
 def build_summary(rows: list[dict[str, Any]], config: dict[str, Any]) -> dict[str, Any]:
@@ -312,10 +307,9 @@ def add_rliable_aggregates(summary: dict[str, Any], stable: dict[str, list[dict[
         if label in runs:
             profile_scores[label] = _matrix(runs[label], _common_loads(runs[label]))
     for p, rows in stable.items():
-        vals = [float(r[HEADLINE]) for r in rows if math.isfinite(float(r[HEADLINE]))]
-        if p not in grouped and vals:
-            means = [float(np.mean(v)) for _, v in sorted(_by_seed(
-                [r for r in rows if math.isfinite(float(r[HEADLINE]))], HEADLINE).items())]
+        finite = [r for r in rows if math.isfinite(float(r[HEADLINE]))]
+        if p not in grouped and finite:
+            means = [float(np.mean(v)) for _, v in sorted(_by_seed(finite, HEADLINE).items())]
             profile_scores[p] = np.array(means)[:, None]
     if profile_scores:
         cells = np.concatenate([m.ravel() for m in profile_scores.values()])
