@@ -25,7 +25,10 @@ from washenv.io import atomic_write_text, read_float_csv
 
 VALIDATION_SEED = 10_000  # validation episode i runs with seed VALIDATION_SEED + i
 EPISODE_LOG_COLUMNS = ("timesteps", "return", "length")
-VALIDATION_COLUMNS = ("timesteps", "return", "j_v_sum", "wall_s")
+VALIDATION_COLUMNS = ("timesteps", "return", "j_v_sum", "headline", "wall_s")
+#: validation.csv column each ``select_on`` ranks by, and whether higher is better.
+SELECTION = {"return": ("return", True), "j_v": ("j_v_sum", False),
+             "headline": ("headline", False)}
 
 
 class TrainingCallback(BaseCallback):
@@ -41,6 +44,8 @@ class TrainingCallback(BaseCallback):
         self.wall_before = wall_before
         self.t_start = time.perf_counter()
         self.validation = read_float_csv(self.out / "validation.csv")
+        for row in self.validation:  # a run resumed from before the headline column
+            row.setdefault("headline", float("nan"))
         self.episodes = read_float_csv(self.out / "episodes.csv")
         self.bar: Any = None
         self._next_checkpoint = 0
@@ -147,7 +152,7 @@ class TrainingCallback(BaseCallback):
         venv = self.model.get_vec_normalize_env()
         loads = load_set(self.config.validation_loads).loads_for(
             self.config.validation_episodes, 0)
-        returns, j_v = [], []
+        returns, j_v, headline = [], [], []
         for i, load in enumerate(loads):
             obs, info = env.reset(seed=VALIDATION_SEED + i, options={"load": load})
             total = 0.0
@@ -162,13 +167,25 @@ class TrainingCallback(BaseCallback):
             ep = info["episode_summary"]  # the env's; "episode" is VecMonitor's
             j_v.append(float("nan") if ep["unstable"] else
                        sum(v for k, v in ep.items() if k.startswith("J_v_")))
+            # An unstable or tipped episode has no score worth ranking: it disqualifies
+            # this checkpoint (inf), as `washenv tune` disqualifies a candidate.
+            h = ep.get("headline", float("nan"))
+            headline.append(float("inf") if ep["unstable"] or ep.get("tipped")
+                            or not np.isfinite(h) else float(h))
         row = {"timesteps": self.model.num_timesteps, "return": float(np.mean(returns)),
-               "j_v_sum": float(np.nanmean(j_v)), "wall_s": round(self.wall_s, 1)}
-        best = max((r["return"] for r in self.validation), default=-np.inf)
+               "j_v_sum": float(np.nanmean(j_v)) if not all(np.isnan(j_v)) else float("nan"),
+               "headline": float(np.mean(headline)), "wall_s": round(self.wall_s, 1)}
+        for key in ("return", "j_v_sum", "headline"):
+            if np.isfinite(row[key]):
+                self.logger.record(f"validation/{key}", row[key])
+        column, higher = SELECTION[self.config.select_on]
+        sign = 1.0 if higher else -1.0
+        best = max((sign * r.get(column, np.nan) for r in self.validation
+                    if np.isfinite(r.get(column, np.nan))), default=-np.inf)
         self.validation.append(row)
         atomic_write_text(self.out / "validation.csv",
                           rows_to_csv(self.validation, VALIDATION_COLUMNS))
-        if row["return"] > best:
+        if np.isfinite(row[column]) and sign * row[column] > best:
             self.export(self.model, self.out / "best")
         return row
 

@@ -38,5 +38,11 @@ def plot_curves(run: Path) -> Path:
         twin.plot(validation["timesteps"], validation["j_v_sum"], "s--", color="C3",
                   label="J_v summed")
         twin.set_ylabel("validation J_v summed (lower is better)")
+        if "headline" in validation and np.isfinite(validation["headline"]).any():
+            third = ax.twinx()
+            third.spines["right"].set_position(("axes", 1.18))
+            third.plot(validation["timesteps"], validation["headline"], "^:", color="C2",
+                       label="headline")
+            third.set_ylabel("validation headline score (lower is better)")
     ax.set(xlabel="timesteps", title="validation split (deterministic policy)")
     return save_figure(fig, run / "curves.png")

@@ -68,6 +68,10 @@ class TrainConfig:
     validation_episodes: int = 4
     validation_every: int = 5_000  # timesteps
     checkpoint_every: int = 2_000  # timesteps
+    # What validation ranks checkpoints by for best/: "return" (the training reward's
+    # episode return, higher is better), "j_v" (J_v summed) or "headline" (the headline
+    # score), both lower is better; see agents.callbacks.SELECTION.
+    select_on: str = "return"
 
     def __post_init__(self) -> None:
         _check_int("total_timesteps", self.total_timesteps, 1, 10**8)
@@ -89,6 +93,9 @@ class TrainConfig:
                                     for n in self.net_arch):
             raise ValueError(f"net_arch = {list(self.net_arch)}: a list of layer widths in "
                              "[1, 4096]")
+        if self.select_on not in ("return", "j_v", "headline"):
+            raise ValueError(f"select_on = {self.select_on!r}: allowed 'return', 'j_v', "
+                             "'headline'")
         if self.activation not in ACTIVATIONS:
             raise ValueError(f"activation = {self.activation!r}: allowed {list(ACTIVATIONS)}")
         if "load" in self.env and self.env["load"] in ("test",):
@@ -446,7 +453,7 @@ def ship(run: Path, models: Path, name: str | None = None) -> Path:
         shutil.copy2(run / extra, tmp / extra)
     meta = json.loads((tmp / "model.json").read_text())
     meta["run"] = {"timesteps": summary["timesteps"], "train_wall_s": summary["wall_s"],
-                   "selected": "best validation return"}
+                   "selected": f"best validation {summary['config'].get('select_on', 'return')}"}
     (tmp / "model.json").write_text(json.dumps(meta, indent=2) + "\n")
     final = models / name
     replace_dir(tmp, final)

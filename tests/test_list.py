@@ -35,7 +35,7 @@ def test_list_policies_gives_the_grammar_and_the_tuned_choices(capsys):
 def test_list_configs_gives_env_and_ppo_configs(capsys):
     text = _out(capsys, "configs")
     assert "rl " in text and "control_period=0.1" in text and "window_rms=True" in text
-    assert "headline-rl  env config rl, reward headline" in text
+    assert "headline     env config rl, reward headline" in text
     assert "j_v          env config paper, reward j_v_paper" in text
 
 

@@ -118,6 +118,8 @@ def test_training_refuses_bad_configs_and_the_test_set(tmp_path: Path):
         TrainConfig(name="x", ppo={"n_steps": 64.5})
     with pytest.raises(ValueError, match="n_envs"):
         TrainConfig(name="x", n_envs=0)
+    with pytest.raises(ValueError, match="select_on = 'J_v'"):
+        TrainConfig(name="x", select_on="J_v")
     bad = tmp_path / "bad.yaml"
     bad.write_text("total_timesteps: 10\nwarmup: 3\n")
     with pytest.raises(ValueError, match="warmup"):
@@ -166,3 +168,21 @@ def test_shipped_configs_parse():
         # train.yaml or a part of its support (tests/test_loads.py checks the part)
         assert config.env["load"] in ("train", "train-walk") and config.total_timesteps >= 5000
     assert os.path.basename(str(TINY)) == "tiny_ppo.yaml"
+
+
+def test_select_on_headline_keeps_the_lowest_validation_headline(tmp_path: Path):
+    """best/ is the checkpoint whose validation headline score is the lowest, whatever the
+    return says; validation.csv records the headline beside the return and J_v."""
+    import csv
+    from dataclasses import replace
+
+    config = replace(TrainConfig.from_yaml(TINY), select_on="headline", total_timesteps=256)
+    out = tmp_path / "run"
+    train(config, 1, out, progress=False)
+    with (out / "validation.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert [int(r["timesteps"]) for r in rows] == [64, 128, 192, 256]
+    headline = [float(r["headline"]) for r in rows]
+    assert all(np.isfinite(headline)) and min(headline) > 0
+    best = json.loads((out / "best" / "model.json").read_text())
+    assert best["timesteps"] == int(rows[int(np.argmin(headline))]["timesteps"])

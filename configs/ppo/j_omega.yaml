@@ -5,7 +5,7 @@ env:
   config: paper
   load: train
   reward: j_omega
-total_timesteps: 8000
+total_timesteps: 50000
 n_envs: 2
 normalize_obs: true
 normalize_reward: true
@@ -21,6 +21,7 @@ ppo:
   clip_range: 0.2
   ent_coef: 0.01
 validation_loads: validation
-validation_episodes: 4
-validation_every: 4000
-checkpoint_every: 2000
+validation_episodes: 8  # all of them
+validation_every: 10240  # every 20 rollouts
+checkpoint_every: 5120
+select_on: return       # best/ = the highest validation J_omega return

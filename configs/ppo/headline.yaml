@@ -5,13 +5,13 @@
 # (floor RMS / ref)^2 plus the slip and strike terms; washenv.rewards), the score the
 # verdict ranks by. An export records this env in its model.json,
 # and `washenv evaluate` runs it in that timing beside the baselines in theirs.
-# A whole 60 s profile is 600 decisions. Not trained yet: at the bench's 133 agent steps/s
-# per env, 120k steps are about 8 min of env time on 2 cores, plus PPO's updates.
+# A whole 60 s profile is 600 decisions: 200k steps are 333 episodes, about 10-12 min on
+# 2 cores (about 340 agent steps/s with n_envs 2, plus validation).
 env:
   config: rl
   load: train
   reward: headline
-total_timesteps: 120000   # 200 whole-profile episodes (j_v.yaml: 150)
+total_timesteps: 200000   # 333 whole-profile episodes
 n_envs: 2
 normalize_obs: true
 normalize_reward: true
@@ -27,6 +27,7 @@ ppo:
   clip_range: 0.2
   ent_coef: 0.01
 validation_loads: validation
-validation_episodes: 4
-validation_every: 20000
-checkpoint_every: 10000
+validation_episodes: 8  # all of them
+validation_every: 20480  # every 10 rollouts
+checkpoint_every: 10240
+select_on: headline      # best/ = the lowest validation headline score
