@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: evaluate test setup lint typecheck ci wheel-smoke bench clean
+.PHONY: evaluate test setup lint typecheck ci wheel-smoke bench train-all clean
 
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
@@ -34,6 +34,22 @@ ci: lint typecheck test
 # runs it after `ci`; it builds its own venv, not .venv.
 wheel-smoke:
 	PYTHON=$(PYTHON) bash .ci/wheel-smoke
+
+# The shipped PPO models' training runs (issue 16): 5 seeds of headline and j_v, 3 of
+# j_omega, one after another, into $(RUNS)/CONFIG/seedN. Safe to rerun: a run with a
+# checkpoint is resumed (a finished one returns at once). Run it in the background:
+#   nohup make train-all > train-all.log 2>&1 &
+# then `washenv ship` each run's best export into models/.
+RUNS ?= runs/honest
+train-all: $(STAMP)
+	set -e; for spec in headline:0,1,2,3,4 j_v:0,1,2,3,4 j_omega:0,1,2; do \
+	  config=$${spec%%:*}; \
+	  for seed in $$(echo $${spec#*:} | tr , ' '); do \
+	    dir=$(RUNS)/$$config/seed$$seed; \
+	    if [ -f $$dir/checkpoint.zip ]; then resume=--resume; else resume=; fi; \
+	    $(BIN)/washenv train --config $$config --seed $$seed --out $(RUNS) $$resume; \
+	  done; \
+	done
 
 bench: $(STAMP)
 	$(BIN)/washenv bench
