@@ -8,8 +8,8 @@ from typing import Any
 
 import numpy as np
 
-from agents.base import PolicyContext
 from washenv.params import N_LEVELS, MachineParams
+from washenv.policy import PolicyContext
 
 
 class FixedLevel:

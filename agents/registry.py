@@ -7,7 +7,7 @@ from R1 to R2, ..., Ln above Rn; see :class:`agents.baselines.ScheduleLevel`) |
 
 Tuned baselines, chosen on the validation split by ``washenv tune --split validation
 --seed 0`` (:func:`agents.tune.tune_baselines`) and read from ``configs/baselines/``
-(:data:`BASELINES_DIR`); each keeps the alias as its ``name``:
+(:data:`washenv.tuned.BASELINES_DIR`); each keeps the alias as its ``name``:
 
 - ``rule:calibrated``: the Table 1 rule with ``bin_width`` from ``rule-calibrated.yaml``;
 - ``fixed:best``: the fixed level ``level`` from ``fixed-best.yaml``;
@@ -16,50 +16,43 @@ Tuned baselines, chosen on the validation split by ``washenv tune --split valida
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from agents.base import Policy
 from agents.baselines import FixedLevel, RandomLevel, ResonanceSwitch, ScheduleLevel
 from agents.rule import GradientRule
-from washenv.params import CONFIG_DIR, read_yaml
+from washenv.policy import Policy
+from washenv.tuned import TUNED, read_tuned, tuned_path
 
-SPECS = ("uncontrolled", "fixed:K", "fixed:best", "random", "rule", "rule:bin=W",
-         "rule:calibrated", "resonance", "resonance:margin=M", "schedule:L0@R1,L1@R2,L2",
-         "schedule:tuned", "ppo:PATH")
+#: Every spec form this package's families accept -> what it means (``washenv list
+#: policies`` prints them; an unknown spec's error lists them).
+SPECS: dict[str, str] = {
+    "uncontrolled": "level 0 (the stiffest) held",
+    "fixed:K": "level K (0-11) held",
+    "fixed:best": "the fixed level chosen on validation (configs/baselines/fixed-best.yaml)",
+    "random": "a uniformly random level each step",
+    "rule": "the paper's Table 1 gradient rule (bin width 50)",
+    "rule:bin=W": "the Table 1 rule with bin width W",
+    "rule:calibrated": "the Table 1 rule with the bin width chosen on validation",
+    "resonance": "stiff while crossing the suspension's modal band, soft above it",
+    "resonance:margin=M": "the same with a band margin M",
+    "schedule:L0@R1,L1@R2,L2": "level L0 below R1 rpm, L1 from R1 to R2, L2 above",
+    "schedule:tuned": "the speed schedule chosen on validation",
+    "ppo:DIR": "an exported PPO model (policy.pt + model.json; weights only, safe)",
+    "ppo:FILE.zip": "a plain SB3 PPO archive (unpickles code: needs --trust-model, and its "
+                    "env via --env-config / --env)",
+}
+FAMILIES = ("uncontrolled", "fixed", "random", "rule", "resonance", "schedule", "ppo")
 
-BASELINES_DIR = CONFIG_DIR / "baselines"
-TUNE_COMMAND = "washenv tune --split validation --seed 0"
 
-# alias -> (file stem in BASELINES_DIR, key holding the choice)
-TUNED = {"rule:calibrated": ("rule-calibrated", "bin_width"),
-         "fixed:best": ("fixed-best", "level"),
-         "schedule:tuned": ("schedule-tuned", "schedule")}
-
-
-def tuned_path(alias: str) -> Path:
-    """The YAML file a tuned alias reads (under :data:`BASELINES_DIR`, looked up at call
-    time so tests can point it elsewhere)."""
-    return BASELINES_DIR / f"{TUNED[alias][0]}.yaml"
-
-
-def read_tuned(alias: str) -> Mapping[str, Any]:
-    """The tuned choice's YAML mapping; ValueError naming the file (and, when it is
-    missing, the command that writes it)."""
-    path = tuned_path(alias)
-    key = TUNED[alias][1]
-    if not path.is_file():
-        raise ValueError(f"policy {alias!r}: {path} does not exist; it is written by "
-                         f"`{TUNE_COMMAND}` (agents.tune.tune_baselines)")
-    try:
-        data = read_yaml(path)
-    except ValueError as exc:
-        raise ValueError(f"policy {alias!r}: {exc}") from None
-    if not isinstance(data, Mapping) or key not in data:
-        raise ValueError(f"policy {alias!r}: {path}: must be a mapping with key {key!r}; "
-                         f"rewrite it with `{TUNE_COMMAND}`")
-    return data
+def register_policies(registry: Any) -> None:
+    """The ``washenv.policies`` entry point (pyproject.toml): this package's families,
+    each built by :func:`make_policy`."""
+    for family in FAMILIES:
+        registry.register(family, "agents.registry:make_policy",
+                          {s: what for s, what in SPECS.items()
+                           if s.partition(":")[0] == family})
 
 
 def _tuned(alias: str, build: Callable[[Any], Policy]) -> Policy:

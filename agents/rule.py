@@ -18,9 +18,9 @@ from typing import Any
 
 import numpy as np
 
-from agents.base import PolicyContext
 from washenv import metrics
 from washenv.params import N_LEVELS
+from washenv.policy import PolicyContext
 
 PAPER_BIN_WIDTH = 50.0
 

@@ -30,8 +30,8 @@ import yaml
 
 import washenv.loads as _loads
 from agents.baselines import ScheduleLevel
-from agents.registry import BASELINES_DIR, TUNED
 from washenv.params import N_LEVELS
+from washenv.tuned import BASELINES_DIR, TUNED
 
 EvaluateFn = Callable[[Sequence[str], str, int], list[dict[str, Any]]]
 CollectGFn = Callable[[str, int, Mapping[str, Any]], np.ndarray]
@@ -101,8 +101,8 @@ def collect_uncontrolled_g(load_set_name: str, seed: int,
     held) on every load of a FIXED load set; load i runs with ``reset(seed=seed + i)``."""
     import gymnasium as gym
 
-    from agents.base import PolicyContext
     from agents.baselines import FixedLevel
+    from washenv.policy import PolicyContext
 
     _refuse_test_split(load_set_name)
     ls = _loads.load_set(load_set_name)
@@ -199,7 +199,8 @@ def atomic_write_yaml(path: Path, data: Mapping[str, Any], header: str = "") -> 
 def _harness_evaluate(workers: int, env_kwargs: Mapping[str, Any],
                       results_dir: Path | None) -> EvaluateFn:
     def run(policies: Sequence[str], split: str, seed: int) -> list[dict[str, Any]]:
-        from washenv.evaluation.harness import EvalConfig, evaluate
+        from washenv.evaluation.harness import evaluate
+        from washenv.evaluation.jobs import EvalConfig
 
         cfg = EvalConfig(policies=tuple(policies), loads=split, seed=seed,
                          env_kwargs=dict(env_kwargs), workers=workers, trace_seeds=0)
@@ -299,7 +300,8 @@ def calibrate_headline(split: str = "validation", seed: int = 0, workers: int = 
     """
     import tempfile
 
-    from washenv.evaluation.harness import EvalConfig, evaluate
+    from washenv.evaluation.harness import evaluate
+    from washenv.evaluation.jobs import EvalConfig
     from washenv.params import config_file, read_yaml_mapping
     from washenv.score import SCORE_DIR, write_calibration
 

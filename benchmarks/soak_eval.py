@@ -34,7 +34,8 @@ sys.path.insert(0, str(ROOT))
 import pybullet as pb  # noqa: E402
 
 from washenv.bench import rss_mb  # noqa: E402
-from washenv.evaluation.harness import EvalConfig, evaluate  # noqa: E402
+from washenv.evaluation.harness import evaluate  # noqa: E402
+from washenv.evaluation.jobs import EvalConfig  # noqa: E402
 
 ENV_KWARGS = {"profile": {"ramp": {"duration": 2.0}}}
 POLICIES = ("uncontrolled", "random")

@@ -8,7 +8,8 @@ import signal
 from pathlib import Path
 from typing import Any
 
-from washenv.evaluation.harness import Job, run_episode
+from washenv.evaluation.episode import run_episode
+from washenv.evaluation.jobs import Job
 
 
 class KillWorker:

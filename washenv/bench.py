@@ -270,6 +270,13 @@ TARGETS = {  # the performance issues' targets: (figure, comparison, bound)
 }
 
 
+def target_met(f: dict, key: str) -> bool:
+    """Whether figure ``key`` of ``f`` meets its :data:`TARGETS` bound."""
+    op, bound = TARGETS[key]
+    value = f[key]
+    return value <= bound if op == "<=" else value >= bound if op == ">=" else value < bound
+
+
 def format_figures(f: dict) -> str:
     w = f["config"]["workers"]
     rows = [
@@ -298,9 +305,8 @@ def format_figures(f: dict) -> str:
     lines.append("")
     lines.append("targets:")
     for key, (op, bound) in TARGETS.items():
-        value = f[key]
-        ok = value <= bound if op == "<=" else value >= bound if op == ">=" else value < bound
-        lines.append(f"  {key:<20} {value:10.3f} {op} {bound:<6g} {'met' if ok else 'NOT met'}")
+        ok = target_met(f, key)
+        lines.append(f"  {key:<20} {f[key]:10.3f} {op} {bound:<6g} {'met' if ok else 'NOT met'}")
     return "\n".join(lines)
 
 
@@ -320,9 +326,7 @@ def format_markdown(f: dict) -> str:
 
     def target(key: str) -> str:
         op, bound = TARGETS[key]
-        value = f[key]
-        ok = value <= bound if op == "<=" else value >= bound if op == ">=" else value < bound
-        return f"{op} {bound:g}: {'met' if ok else '**not met**'}"
+        return f"{op} {bound:g}: {'met' if target_met(f, key) else '**not met**'}"
 
     rows = [
         ("machine", f"{f['cpu_model']}, {f['cpus']} CPUs, Python {f['python']}", ""),

@@ -1,5 +1,6 @@
 """File IO shared by every layer: atomic writes (readers see the old file or the new one,
-never a part) and the numeric-CSV reader of training logs. Imports nothing of washenv."""
+never a part), CSV text from rows, and the numeric-CSV reader of training logs. Imports
+nothing of washenv."""
 
 from __future__ import annotations
 
@@ -7,8 +8,9 @@ import csv
 import io
 import os
 import tempfile
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -51,6 +53,18 @@ def atomic_write_npz(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
     buf = io.BytesIO()
     np.savez(buf, **arrays)  # type: ignore[arg-type]  # the stub mistypes **kwds
     atomic_write_bytes(path, buf.getvalue())
+
+
+def rows_to_csv(rows: Iterable[Mapping[str, Any]], columns: Iterable[str]) -> str:
+    """CSV text (a header, then one line per row, "\\n"-terminated) of ``columns`` of
+    ``rows``; KeyError for a row that lacks one."""
+    columns = list(columns)
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: r[k] for k in columns})
+    return buf.getvalue()
 
 
 def read_float_csv(path: Path) -> list[dict[str, float]]:

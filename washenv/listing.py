@@ -12,19 +12,8 @@ from typing import Any
 
 LIST_WHAT = ("loads", "policies", "configs", "models")
 
-#: The policy spec grammar (agents.registry.SPECS), one line each.
-POLICY_GRAMMAR: dict[str, str] = {
-    "uncontrolled": "level 0 (the stiffest) held",
-    "fixed:K": "level K (0-11) held",
-    "random": "a uniformly random level each step",
-    "rule": "the paper's Table 1 gradient rule (bin width 50)",
-    "rule:bin=W": "the Table 1 rule with bin width W",
-    "resonance": "stiff while crossing the suspension's modal band, soft above it",
-    "resonance:margin=M": "the same with a band margin M",
-    "schedule:L0@R1,L1@R2,L2": "level L0 below R1 rpm, L1 from R1 to R2, L2 above",
-    "ppo:DIR": "an exported PPO model (policy.pt + model.json; weights only, safe)",
-    "ppo:FILE.zip": "a plain SB3 PPO archive (unpickles code: needs --trust-model, and its "
-                    "env via --env-config / --env)",
+#: Spec forms the CLI adds to the registry's (washenv.cli expands them).
+CLI_SPECS: dict[str, str] = {
     "shipped": "every exported model in the shipped models folder (washenv list models)",
 }
 
@@ -72,11 +61,13 @@ def list_loads() -> str:
 
 def list_policies() -> str:
     """The policy spec grammar and the tuned aliases with their current choice."""
-    from agents.registry import TUNED, read_tuned, tuned_path
+    from washenv.policy import registry
+    from washenv.tuned import TUNED, read_tuned, tuned_path
 
-    width = max(len(k) for k in POLICY_GRAMMAR)
+    grammar = {**registry.specs(), **CLI_SPECS}
+    width = max(len(k) for k in grammar)
     lines = ["policy specs (washenv evaluate --policy SPEC, repeatable):"]
-    lines += [f"  {spec:{width}s}  {what}" for spec, what in POLICY_GRAMMAR.items()]
+    lines += [f"  {spec:{width}s}  {what}" for spec, what in grammar.items()]
     lines.append("")
     lines.append("tuned aliases (chosen on validation by `washenv tune`):")
     for alias, (_, key) in TUNED.items():

@@ -1,22 +1,26 @@
 """Episode videos: the env's rgb_array frames of one episode, written as an animated GIF.
 
 ``episode_frames(job, env_kwargs)`` runs the episode of an evaluation job (the same
-policy, load and seed as ``washenv.evaluation.harness.run_episode``, so the same episode:
-rendering draws visual-only shapes and never changes the simulation) and returns one
-frame at reset and one after every ``every`` control steps, with a caption each;
+policy, load and seed, through the same
+:func:`~washenv.evaluation.rollout.run_policy_episode` as
+``washenv.evaluation.episode.run_episode``, so the same episode: rendering draws
+visual-only shapes and never changes the simulation) and returns one frame at reset and
+one after every ``every`` control steps, with a caption each;
 ``write_episode_gif(frames, path, fps)`` writes them with matplotlib's PillowWriter
 (pillow, no other dependency). Imports neither matplotlib nor PyBullet until called.
 """
 
 from __future__ import annotations
 
-import os
 import tempfile
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from washenv.evaluation.rollout import run_policy_episode
+from washenv.io import atomic_write_bytes
 
 #: Frames per second of a GIF by default: the env's ``metadata["render_fps"]``; with one
 #: frame per 0.6 s control step that is 6 times faster than real time.
@@ -34,9 +38,8 @@ def episode_frames(job: Any, env_kwargs: Mapping[str, Any] | None = None, *,
     """
     import gymnasium as gym
 
-    from agents.base import PolicyContext
-    from agents.registry import make_policy
     from washenv.loads import LoadSpec
+    from washenv.policy import make_policy
 
     if isinstance(every, bool) or not isinstance(every, int) or every < 1:
         raise ValueError(f"every = {every!r}: must be a positive integer (control steps "
@@ -47,21 +50,17 @@ def episode_frames(job: Any, env_kwargs: Mapping[str, Any] | None = None, *,
               "render_mode": "rgb_array"}
     policy = make_policy(job.policy, trust_model=trust_model)
     env = gym.make("washenv/SpinCycle-v0", **kwargs)
+    frames: list[np.ndarray] = []
+    captions: list[str] = []
     try:
         load = LoadSpec.from_dict(job.load)
-        obs, info = env.reset(seed=job.seed, options={"load": load})
-        policy.reset(job.seed, PolicyContext.from_env(env))
-        frames = [_frame(env)]
-        captions = [_caption(job.policy, load.name, info)]
-        steps = 0
-        while True:
-            obs, _, term, trunc, info = env.step(policy.act(obs, info))
-            steps += 1
-            if term or trunc or steps % every == 0:
+
+        def grab(steps: int, info: Mapping[str, Any], done: bool) -> None:
+            if steps == 0 or done or steps % every == 0:  # the reset, then every few steps
                 frames.append(_frame(env))
                 captions.append(_caption(job.policy, load.name, info))
-            if term or trunc:
-                break
+
+        run_policy_episode(env, policy, seed=job.seed, load=load, on_step=grab)
     finally:
         env.close()
     return frames, captions
@@ -116,19 +115,15 @@ def write_episode_gif(frames: Sequence[np.ndarray], path: str | Path,
     ax.set_axis_off()
     image = ax.imshow(arrays[0], interpolation="nearest")
     text = fig.text(0.01, 0.985, "", ha="left", va="top", fontsize=7, family="monospace")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".gif")
-    os.close(fd)
-    try:
+    # PillowWriter writes only to a named file: a private one, then the atomic write.
+    with tempfile.TemporaryDirectory(prefix="washenv-gif-") as tmp:
+        gif = Path(tmp) / "episode.gif"
         writer = PillowWriter(fps=int(fps))
-        with writer.saving(fig, tmp, dpi):
+        with writer.saving(fig, gif, dpi):
             for i, frame in enumerate(arrays):
                 image.set_data(frame)
                 text.set_text(captions[i] if captions is not None else "")
                 writer.grab_frame()
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+        data = gif.read_bytes()
+    atomic_write_bytes(path, data)
     return path

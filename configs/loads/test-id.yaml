@@ -3,7 +3,7 @@
 # training, model selection or baseline tuning (agents/tune.py refuses any split whose
 # name starts with "test"). Unlike configs/loads/test.yaml, every load here lies INSIDE
 # the training support; none coincides with a validation or a test load
-# (tests/test_loads.py checks all three), so it measures generalisation to fresh draws
+# (tests/unit/test_load_split.py checks all three), so it measures generalisation to fresh draws
 # of the training distribution, not extrapolation.
 #
 # Generated with seed 20150692 (disjoint from validation's 692570), values rounded to
@@ -14,7 +14,7 @@
 #       print(f"  - {{name: test-id-{i:02d}, laundry_mass: {ld.laundry_mass:.3f}, "
 #             f"foot_mu: {ld.foot_mu:.3f},\n     lumps: [{{mass: {lp.mass:.3f}, "
 #             f"radius: {lp.radius:.3f}, axial: {lp.axial:.3f}, angle_deg: {lp.angle_deg:.1f}}}]}}")
-# tests/test_loads.py regenerates the list and compares, so a change to train.yaml or
+# tests/unit/test_load_split.py regenerates the list and compares, so a change to train.yaml or
 # to the sampler that would silently change these loads fails a test; regenerate then.
 #
 # Format (washenv.loads.load_set): `kind: fixed` and a list of loads; each load has a

@@ -2,7 +2,7 @@
 # (what the README's main command evaluates). Every load lies OUTSIDE the training
 # distribution's support (configs/loads/train.yaml: one lump, laundry 2-5 kg, lump
 # 0.3-0.8 kg at 0.16-0.24 m, axial -0.5..0.5, foot mu 0.4-0.7) in at least one feature,
-# named in its comment; tests/test_loads.py checks it. Everything else is nominal
+# named in its comment; tests/unit/test_load_split.py checks it. Everything else is nominal
 # (4 kg laundry, lump at 0.22 m in the middle of the drum, machine-default foot mu 0.5),
 # so each load isolates one kind of extrapolation; heavy-front-1.2kg combines two.
 # Every load is individually plausible: lumps within the 0.24 m drum radius, unbalance

@@ -7,7 +7,7 @@
 # by up to 27 mm (mean 3.0 / 5.2 mm): heavy lumps at a large radius on a slippery floor.
 #
 # Every feature's range lies inside train.yaml's, so this support is a subset of the
-# training support and every test load lies outside it as well (tests/test_loads.py).
+# training support and every test load lies outside it as well (tests/unit/test_load_split.py).
 #
 # Format: as train.yaml (washenv.loads.load_set, `kind: distribution`).
 kind: distribution

@@ -8,7 +8,7 @@
 #
 # The support of this distribution (every feature within its bounds) is what
 # configs/loads/test.yaml stays outside of, in at least one feature per test load
-# (tests/test_loads.py checks it). Ranges sit in the middle of the literature's
+# (tests/unit/test_load_split.py checks it). Ranges sit in the middle of the literature's
 # (shared/design/plant.md: laundry 0-7 kg, unbalance 0.1-1.5 kg, foot mu 0.3-0.8).
 kind: distribution
 name: train

@@ -1,6 +1,6 @@
 # Validation loads for train-walk.yaml: a FIXED list of 8 loads drawn once from it, for
 # model selection in configs/ppo/combined.yaml. Inside the training support, outside
-# the test set (tests/test_loads.py checks both, and regenerates the draw).
+# the test set (tests/unit/test_load_split.py checks both, and regenerates the draw).
 #
 # Generated as validation.yaml's loads (same seed 692570, same rounding) with
 # load_set("train-walk") in place of load_set("train") and names validation-walk-NN.

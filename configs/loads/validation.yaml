@@ -1,7 +1,7 @@
 # Validation loads: a FIXED list of 8 loads drawn once from the training distribution
 # (configs/loads/train.yaml), for periodic evaluation during training (model selection,
 # early stopping). Never the test set: every load here lies inside the training support,
-# every test load outside it (tests/test_loads.py checks both).
+# every test load outside it (tests/unit/test_load_split.py checks both).
 #
 # Generated with seed 692570 (the paper's article number), values rounded to 3 decimals
 # (angles to 0.1 deg), by:
@@ -11,7 +11,7 @@
 #       print(f"  - {{name: validation-{i:02d}, laundry_mass: {ld.laundry_mass:.3f}, "
 #             f"foot_mu: {ld.foot_mu:.3f},\n     lumps: [{{mass: {lp.mass:.3f}, "
 #             f"radius: {lp.radius:.3f}, axial: {lp.axial:.3f}, angle_deg: {lp.angle_deg:.1f}}}]}}")
-# tests/test_loads.py regenerates the list and compares, so a change to train.yaml or
+# tests/unit/test_load_split.py regenerates the list and compares, so a change to train.yaml or
 # to the sampler that would silently change these loads fails a test; regenerate then.
 #
 # Format (washenv.loads.load_set): `kind: fixed` and a list of loads; each load has a

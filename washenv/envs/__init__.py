@@ -1,1 +1,2 @@
-"""Gymnasium environments of washenv, one file per version."""
+"""Gymnasium environments of washenv: one version file per env (spin_cycle_v0.py), its
+units in a package (spin_cycle/)."""

@@ -62,10 +62,6 @@ def _finite_array(x: Any, what: str) -> np.ndarray:
     return a
 
 
-def _as_rng(rng: np.random.Generator | int | None) -> np.random.Generator:
-    return as_rng(rng, default_seed=0)
-
-
 def iqm(x: Any) -> float:
     """Interquartile mean: the mean of the middle 50 % of the values.
 
@@ -118,7 +114,7 @@ def bootstrap_ci(values_by_seed: ValuesBySeed,
     if not isinstance(confidence, int | float) or not 0.0 < confidence < 1.0:
         raise ValueError(f"confidence = {confidence!r}: must be in (0, 1)")
     means, _ = per_seed_means(values_by_seed)
-    g = _as_rng(rng)
+    g = as_rng(rng, default_seed=0)
     idx = g.integers(0, means.size, size=(int(n_boot), means.size))
     resampled = means[idx]
     if statistic is np.mean:
@@ -143,7 +139,7 @@ def summarize(values_by_seed: ValuesBySeed, rng: np.random.Generator | int | Non
     ``n_episodes`` counts all episodes of all seeds.
     """
     means, n_episodes = per_seed_means(values_by_seed)
-    g = _as_rng(rng)
+    g = as_rng(rng, default_seed=0)
     low, high = bootstrap_ci(values_by_seed, np.mean, n_boot, confidence, g)
     out: dict[str, float | int] = {
         "mean": float(means.mean()),
@@ -173,7 +169,7 @@ def _global_numpy_seed(rng: np.random.Generator | int | None) -> Iterator[None]:
     """rliable's StratifiedBootstrap draws its indices from numpy's global RNG: seed it from
     ``rng`` for the call, then put the caller's global state back."""
     state = np.random.get_state()
-    np.random.seed(int(_as_rng(rng).integers(0, 2**31 - 1)))
+    np.random.seed(int(as_rng(rng, default_seed=0).integers(0, 2**31 - 1)))
     try:
         yield
     finally:

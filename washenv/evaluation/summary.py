@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from washenv import metrics
-from washenv.evaluation.harness import METRIC_COLUMNS
+from washenv.evaluation.schema import BASELINES, METRIC_COLUMNS
 from washenv.evaluation.stats import (
     iqm_interval,
     performance_profiles,
@@ -79,9 +79,6 @@ J_V_SUM = "J_v_sum"
 ENDED_EARLY = "ended_early"
 DERIVED_COLUMNS = (J_V_SUM, ENDED_EARLY)
 HEADLINE = "headline"
-#: The baselines every policy is compared with, paired on the same episodes.
-BASELINES = ("uncontrolled", "rule", "rule:calibrated", "fixed:best", "schedule:tuned",
-             "resonance")
 
 
 def _with_derived(row: dict[str, Any]) -> dict[str, Any]:

@@ -97,7 +97,7 @@ N_GEOMETRY = STATIC_WEIGHT + 1
 
 # --- floor contact summary handed to the post-step kernel ------------------------------
 # (normal force of each foot (4, FOOT_NAMES order), total reaction on the cabinet (3,
-# world frame)): see plant._floor_contact.
+# world frame)): see contact.floor_contact.
 
 
 @njit(cache=True)
@@ -179,6 +179,10 @@ def suspension_kernel(c, cp, cq, cv, cw, tp, tq, tv, tw, f_left, f_right, bump,
                     + (tv[2] + tw[0] * rb1 - tw[1] * rb0 - cv[2] - cw[0] * ra1 + cw[1] * ra0)
                     * n2)
             fmax = f_left if j == 0 else f_right
+            # Not a mode switch (plant/dampers.py hands zero limits to released dampers and a
+            # locked suspension): it keeps a zero limit's friction an exact +0.0, where
+            # -0.0 * tanh(rate) is -0.0 for a positive rate (NaN for a non-finite one), which
+            # would change the outputs' bits.
             friction = -fmax * math.tanh(rate / c[STICK_VELOCITY]) if fmax > 0.0 else 0.0
             axial = friction - c[b + 6] * stretch
             _add_element_force(out, ra0, ra1, ra2, rb0, rb1, rb2,

@@ -1,10 +1,10 @@
 """The plant: one PyBullet client running the machine through a spin profile.
 
-``Plant`` owns the world, the suspension laws, the step motor, the IMU and the ground
-truth. It advances in physics steps of ``sim.dt`` and is driven by level commands. A
-world is built once per (parameters, load); ``reset`` restores a saved state instead of
-rebuilding, and only re-randomises what the seed controls (the drum's starting angle
-and the IMU's biases).
+``Plant`` owns the world, the suspension laws, the step motor, the damper bank, the IMU
+and the ground truth. It advances in physics steps of ``sim.dt`` and is driven by level
+commands. A world is built once per (parameters, load); ``reset`` restores a saved state
+instead of rebuilding, and only re-randomises what the seed controls (the drum's
+starting angle and the IMU's biases).
 """
 
 from __future__ import annotations
@@ -22,8 +22,9 @@ from washenv.loads import LoadSpec
 from washenv.params import MachineParams
 from washenv.plant import capi, kernel, stepper
 from washenv.plant.actuator import StepMotor
-from washenv.plant.kernel import quat_to_mat
-from washenv.plant.kinematics import Quat, Vec, cross, rot, rot_t
+from washenv.plant.contact import floor_contact
+from washenv.plant.dampers import RELEASED, DamperBank
+from washenv.plant.kinematics import Vec, cross, rot
 from washenv.plant.suspension import BodyState, Suspension, SuspensionOutput, output_from_array
 from washenv.plant.truth import GroundTruth
 from washenv.plant.world import WorldIds, build_world
@@ -40,6 +41,12 @@ SETTLE_DAMPING = (2000.0, 100.0)  # N s/m, N m s/rad: about critical for the 3-7
 
 class PlantUnstable(RuntimeError):
     """The integration blew up: a body's state is not finite or moves impossibly fast."""
+
+    @classmethod
+    def too_fast(cls, speed2: float, max_body_speed: float, t: float) -> PlantUnstable:
+        """A body's squared speed ``speed2`` (NaN: a state not finite) over the limit."""
+        return cls(f"body speed {math.sqrt(speed2) if speed2 == speed2 else speed2} m/s "
+                   f"exceeds sim.max_body_speed = {max_body_speed} m/s at t = {t:.3f} s")
 
 
 @dataclass
@@ -81,6 +88,7 @@ class Plant:
             self.suspension = Suspension(params, self.ids.cab_com, self.ids.tub_com,
                                          self.suspended_mass * params.sim.gravity)
             self.motor = StepMotor(params.actuator)
+            self.dampers = DamperBank(params.damper, params.sim)
             self.imu = Imu(params.imu, self.dt, np.random.default_rng(0))
             self._geometry = np.array([*self.ids.imu_local,
                                        *(v for foot in self.ids.feet_local for v in foot),
@@ -110,8 +118,8 @@ class Plant:
         out = self._out
         k = kernel
         for _ in range(int(round(SETTLE_SECONDS / self.dt))):
-            cab, tub = self._read_bodies()
-            self.suspension.compute_into(out, cab, tub, 0.0, 0.0, self._bump)
+            cab, tub = self.body_states()
+            self.suspension.compute_into(out, cab, tub, *RELEASED, self._bump)
             # Plain floats: numpy costs more than the arithmetic on 3-vectors.
             (px, py, pz), (cx, cy, cz) = tub.pos, cab.pos
             r: Vec = (px - cx, py - cy, pz - cz)
@@ -144,7 +152,7 @@ class Plant:
         self.step_count = 0
         self.motor.reset(initial_level)
         self.levels = self.motor.update(0.0)
-        cab, tub = self._read_bodies()
+        cab, tub = self.body_states()
         self._raw = (cab.pos, cab.quat, cab.vel, cab.omega, tub.pos, tub.quat, tub.vel,
                      tub.omega)
         self.truth = GroundTruth(cab)
@@ -157,7 +165,8 @@ class Plant:
         self._buf_i = 0
         self.imu_samples: list[ImuSample] = [first]
         self._bump[:] = 0.0
-        self.suspension.compute_into(self._out, cab, tub, *self._force_limits(), self._bump)
+        self.suspension.compute_into(self._out, cab, tub, *self.dampers.applied(self.levels),
+                                     self._bump)
         return self.snapshot([first])
 
     def close(self) -> None:
@@ -212,12 +221,12 @@ class Plant:
         motor, t, dt = self.motor, self.t, self.dt
         if motor.idle_through(t + n * dt):
             levels = motor.update(t)
-            f_left, f_right = self._force_limits(levels)
+            f_left, f_right = self.dampers.applied(levels)
             return np.full(n, f_left), np.full(n, f_right), [levels]
         fl, fr, all_levels = np.empty(n), np.empty(n), []
         for k in range(n):
             levels = motor.update(t)
-            fl[k], fr[k] = self._force_limits(levels)
+            fl[k], fr[k] = self.dampers.applied(levels)
             all_levels.append(levels)
             t += dt
         return fl, fr, all_levels
@@ -242,9 +251,7 @@ class Plant:
             self.levels = levels[min(done, len(levels)) - 1]
             if code == stepper.UNSTABLE:
                 self.t = t
-                raise PlantUnstable(
-                    f"body speed {math.sqrt(speed2) if speed2 == speed2 else speed2} m/s "
-                    f"exceeds sim.max_body_speed = {sim.max_body_speed} m/s at t = {t:.3f} s")
+                raise PlantUnstable.too_fast(speed2, sim.max_body_speed, t)
             if code == stepper.API_ERROR:
                 self.t = t
                 raise PlantUnstable(f"Bullet's C API returned an unexpected status at t = "
@@ -282,7 +289,7 @@ class Plant:
         get_contacts, motor_control, step = (pb.getContactPoints, pb.setJointMotorControl2,
                                              pb.stepSimulation)
         velocity_control = pb.VELOCITY_CONTROL
-        motor_update, force_limits = self.motor.update, self._force_limits
+        motor_update, force_limits = self.motor.update, self.dampers.applied
         rad_s_at = self.profile.rad_s_at
         cp, cq, cv, cw, tp, tq, tv, tw = self._raw
         t = self.t
@@ -300,14 +307,12 @@ class Plant:
             cv, cw = get_velocity(cab_id, physicsClientId=client)
             tp, tq = get_pose(tub_id, physicsClientId=client)
             tv, tw = get_velocity(tub_id, physicsClientId=client)
-            contact = _floor_contact(get_contacts(cab_id, floor, physicsClientId=client), cp, cq)
+            contact = floor_contact(get_contacts(cab_id, floor, physicsClientId=client), cp, cq)
             speed2 = post_step_kernel(geometry, cp, cq, cv, cw, tv, contact, out, acc, gyro,
                                       accel, row, dt, gravity)
             if not speed2 < max_speed2:  # also catches NaN
                 self.t = t
-                raise PlantUnstable(
-                    f"body speed {math.sqrt(speed2) if speed2 == speed2 else speed2} m/s "
-                    f"exceeds sim.max_body_speed = {sim.max_body_speed} m/s at t = {t:.3f} s")
+                raise PlantUnstable.too_fast(speed2, sim.max_body_speed, t)
             row += 1
             if row == block:
                 new_samples.append(self.imu.process(gyro, accel))
@@ -339,13 +344,8 @@ class Plant:
         w = pb.getJointState(self.ids.tub, self.ids.drum_joint, physicsClientId=self.client)[1]
         return w * 30.0 / math.pi
 
-    # ------------------------------------------------------------------ internals
-    def _force_limits(self, levels: tuple[int, int] | None = None) -> tuple[float, float]:
-        if self.params.sim.suspension_locked:
-            return 0.0, 0.0
-        return self.params.damper.force_limits(*(self.levels if levels is None else levels))
-
-    def _read_bodies(self) -> tuple[BodyState, BodyState]:
+    def body_states(self) -> tuple[BodyState, BodyState]:
+        """The cabinet's and the tub's base states, read from PyBullet now."""
         kw = {"physicsClientId": self.client}
         ids = self.ids
         cp, cq = pb.getBasePositionAndOrientation(ids.cabinet, **kw)
@@ -354,9 +354,13 @@ class Plant:
         tv, tw = pb.getBaseVelocity(ids.tub, **kw)
         return BodyState(cp, cq, cv, cw), BodyState(tp, tq, tv, tw)
 
+    # ------------------------------------------------------------------ internals
     def _apply(self, cab_pos: Vec, tub_pos: Vec, out: np.ndarray) -> None:
         """Apply the wrenches of a kernel output (world frame, at each body's COM)."""
         sim = self.params.sim
+        # Not a damper switch (the bank's limits are zero then too): a welded tub hands
+        # every load to its constraint, so no suspension wrench is applied at all, as in
+        # stepper.run_steps.
         if sim.suspension_locked:
             return
         client, world = self.client, pb.WORLD_FRAME
@@ -374,49 +378,12 @@ class Plant:
         return (cab.vel[0] + w[0], cab.vel[1] + w[1], cab.vel[2] + w[2])
 
     # ------------------------------------------------------------------ analysis helpers
-    def mechanical_energy(self) -> float:
-        """Kinetic + gravitational + elastic energy of the suspended system (J).
-
-        Meant for the conservation test (cabinet fixed, no friction); foot-contact
-        energy is not included.
-        """
-        kw = {"physicsClientId": self.client}
-        ids = self.ids
-        g = self.params.sim.gravity
-        cab, tub = self._read_bodies()
-        energy = self.suspension.elastic_energy(cab, tub)
-        tp = self.params.tub
-        energy += 0.5 * tp.mass * sum(v * v for v in tub.vel)
-        w_local = rot_t(tub.mat, tub.omega)
-        energy += 0.5 * sum(i * w * w for i, w in zip(tp.inertia, w_local, strict=True))
-        energy += tp.mass * g * tub.pos[2]
-        drum = self.ids.drum
-        links = [(ids.drum_joint, drum.mass, drum.inertia)]
-        links += [(ids.drum_joint + 1 + i, m, (0.0, 0.0, 0.0))
-                  for i, m in enumerate(drum.lump_masses)]
-        for link, m, inertia in links:
-            ls = pb.getLinkState(ids.tub, link, computeLinkVelocity=1, **kw)
-            pos, quat, vel, omega = ls[0], ls[1], ls[6], ls[7]
-            energy += 0.5 * m * sum(v * v for v in vel) + m * g * pos[2]
-            w_local = rot_t(quat_to_mat(quat), omega)
-            energy += 0.5 * sum(i * w * w for i, w in zip(inertia, w_local, strict=True))
-        if not self.params.sim.cabinet_fixed:
-            cp = self.params.cabinet
-            energy += 0.5 * cp.mass * sum(v * v for v in cab.vel) + cp.mass * g * cab.pos[2]
-            w_local = rot_t(cab.mat, cab.omega)
-            energy += 0.5 * sum(i * w * w for i, w in zip(cp.principal_inertia(), w_local,
-                                                          strict=True))
-        return energy
-
-    def body_states(self) -> tuple[BodyState, BodyState]:
-        return self._read_bodies()
-
     def displace_tub(self, q: Sequence[float], velocity: Vec = (0.0, 0.0, 0.0)) -> None:
         """Move the tub by q = (dx, dy, dz, rx, ry, rz) (m, rotation vector in rad, world
         frame, about its COM) and give it ``velocity`` (m/s, world frame; default: stop
         it): the initial condition of a free vibration or of a strike."""
         kw = {"physicsClientId": self.client}
-        _, tub = self._read_bodies()
+        _, tub = self.body_states()
         r = q[3:]
         angle = math.sqrt(sum(v * v for v in r))
         axis = [v / angle for v in r] if angle > 0 else [1.0, 0.0, 0.0]
@@ -426,37 +393,7 @@ class Plant:
         pos = tuple(float(a + b) for a, b in zip(tub.pos, q[:3], strict=True))
         pb.resetBasePositionAndOrientation(self.ids.tub, pos, q_new, **kw)
         pb.resetBaseVelocity(self.ids.tub, velocity, (0, 0, 0), **kw)
-        cab, tub = self._read_bodies()
+        cab, tub = self.body_states()
         self._raw = (cab.pos, cab.quat, cab.vel, cab.omega, tub.pos, tub.quat, tub.vel,
                      tub.omega)
 
-
-FloorContact = tuple[float, float, float, float, float, float, float]
-
-
-def _floor_contact(contacts: Sequence, cp: Vec, cq: Quat) -> FloorContact:
-    """Contact normal force per foot (FOOT_NAMES order), then the floor's total reaction
-    on the cabinet (world frame: normal plus both friction forces of every point).
-
-    A point belongs to the foot on its side of the cabinet COM in the cabinet frame (x to
-    the front, y to the left); both axes are columns of the cabinet's rotation matrix.
-    PyBullet's contact normal points from the floor (body B) to the cabinet, and its
-    friction directions carry their forces' signs (measured: on a locked machine the
-    reaction is -m_u omega^2 r of the lump, correlation -1.000).
-    """
-    x, y, z, w = cq
-    ax0, ax1, ax2 = 1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)
-    ay0, ay1, ay2 = 2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)
-    normal = [0.0, 0.0, 0.0, 0.0]
-    fx = fy = fz = 0.0
-    for c in contacts:
-        p = c[5]
-        d0, d1, d2 = p[0] - cp[0], p[1] - cp[1], p[2] - cp[2]
-        front = d0 * ax0 + d1 * ax1 + d2 * ax2 > 0.0
-        left = d0 * ay0 + d1 * ay1 + d2 * ay2 > 0.0
-        fn, n, f1, u, f2, w = c[9], c[7], c[10], c[11], c[12], c[13]
-        normal[(0 if front else 2) + (0 if left else 1)] += fn
-        fx += fn * n[0] + f1 * u[0] + f2 * w[0]
-        fy += fn * n[1] + f1 * u[1] + f2 * w[1]
-        fz += fn * n[2] + f1 * u[2] + f2 * w[2]
-    return normal[0], normal[1], normal[2], normal[3], fx, fy, fz

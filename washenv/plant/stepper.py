@@ -92,7 +92,7 @@ def _read_body(fn, h, body, raw, at, pointers):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def _floor_contact(fn, h, cab, floor, raw, pointers, contact):  # pragma: no cover
-    """plant._floor_contact from the C API's contact points: each foot's normal force,
+    """contact.floor_contact from the C API's contact points: each foot's normal force,
     then the floor's total reaction on the cabinet (world frame)."""
     cmd = call_i64(fn[capi.FN_CONTACT_INIT], (h,))
     call_void(fn[capi.FN_FILTER_A], (cmd, np.int32(cab)))
@@ -156,7 +156,7 @@ def run_steps(fn, h, ids, n, t, dt, gravity, max_speed2, torque, locked, cabinet
         suspension_kernel(constants, raw[0:3], raw[3:7], raw[7:10], raw[10:13], raw[13:16],
                           raw[16:20], raw[20:23], raw[23:26], f_left[k], f_right[k], bump,
                           out)
-        if not locked:
+        if not locked:  # a welded tub: its constraint carries every load (Plant._apply)
             _apply(fn, h, tub, out[0:3], raw[13:16], out[3:6], scratch)
             if not cabinet_fixed:
                 _apply(fn, h, cab, out[6:9], raw[0:3], out[9:12], scratch)

@@ -1,0 +1,119 @@
+"""The training commands of the ``washenv`` CLI: ``train``, ``ship`` and ``tune``.
+
+:func:`register_commands` is this package's ``washenv.commands`` entry point
+(pyproject.toml): washenv's CLI calls it with its subparsers and never imports agents
+itself. The handlers import what they run only when called, so ``washenv --help`` needs
+neither torch nor stable-baselines3.
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+from typing import Any
+
+
+def _train(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from agents.training.config import TrainConfig
+    from agents.training.interruption import EXIT_WORKER_DIED, EnvWorkerDied, StopFlag
+    from agents.training.run import run_dir, train
+    from agents.training.sweep import train_sweep_on_ray
+
+    config = TrainConfig.from_yaml(args.config)
+    seeds = args.seed or [0]
+    base = Path(args.out)
+    if args.backend == "ray":
+        summaries = train_sweep_on_ray(config, seeds, base, ray_address=args.ray_address,
+                                       resume=args.resume, total_timesteps=args.timesteps)
+        for s in summaries:
+            print(f"{config.name} seed {s['seed']}: {s['timesteps']} steps in {s['wall_s']} s")
+        return 0
+    stop = StopFlag()
+    previous = stop.install()
+    try:
+        for seed in seeds:
+            out = run_dir(base, config, seed)
+            try:
+                s = train(config, seed, out, resume=args.resume,
+                          total_timesteps=args.timesteps, progress=not args.quiet, stop=stop)
+            except EnvWorkerDied as exc:  # the last complete rollout is checkpointed
+                print(f"washenv: error: {exc}", file=sys.stderr)
+                return EXIT_WORKER_DIED
+            if s["interrupted"]:
+                print(f"interrupted at {s['timesteps']} of {s['total_timesteps']} steps: "
+                      f"checkpoint saved in {out}; rerun with --resume to finish",
+                      file=sys.stderr)
+                return 130
+            print(f"{config.name} seed {seed}: {s['timesteps']} steps in {s['wall_s']} s; "
+                  f"best model {out / 'best'}")
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    return 0
+
+
+def _ship(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from agents.training.ship import ship
+
+    for run in args.run:
+        print(f"shipped {run} -> {ship(Path(run), Path(args.models))}")
+    return 0
+
+
+def _tune(args: argparse.Namespace) -> int:
+    from agents.tune import calibrate_headline, tune_baselines
+
+    ref = calibrate_headline(args.split, args.seed, args.workers)
+    if ref is not None:
+        print(f"headline score calibrated on {args.split}: floor_force_ref_n = {ref:.3f} N")
+    else:
+        print("headline score already calibrated (frozen); not changed")
+    choices = tune_baselines(args.split, args.seed, workers=args.workers,
+                             results_dir=args.results)
+    for alias, value in choices.items():
+        print(f"  {alias:16s} {value}")
+    return 0
+
+
+def register_commands(sub: Any) -> None:
+    """Add ``train``, ``ship`` and ``tune`` to the ``washenv`` subparsers ``sub`` (the
+    object ``ArgumentParser.add_subparsers`` returns); each sets ``func``."""
+    tr = sub.add_parser("train", help="train PPO agents (stable-baselines3) from configs/ppo/",
+                        description="Exit status: 0 finished; 2 bad input (a config, or a "
+                                    "truncated/corrupt checkpoint on --resume: nothing is "
+                                    "overwritten); 3 an env worker process died (the last "
+                                    "complete rollout is checkpointed: --resume); 130 SIGINT "
+                                    "or SIGTERM (checkpointed: --resume).")
+    tr.add_argument("--config", default="j_v", help="a name in configs/ppo/ or a YAML path")
+    tr.add_argument("--seed", type=int, action="append",
+                    help="repeatable: one run per seed (default 0)")
+    tr.add_argument("--out", default="runs", help="runs go to OUT/CONFIG/seedN")
+    tr.add_argument("--timesteps", type=int, default=None,
+                    help="override the config's total_timesteps")
+    tr.add_argument("--resume", action="store_true",
+                    help="continue each run from its checkpoint to the same total")
+    tr.add_argument("--backend", default="process", choices=("process", "ray"),
+                    help="process: seeds one after another here; ray: one Ray task per seed")
+    tr.add_argument("--ray-address", default=None)
+    tr.add_argument("--quiet", action="store_true")
+    tr.set_defaults(func=_train)
+
+    sh = sub.add_parser("ship", help="copy finished runs' best models into models/")
+    sh.add_argument("run", nargs="+", help="run directories (runs/CONFIG/seedN)")
+    sh.add_argument("--models", default="models")
+    sh.set_defaults(func=_ship)
+
+    tu = sub.add_parser("tune", help="calibrate the headline score and select the tuned "
+                                     "baselines on the validation split (writes configs/)")
+    tu.add_argument("--split", default="validation",
+                    help="a fixed load set; never a test split")
+    tu.add_argument("--seed", type=int, default=0)
+    tu.add_argument("--workers", type=int, default=2)
+    tu.add_argument("--results", default=None,
+                    help="keep the candidates' episodes here (default: a temporary folder)")
+    tu.set_defaults(func=_tune)

@@ -1,0 +1,62 @@
+"""The PPO policy network as a washenv policy: its activations and the deterministic
+actor (normalise the observation, take the most likely action)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from washenv.policy import PolicyContext
+
+ACTIVATIONS = ("tanh", "relu")
+
+
+def activation_class(name: str) -> Any:
+    """The torch module class of an activation name in ACTIVATIONS."""
+    import torch
+
+    return {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}[name]
+
+
+class PPOPolicy:
+    """A deterministic PPO policy: normalise the observation, take the most likely action."""
+
+    def __init__(self, policy: Any, obs_norm: Mapping[str, Any] | None, name: str,
+                 metadata: Mapping[str, Any]) -> None:
+        self.policy = policy
+        self.name = name
+        self.metadata = dict(metadata)
+        self.obs_dim = int(policy.observation_space.shape[0])
+        # (mean, 1/std, clip), as VecNormalize.normalize_obs applies them
+        self._norm: tuple[np.ndarray, np.ndarray, float] | None = None
+        if obs_norm is not None:
+            self._norm = (np.asarray(obs_norm["mean"], dtype=np.float64),
+                          1.0 / np.sqrt(np.asarray(obs_norm["var"], dtype=np.float64)
+                                        + float(obs_norm["epsilon"])),
+                          float(obs_norm["clip"]))
+
+    def reset(self, seed: int | None, context: PolicyContext) -> None:
+        if self.obs_dim != len(context.observation_names):
+            raise ValueError(f"policy {self.name!r} expects {self.obs_dim} observations, the "
+                             f"env gives {len(context.observation_names)}: make the env with "
+                             "the same history and raw_imu as in training (model.json 'env')")
+
+    def normalize(self, obs: np.ndarray) -> np.ndarray:
+        if self._norm is None:
+            return np.asarray(obs, dtype=np.float32)
+        mean, inv_std, clip = self._norm
+        return np.clip((np.asarray(obs, dtype=np.float64) - mean) * inv_std,
+                       -clip, clip).astype(np.float32)
+
+    def act(self, obs: np.ndarray, info: dict[str, Any]) -> Any:
+        action, _ = self.policy.predict(self.normalize(obs), deterministic=True)
+        return int(action) if np.ndim(action) == 0 else np.asarray(action)
+
+
+class SB3Policy(PPOPolicy):
+    """A trusted SB3 archive (its own VecNormalize, if any, is not part of a .zip)."""
+
+    def __init__(self, model: Any, name: str) -> None:
+        super().__init__(model.policy, None, name, {})

@@ -1,0 +1,131 @@
+"""A training configuration (``configs/ppo/<name>.yaml``): the env arguments, the PPO
+hyperparameters with their allowed ranges, the network and the schedule, each checked
+when the config is made; and the rule that a run trains at least one whole rollout."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from agents.ppo.network import ACTIVATIONS
+from washenv.params import CONFIG_DIR, check_range, config_file, read_yaml_mapping
+
+PPO_CONFIG_DIR = CONFIG_DIR / "ppo"
+# PPO hyperparameters a config may set, with their allowed ranges (lo, hi, lo excluded?).
+PPO_RANGES: dict[str, tuple[float, float, bool]] = {
+    "learning_rate": (0.0, 1.0, True), "gamma": (0.0, 1.0, True),
+    "gae_lambda": (0.0, 1.0, False), "clip_range": (0.0, 10.0, True),
+    "ent_coef": (0.0, 10.0, False), "vf_coef": (0.0, 10.0, False),
+    "max_grad_norm": (0.0, 1e6, True),
+}
+PPO_INTS = {"n_steps": (2, 10**6), "batch_size": (2, 10**6), "n_epochs": (1, 1000)}
+TEST_SPLITS = ("test", "test-id")  # configs/loads/ sets only the harness may score
+PPO_KEYS = set(PPO_RANGES) | set(PPO_INTS)
+SB3_DEFAULT_N_STEPS = 2048  # stable_baselines3.PPO's n_steps when a config sets none
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """One training configuration (``configs/ppo/<name>.yaml``)."""
+
+    name: str
+    env: Mapping[str, Any] = field(default_factory=dict)  # gym.make keyword arguments
+    total_timesteps: int = 20_000
+    n_envs: int = 2
+    normalize_obs: bool = True
+    normalize_reward: bool = True
+    ppo: Mapping[str, Any] = field(default_factory=dict)
+    net_arch: tuple[int, ...] = (64, 64)
+    activation: str = "tanh"
+    validation_loads: str = "validation"
+    validation_episodes: int = 4
+    validation_every: int = 5_000  # timesteps
+    checkpoint_every: int = 2_000  # timesteps
+    # What validation ranks checkpoints by for best/: "return" (the training reward's
+    # episode return, higher is better), "j_v" (J_v summed) or "headline" (the headline
+    # score), both lower is better; see agents.training.validation.SELECTION.
+    select_on: str = "return"
+
+    def __post_init__(self) -> None:
+        _check_int("total_timesteps", self.total_timesteps, 1, 10**8)
+        _check_int("n_envs", self.n_envs, 1, 64)
+        _check_int("validation_episodes", self.validation_episodes, 1, 1000)
+        _check_int("validation_every", self.validation_every, 1, 10**8)
+        _check_int("checkpoint_every", self.checkpoint_every, 1, 10**8)
+        unknown = set(self.ppo) - PPO_KEYS
+        if unknown:
+            raise ValueError(f"ppo: unknown hyperparameters {sorted(unknown)}; allowed: "
+                             f"{sorted(PPO_KEYS)}")
+        for key, value in self.ppo.items():
+            if key in PPO_INTS:
+                _check_int(f"ppo.{key}", value, *PPO_INTS[key])
+            else:
+                lo, hi, lo_open = PPO_RANGES[key]
+                check_range(f"ppo.{key}", value, lo, hi, lo_open=lo_open)
+        if not self.net_arch or any(not isinstance(n, int) or not 1 <= n <= 4096
+                                    for n in self.net_arch):
+            raise ValueError(f"net_arch = {list(self.net_arch)}: a list of layer widths in "
+                             "[1, 4096]")
+        if self.select_on not in ("return", "j_v", "headline"):
+            raise ValueError(f"select_on = {self.select_on!r}: allowed 'return', 'j_v', "
+                             "'headline'")
+        if self.activation not in ACTIVATIONS:
+            raise ValueError(f"activation = {self.activation!r}: allowed {list(ACTIVATIONS)}")
+        for key, value in (("env.load", self.env.get("load")),
+                           ("validation_loads", self.validation_loads)):
+            # Nothing is chosen on a test split: not the training loads, not the
+            # checkpoint validation keeps (the harness scores the test splits only).
+            if value in TEST_SPLITS:
+                raise ValueError(f"{key} = {value!r}: the test splits {list(TEST_SPLITS)} "
+                                 "are held out, never trained or selected on")
+        check_total_timesteps(self, self.total_timesteps, "total_timesteps")
+
+    @property
+    def rollout_steps(self) -> int:
+        """Steps of one PPO rollout, n_steps * n_envs: PPO trains whole rollouts only."""
+        return int(self.ppo.get("n_steps", SB3_DEFAULT_N_STEPS)) * self.n_envs
+
+    @classmethod
+    def from_yaml(cls, name_or_path: str | Path) -> TrainConfig:
+        path = config_file(name_or_path, PPO_CONFIG_DIR, "config")
+        data = dict(read_yaml_mapping(path, "PPO config"))
+        allowed = {f for f in cls.__dataclass_fields__ if f != "name"}
+        unknown = set(data) - allowed
+        if unknown:
+            raise ValueError(f"{path}: unknown keys {sorted(unknown)}; allowed: {sorted(allowed)}")
+        for key in ("env", "ppo"):
+            if key in data and not isinstance(data[key], Mapping):
+                raise ValueError(f"{path}: {key} = {data[key]!r}: must be a mapping")
+        if "net_arch" in data:
+            if not isinstance(data["net_arch"], list):
+                raise ValueError(f"{path}: net_arch = {data['net_arch']!r}: a list of layer "
+                                 "widths in [1, 4096]")
+            data["net_arch"] = tuple(data["net_arch"])
+        try:
+            return cls(name=path.stem, **data)
+        except ValueError as exc:  # a wrong type or range (``n_steps: "many"``): name the file
+            raise ValueError(f"{path}: {exc}") from None
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["env"], d["ppo"], d["net_arch"] = dict(self.env), dict(self.ppo), list(self.net_arch)
+        return d
+
+
+def check_total_timesteps(config: TrainConfig, total: Any, name: str) -> None:
+    """Refuse a total below one rollout (PPO would silently train a whole one)."""
+    _check_int(name, total, 1, 10**8)
+    n_steps = int(config.ppo.get("n_steps", SB3_DEFAULT_N_STEPS))
+    if total < config.rollout_steps:
+        raise ValueError(
+            f"{name} = {total}: must be at least one PPO rollout, n_steps * n_envs = "
+            f"{n_steps} * {config.n_envs} = {config.rollout_steps} steps (PPO trains whole "
+            "rollouts: a smaller total would train a whole one anyway); pass --timesteps "
+            f">= {config.rollout_steps}")
+
+
+def _check_int(name: str, value: Any, lo: int, hi: int) -> None:
+    if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
+        raise ValueError(f"{name} = {value!r}: must be an integer in [{lo}, {hi}]")

@@ -1,0 +1,41 @@
+"""Shipping a finished run: its ``best/`` export, with the curves, copied to
+``models/NAME`` (loadable as ``ppo:models/NAME``)."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+from agents.ppo.export import replace_dir
+
+
+def ship(run: Path, models: Path, name: str | None = None) -> Path:
+    """Copy a finished run's best export to ``models/NAME`` with its curves.
+
+    model.json gains the run's totals (timesteps, training wall time); the result loads
+    as ``ppo:models/NAME``.
+    """
+    run = Path(run)
+    try:
+        summary = json.loads((run / "run.json").read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise ValueError(f"{run}: not a training run directory ({exc})") from None
+    if not summary.get("finished"):
+        raise ValueError(f"{run}: the run has not finished; resume it first")
+    name = name or f"ppo-{summary['config']['name']}-seed{summary['seed']}"
+    models = Path(models)
+    models.mkdir(parents=True, exist_ok=True)
+    tmp = models / f".{name}.tmp"
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    shutil.copytree(run / "best", tmp)
+    for extra in ("curves.png", "validation.csv"):
+        shutil.copy2(run / extra, tmp / extra)
+    meta = json.loads((tmp / "model.json").read_text())
+    meta["run"] = {"timesteps": summary["timesteps"], "train_wall_s": summary["wall_s"],
+                   "selected": f"best validation {summary['config'].get('select_on', 'return')}"}
+    (tmp / "model.json").write_text(json.dumps(meta, indent=2) + "\n")
+    final = models / name
+    replace_dir(tmp, final)
+    return final

@@ -1,0 +1,75 @@
+"""Validation of the policy being trained: the deterministic policy on the first
+``validation_episodes`` loads of the validation split (fixed draws from the training
+distribution, never the test set), each episode run by washenv's one episode loop
+(:func:`washenv.evaluation.rollout.run_policy_episode`), and the rule that ranks the
+validations for ``best/`` (``select_on``)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from agents.training.state import RunState
+from washenv.evaluation.rollout import run_policy_episode
+from washenv.loads import load_set
+from washenv.policy import PolicyContext
+
+VALIDATION_SEED = 10_000  # validation episode i runs with seed VALIDATION_SEED + i
+#: validation.csv column each ``select_on`` ranks by, and whether higher is better.
+SELECTION = {"return": ("return", True), "j_v": ("j_v_sum", False),
+             "headline": ("headline", False)}
+
+
+class TrainingModelPolicy:
+    """The SB3 model in training as a washenv Policy: its observations normalised by the
+    training VecNormalize's current statistics, its most likely action."""
+
+    name = "validation"
+
+    def __init__(self, model: Any) -> None:
+        self.model = model
+        self.venv = model.get_vec_normalize_env()
+
+    def reset(self, seed: int | None, context: PolicyContext) -> None:
+        pass  # an MLP policy carries nothing from one episode to the next
+
+    def act(self, obs: np.ndarray, info: dict[str, Any]) -> int:
+        norm = self.venv.normalize_obs(obs) if self.venv is not None else obs
+        action, _ = self.model.predict(norm, deterministic=True)
+        return int(action)
+
+
+def validation_row(state: RunState, model: Any, env: Any) -> dict[str, Any]:
+    """One validation.csv row: the mean return, J_v summed and headline score of the
+    deterministic policy over the validation episodes, run in ``env``."""
+    config = state.config
+    loads = load_set(config.validation_loads).loads_for(config.validation_episodes, 0)
+    policy = TrainingModelPolicy(model)
+    returns, j_v, headline = [], [], []
+    for i, load in enumerate(loads):
+        outcome = run_policy_episode(env, policy, seed=VALIDATION_SEED + i, load=load)
+        returns.append(outcome.total_reward)
+        ep = outcome.info["episode_summary"]  # the env's; "episode" is VecMonitor's
+        j_v.append(float("nan") if ep["unstable"] else
+                   sum(v for k, v in ep.items() if k.startswith("J_v_")))
+        # An unstable or tipped episode has no score worth ranking: it disqualifies
+        # this checkpoint (inf), as `washenv tune` disqualifies a candidate.
+        h = ep.get("headline", float("nan"))
+        headline.append(float("inf") if ep["unstable"] or ep.get("tipped")
+                        or not np.isfinite(h) else float(h))
+    return {"timesteps": model.num_timesteps, "return": float(np.mean(returns)),
+            "j_v_sum": float(np.nanmean(j_v)) if not all(np.isnan(j_v)) else float("nan"),
+            "headline": float(np.mean(headline)), "wall_s": round(state.wall_s, 1)}
+
+
+def is_new_best(earlier: Sequence[dict[str, Any]], row: dict[str, Any], select_on: str
+                ) -> bool:
+    """Whether ``row`` beats every earlier validation on the ``select_on`` column (a
+    non-finite value never wins)."""
+    column, higher = SELECTION[select_on]
+    sign = 1.0 if higher else -1.0
+    best = max((sign * r.get(column, np.nan) for r in earlier
+                if np.isfinite(r.get(column, np.nan))), default=-np.inf)
+    return bool(np.isfinite(row[column]) and sign * row[column] > best)

@@ -1,0 +1,196 @@
+"""The architecture holds (issue 15): an import graph that only points down, no file of
+more than 400 lines, no block of code copied between files.
+
+Every import counts, those inside functions included: a lazy import is still a
+dependency, and a cycle through one is still a cycle.
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+PACKAGES = ("washenv", "agents")
+MAX_LINES = 400
+COPY_LINES = 6
+
+#: Layers, lowest first: a module may import its own layer or a lower one. washenv's
+#: package __init__ only registers string entry points, so it sits at the bottom.
+LAYERS: tuple[tuple[str, ...], ...] = (
+    ("washenv", "washenv.io", "washenv.rng", "washenv.params"),
+    ("washenv.loads", "washenv.profiles", "washenv.metrics", "washenv.score",
+     "washenv.tuned", "washenv.rewards"),
+    ("washenv.plant", "washenv.sensors"),
+    ("washenv.envs",),
+    ("washenv.policy",),
+    ("washenv.evaluation", "washenv.video", "washenv.listing", "washenv.bench"),
+    ("washenv.cli",),
+    ("agents",),
+)
+
+
+def _module_name(path: Path) -> str:
+    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def _sources() -> dict[str, Path]:
+    return {_module_name(p): p for pkg in PACKAGES for p in sorted((ROOT / pkg).rglob("*.py"))
+            if "configs" not in p.parts and "models" not in p.parts}
+
+
+def _imports(name: str, path: Path, known: set[str]) -> set[str]:
+    """The project modules ``name`` imports (absolute or relative, anywhere in the file),
+    each resolved to the longest known module name."""
+    tree = ast.parse(path.read_text(), filename=str(path))
+    is_pkg = path.name == "__init__.py"
+    targets: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            targets.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = name.split(".")
+                base = base if is_pkg else base[:-1]
+                base = base[:len(base) - node.level + 1]
+                mod = ".".join(base + ([node.module] if node.module else []))
+            else:
+                mod = node.module or ""
+            targets.add(mod)
+            targets.update(f"{mod}.{a.name}" for a in node.names)
+    out = set()
+    for t in targets:
+        while t and t not in known:
+            t = t.rpartition(".")[0]
+        if t and t != name:
+            out.add(t)
+    return out
+
+
+def _graph() -> dict[str, set[str]]:
+    sources = _sources()
+    known = set(sources)
+    graph = {name: _imports(name, path, known) for name, path in sources.items()}
+    # importing a submodule runs its parents' __init__, which is no dependency of
+    # the submodule's own code: drop the edges to one's own ancestors.
+    return {n: {d for d in deps if not n.startswith(d + ".")} for n, deps in graph.items()}
+
+
+def _layer(module: str) -> int:
+    best, depth = -1, -1
+    for i, layer in enumerate(LAYERS):
+        for prefix in layer:
+            if (module == prefix or module.startswith(prefix + ".")) and \
+                    len(prefix) > depth:
+                best, depth = i, len(prefix)
+    assert best >= 0, f"{module}: in no layer of LAYERS; add it"
+    return best
+
+
+def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """Strongly connected components of more than one module (Tarjan)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    out: list[list[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on_stack.add(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_washenv_never_imports_agents():
+    bad = sorted(f"{m} -> {d}" for m, deps in _graph().items() if m.startswith("washenv")
+                 for d in deps if d == "agents" or d.startswith("agents."))
+    assert not bad, bad
+
+
+def test_the_import_graph_has_no_cycle():
+    assert _cycles(_graph()) == []
+
+
+def test_imports_only_point_down_the_layers():
+    bad = sorted(f"{m} (layer {_layer(m)}) -> {d} (layer {_layer(d)})"
+                 for m, deps in _graph().items() for d in deps if _layer(d) > _layer(m))
+    assert not bad, bad
+
+
+def test_the_checks_catch_a_cycle_and_an_upward_import():
+    graph = {"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}
+    assert _cycles(graph) == [["a", "b", "c"]]
+    assert _layer("washenv.io") < _layer("washenv.evaluation.harness") < _layer("agents.rule")
+
+
+@pytest.mark.parametrize("folder", [*PACKAGES, "tests"])
+def test_no_source_file_is_longer_than_400_lines(folder: str):
+    long = {str(p.relative_to(ROOT)): n for p in sorted((ROOT / folder).rglob("*.py"))
+            if (n := len(p.read_text().splitlines())) > MAX_LINES}
+    assert not long, long
+
+
+def _code_lines(path: Path) -> list[tuple[int, str]]:
+    """(line number, stripped text) of the lines that carry code: no blank lines,
+    comments, docstrings or imports, which may repeat without being copied logic."""
+    text = path.read_text()
+    tree = ast.parse(text)
+    skip: set[int] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import | ast.ImportFrom):
+            skip.update(range(node.lineno, (node.end_lineno or node.lineno) + 1))
+        body = getattr(node, "body", None)
+        if isinstance(body, list) and body and isinstance(body[0], ast.Expr) and \
+                isinstance(getattr(body[0], "value", None), ast.Constant) and \
+                isinstance(body[0].value.value, str):
+            skip.update(range(body[0].lineno, (body[0].end_lineno or body[0].lineno) + 1))
+    out = []
+    for i, line in enumerate(text.splitlines(), 1):
+        s = line.strip()
+        if s and not s.startswith("#") and i not in skip:
+            out.append((i, s))
+    return out
+
+
+def test_no_block_of_six_code_lines_is_copied_between_files():
+    seen: dict[tuple[str, ...], str] = {}
+    copies: set[str] = set()
+    for folder in PACKAGES:
+        for path in sorted((ROOT / folder).rglob("*.py")):
+            lines = _code_lines(path)
+            rel = str(path.relative_to(ROOT))
+            for k in range(len(lines) - COPY_LINES + 1):
+                block = tuple(s for _, s in lines[k:k + COPY_LINES])
+                if sum(len(s) > 12 for s in block) < COPY_LINES - 1:
+                    continue  # closing brackets and one-word lines: no logic to copy
+                where = f"{rel}:{lines[k][0]}"
+                first = seen.setdefault(block, where)
+                if first.split(":")[0] != rel:
+                    copies.add(f"{first} == {where}")
+    assert not copies, sorted(copies)

@@ -1,0 +1,62 @@
+"""The command line's policy list: `shipped` expands to the exported models."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from washenv.cli import DEFAULT_POLICIES, MODELS_DIR, build_parser, expand_policies
+
+
+def test_shipped_expands_to_every_exported_model(tmp_path):
+    for name in ("ppo-b", "ppo-a"):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "model.json").write_text("{}")
+    (tmp_path / "notes").mkdir()  # no model.json: not a model
+    got = expand_policies(["rule", "shipped", "rule"], models=str(tmp_path))
+    assert got == ("rule", f"ppo:{(tmp_path / 'ppo-a').as_posix()}",
+                   f"ppo:{(tmp_path / 'ppo-b').as_posix()}")
+    with pytest.warns(UserWarning, match="no exported model"):
+        assert expand_policies(["shipped"], models=str(tmp_path / "none")) == ()
+    assert "shipped" in DEFAULT_POLICIES
+
+
+def test_shipped_resolves_from_package_data_in_any_directory(tmp_path, monkeypatch):
+    """The default models folder is package data (washenv.models), not ./models: short
+    ``ppo:models/NAME`` specs in the checkout, absolute ones elsewhere, found either way."""
+    names = sorted(d.name for d in MODELS_DIR.iterdir() if (d / "model.json").is_file())
+    assert len(names) >= 1
+    monkeypatch.chdir(MODELS_DIR.parent)
+    assert expand_policies(["shipped"]) == tuple(f"ppo:models/{n}" for n in names)
+    monkeypatch.chdir(tmp_path)
+    got = expand_policies(["shipped"])
+    assert got == tuple(f"ppo:{(MODELS_DIR / n).as_posix()}" for n in names)
+    assert all(Path(s[4:], "model.json").is_file() for s in got)
+
+
+def test_every_subcommand_parses():
+    parser = build_parser()
+    for argv in (["spin"], ["evaluate"], ["rollout"], ["train"], ["ship", "runs/x"],
+                 ["bench", "--json", "b.json"]):
+        assert parser.parse_args(argv).func is not None
+
+
+def test_evaluate_runs_an_episode_that_walks_away_to_the_end():
+    """heavy-front-1.2kg walks away under level 0 (the cabinet moves 5 cm by about
+    330 rpm); evaluation runs the whole ramp and keeps measuring the sliding, while the
+    training-style termination ends the same episode early."""
+    from washenv.cli import env_kwargs
+    from washenv.evaluation.episode import run_episode
+    from washenv.evaluation.jobs import Job
+    from washenv.loads import load_set
+
+    load = next(ld for ld in load_set("test").loads if ld.name == "heavy-front-1.2kg")
+    kwargs = env_kwargs(build_parser().parse_args(["evaluate"]))
+    assert "terminate_on" not in kwargs
+    job = Job("uncontrolled", load.to_dict(), 0, False)
+    whole, _ = run_episode(job, kwargs)
+    early, _ = run_episode(job, {**kwargs, "terminate_on": ["walked"]})
+    assert early["termination"] == "walked" and early["steps"] < 60
+    assert whole["termination"] == "" and whole["steps"] == 100
+    assert whole["slip_mm"] > 5 * early["slip_mm"]

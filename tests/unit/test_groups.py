@@ -1,0 +1,70 @@
+"""Learned policies are summarised over training seeds, paired against the rule."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from washenv.evaluation.schema import METRIC_COLUMNS
+from washenv.evaluation.summary import build_summary
+from washenv.evaluation.tables import format_results_table
+from washenv.metrics import SIGNALS
+
+
+def _row(policy, load, seed, level):
+    row = {**dict.fromkeys(METRIC_COLUMNS, 0.0), "headline": level,
+           "policy": policy, "load": load, "seed": seed, "unstable": False,
+           "J_omega_paper_rpm": 120.0, "J_omega_measured_rpm": 500.0, "slip_mm": 1.0,
+           "drift_mm": 0.5, "yaw_deg": 0.0, "lift_off_s": 0.0, "max_excursion_mm": 3.0}
+    for i, s in enumerate(SIGNALS):
+        row[f"J_v_{s}"] = level + 0.1 * i
+    return row
+
+
+def test_groups_average_each_seed_then_take_a_t_interval(tmp_path):
+    offsets = {0: -0.3, 1: -0.1, 2: -0.2}  # per training seed, on every episode
+    rows = []
+    for k, off in offsets.items():
+        d = tmp_path / f"m{k}"
+        d.mkdir()
+        (d / "model.json").write_text(json.dumps({"config": {"name": "j_v"}, "seed": k}))
+        for e, load in enumerate(("a", "b")):
+            rows.append(_row(f"ppo:{d}", load, e, 1.0 + e + off))
+    for e, load in enumerate(("a", "b")):
+        rows.append(_row("rule", load, e, 1.0 + e))
+    summary = build_summary(rows, {})
+    g = summary["groups"]["PPO-j_v"]
+    assert g["training_seeds"] == [0, 1, 2]
+    # J_v summed per episode = 6 level + 1.5; each seed's mean over its two episodes:
+    per_seed = [6 * (1.5 + off) + 1.5 for off in offsets.values()]
+    got = g["metrics"]["J_v_sum"]
+    assert got["per_seed"] == pytest.approx(per_seed)
+    half = stats.t.ppf(0.975, 2) * np.std(per_seed, ddof=1) / math.sqrt(3)
+    assert got["ci_high"] - got["mean"] == pytest.approx(half)
+    diff = g["J_v_sum_minus_rule"]
+    assert diff["per_seed"] == pytest.approx([6 * off for off in offsets.values()])
+    table = format_results_table(summary)
+    assert "PPO-j_v" in table and "3 training seeds" in table and "2 episodes" in table
+
+
+def test_no_groups_without_exported_models():
+    rows = [_row("rule", "a", 0, 1.0), _row("uncontrolled", "a", 0, 1.2)]
+    summary = build_summary(rows, {})
+    assert "groups" not in summary and format_results_table(summary) is None
+    assert summary["policies"]["rule"]["J_v_sum"]["mean"] == pytest.approx(7.5)
+
+
+def test_ended_early_is_the_percentage_of_terminated_stable_episodes():
+    """Slip stops accumulating when an episode ends early, so the summary carries how
+    many did: 1 of 4 here; the unstable one counts in neither."""
+    rows = [{**_row("rule", load, e, 1.0), "termination": why}
+            for e, (load, why) in enumerate([("a", ""), ("b", "walked"), ("c", ""),
+                                             ("d", "")])]
+    rows.append({**_row("rule", "e", 4, 1.0), "unstable": True, "termination": "unstable"})
+    summary = build_summary(rows, {})
+    got = summary["policies"]["rule"]["ended_early"]
+    assert got["mean"] == pytest.approx(25.0) and got["n_episodes"] == 4

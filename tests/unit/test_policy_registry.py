@@ -1,0 +1,71 @@
+"""The policy registry (washenv.policy): string entry points, plugins, clear errors."""
+
+from __future__ import annotations
+
+import sys
+
+import pytest
+
+from washenv.policy import PolicyRegistry, load_entry_point, make_policy, registry
+
+
+class _Constant:
+    def __init__(self, level: int) -> None:
+        self.name = f"const:{level}"
+        self.level = level
+
+    def reset(self, seed, context) -> None:
+        pass
+
+    def act(self, obs, info) -> int:
+        return self.level
+
+
+def build_constant(spec: str, *, trust_model: bool = False) -> _Constant:
+    """The factory the tests register: ``const:K``."""
+    return _Constant(int(spec.partition(":")[2]))
+
+
+def test_a_caller_registers_a_family_by_string_and_builds_it_lazily():
+    reg = PolicyRegistry(plugins=False)
+    reg.register("const", f"{__name__}:build_constant", {"const:K": "level K held"})
+    policy = reg.make("const:7")
+    assert isinstance(policy, _Constant) and policy.act(None, {}) == 7
+    assert reg.specs() == {"const:K": "level K held"}
+
+
+def test_registry_errors_name_the_spec_and_what_is_allowed():
+    reg = PolicyRegistry(plugins=False)
+    reg.register("const", f"{__name__}:build_constant", {"const:K": "level K held"})
+    with pytest.raises(ValueError, match=r"policy 'nope:1': unknown; allowed: \['const:K'\]"):
+        reg.make("nope:1")
+    with pytest.raises(ValueError, match="must be one of"):
+        reg.make("")
+    with pytest.raises(ValueError, match="already registered"):
+        reg.register("const", f"{__name__}:build_constant", {})
+    with pytest.raises(ValueError, match="without ':'"):
+        reg.register("a:b", f"{__name__}:build_constant", {})
+    reg.register("broken", "no_such_module_xyz:factory", {"broken": "?"})
+    with pytest.raises(ValueError, match="entry point 'no_such_module_xyz:factory'"):
+        reg.make("broken")
+    with pytest.raises(ValueError, match="must be 'module:attribute'"):
+        load_entry_point("just_a_module")
+
+
+def test_the_installed_plugin_provides_the_agents_families():
+    # the default registry reads the `washenv.policies` entry points of the installed
+    # distributions (pyproject.toml): agents' families, without washenv importing agents
+    specs = registry.specs()
+    for spec in ("uncontrolled", "fixed:K", "rule:calibrated", "schedule:tuned", "ppo:DIR"):
+        assert spec in specs
+    assert type(make_policy("fixed:3")).__module__ == "agents.baselines"
+
+
+def test_importing_washenv_policy_imports_no_agents_module():
+    import subprocess
+
+    code = ("import sys, washenv.policy, washenv.evaluation.harness; "
+            "print(sorted(m for m in sys.modules if m == 'agents' or m.startswith('agents.')))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.strip()
+    assert out == "[]"

@@ -1,0 +1,124 @@
+"""SpinCycle's keyword arguments, checked and resolved into an :class:`EnvSetup`.
+
+The allowed names and their defaults come from ``SpinCycleConfig``'s fields (config.py)
+plus ``step_loop`` and ``render_mode``, which are not part of what the env simulates.
+Every error starts with the argument's name (``history = 2.5: ...``), so that a bad
+value from an env config file is reported with the file's path.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from washenv.envs.spin_cycle.config import (
+    CONFIG_FIELDS,
+    TERMINATIONS,
+    SpinCycleConfig,
+    default_arguments,
+    env_config_path,
+)
+from washenv.envs.spin_cycle.load_source import LoadSource, resolve_load_source
+from washenv.loads import LoadSpec
+from washenv.params import MachineParams, read_yaml_mapping
+from washenv.plant.plant import resolve_step_loop
+from washenv.profiles import SpinProfile
+from washenv.rewards import resolve_weights
+from washenv.score import HeadlineScore
+
+#: Arguments besides the config's fields: how to run the plant and how to show it.
+RUN_ARGUMENTS = ("step_loop", "render_mode")
+#: Every keyword SpinCycleEnv takes, ``config`` (a file of defaults) first.
+ARGUMENTS = ("config", *CONFIG_FIELDS, *RUN_ARGUMENTS)
+# (name, upper bound): numbers in (0, bound].
+_BOUNDED = (("max_walk", 10.0), ("max_lift_off", 3600.0), ("max_tilt_deg", 90.0))
+_FLAGS = ("window_rms", "raw_imu", "per_side")
+
+
+@dataclass(frozen=True)
+class EnvSetup:
+    """What an env is built from: its config and what the config resolved to."""
+
+    config: SpinCycleConfig
+    params: MachineParams
+    score: HeadlineScore | None
+    load_source: LoadSource
+    step_loop: str
+    render_mode: str | None
+
+
+def from_arguments(config: str | None, kwargs: Mapping[str, Any],
+                   render_modes: Sequence[str]) -> EnvSetup:
+    """``kwargs`` over the file of defaults ``config`` (if any), resolved; an error in a
+    value that came from the file names the file."""
+    if config is None:
+        return resolve(kwargs, render_modes)
+    path = env_config_path(config)
+    from_file = read_yaml_mapping(path, "env arguments")
+    try:
+        return resolve({**from_file, **kwargs}, render_modes)
+    except (ValueError, TypeError) as exc:
+        # A bad value that came from the file (``history: 2.5``): name the file.
+        name = str(exc).split(" ", 1)[0].split(".", 1)[0].split("[", 1)[0]
+        if name in set(from_file) - set(kwargs):
+            raise ValueError(f"{path}: {exc}") from None
+        raise
+
+
+def resolve(kwargs: Mapping[str, Any], render_modes: Sequence[str]) -> EnvSetup:
+    """Check every argument (defaults: SpinCycleConfig's) and resolve them, in a fixed
+    order, so that the first bad one is the one reported."""
+    unknown = set(kwargs) - set(ARGUMENTS[1:])
+    if unknown:
+        raise TypeError(f"SpinCycleEnv got unknown argument(s) {sorted(unknown)}; allowed: "
+                        f"{', '.join(ARGUMENTS)}")
+    a = {**default_arguments(), **dict.fromkeys(RUN_ARGUMENTS), **kwargs}
+    render_mode = a["render_mode"]
+    if render_mode not in (None, *render_modes):
+        raise ValueError(f"render_mode = {render_mode!r}: must be one of "
+                         f"{render_modes} or None")
+    control_period, imu_period, history = a["control_period"], a["imu_period"], a["history"]
+    all_overrides = dict(a["overrides"] or {})
+    all_overrides["imu.sample_period"] = imu_period
+    if a["per_side"]:
+        all_overrides["actuator.per_side"] = True
+    params = MachineParams.from_preset(a["preset"], all_overrides)
+    dt = params.sim.dt
+    steps = control_period / dt
+    if not (control_period >= imu_period and abs(steps - round(steps)) < 1e-6):
+        raise ValueError(f"control_period = {control_period!r}: must be a whole number of "
+                         f"physics steps (sim.dt = {dt}) and at least imu_period = "
+                         f"{imu_period}")
+    if isinstance(history, bool) or not isinstance(history, int) or not 1 <= history <= 64:
+        raise ValueError(f"history = {history!r}: must be an integer in [1, 64]")
+    for name, hi in _BOUNDED:
+        v = a[name]
+        if isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v <= hi:
+            raise ValueError(f"{name} = {v!r}: must be a number in (0, {hi}]")
+    terminate_on = a["terminate_on"]
+    if isinstance(terminate_on, str) or not isinstance(terminate_on, list | tuple) or \
+            any(t not in TERMINATIONS for t in terminate_on):
+        raise ValueError(f"terminate_on = {terminate_on!r}: must be a list of names from "
+                         f"{list(TERMINATIONS)} (empty: run the whole profile)")
+    for name in _FLAGS:
+        if not isinstance(a[name], bool):
+            raise ValueError(f"{name} = {a[name]!r}: must be true or false")
+    score = None if a["score"] is None else HeadlineScore.load(a["score"])
+    step_loop = resolve_step_loop(a["step_loop"])
+    profile = SpinProfile.from_spec(a["profile"])
+    load = a["load"]
+    load_source = resolve_load_source(load)
+    config = SpinCycleConfig(
+        preset=a["preset"],
+        load=load if isinstance(load, LoadSpec | str) else LoadSpec.from_dict(load),
+        profile=profile, control_period=control_period, imu_period=imu_period,
+        reward=resolve_weights(a["reward"]), per_side=a["per_side"], history=history,
+        raw_imu=a["raw_imu"], max_walk=float(a["max_walk"]),
+        max_lift_off=float(a["max_lift_off"]), overrides=all_overrides,
+        terminate_on=tuple(dict.fromkeys(terminate_on)),
+        max_tilt_deg=float(a["max_tilt_deg"]), window_rms=a["window_rms"],
+        score=None if score is None else score.name)
+    if "headline" in config.reward and score is None:
+        raise ValueError("reward 'headline' needs a score; score = None was given")
+    return EnvSetup(config, params, score, load_source, step_loop, render_mode)

@@ -1,0 +1,45 @@
+"""One control step of physics: the plant advanced IMU sample by IMU sample, and what
+each sample of the step adds to the reward and the episode.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from washenv.envs.spin_cycle.observation import Observation
+from washenv.envs.spin_cycle.walking import WalkingIndex
+from washenv.plant import Plant
+
+
+class StepSamples(NamedTuple):
+    """Per IMU sample of one control step: both walking indices (rpm), theta (deg) and
+    alpha (deg/s^2)."""
+
+    omega_paper: list[float]
+    omega_measured: list[float]
+    theta: list[np.ndarray]
+    alpha: list[np.ndarray]
+
+
+def simulate(plant: Plant, physics_steps: int, observation: Observation,
+             walking: WalkingIndex) -> StepSamples:
+    """Run ``physics_steps`` steps, stopping at each IMU sample to hand it to the
+    observation's window; PlantUnstable propagates (the window keeps what came before)."""
+    omegas_p: list[float] = []
+    omegas_m: list[float] = []
+    thetas: list[np.ndarray] = []
+    alphas: list[np.ndarray] = []
+    done_steps = 0
+    while done_steps < physics_steps:
+        chunk = min(plant.steps_to_next_imu_sample, physics_steps - done_steps)
+        st = plant.advance(chunk * plant.dt)
+        done_steps += chunk
+        for smp in st.imu_samples:
+            observation.push(smp)
+            thetas.append(np.asarray(smp.theta_deg))
+            alphas.append(np.asarray(smp.alpha_dps2))
+            omegas_p.append(walking.paper(smp.t))
+            omegas_m.append(walking.measured(st.suspension))
+    return StepSamples(omegas_p, omegas_m, thetas, alphas)

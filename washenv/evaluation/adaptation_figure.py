@@ -1,0 +1,97 @@
+"""Does a learned policy adapt to the load? The level it picks against drum speed, for
+loads of different unbalance (``figures/adaptation.png``).
+
+One panel per trained group (its lowest training seed; every seed's levels are in
+``traces/``), one line per load: four loads spread over the set's range of unbalance
+m r (the lowest, the highest and two between), the same four in every panel. The tuned
+schedule, a function of drum speed alone, is drawn dashed where the evaluation ran it:
+a policy whose lines lie on one another does not adapt, whatever its score.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from washenv.evaluation.canvas import new_figure, save_figure
+
+N_LOADS = 4
+SCHEDULE = "schedule:tuned"
+
+
+def unbalance_kgm(load: Any) -> float:
+    """The load's static unbalance, |sum of m r e^(i angle)| over its lumps (kg m)."""
+    z = sum(lp.mass * lp.radius * np.exp(1j * np.deg2rad(lp.angle_deg)) for lp in load.lumps)
+    return float(abs(z))
+
+
+def load_unbalance(out_dir: Path) -> dict[str, float]:
+    """Load name -> unbalance of the loads an evaluation ran (its config.json's set, draws
+    and seed, as the harness planned them); {} when config.json cannot tell."""
+    import json
+
+    from washenv.loads import load_set
+
+    try:
+        config = json.loads((out_dir / "config.json").read_text(encoding="utf-8"))
+        ls = load_set(config["loads"])
+        n = config.get("episodes") or (len(ls) if ls.kind == "fixed" else 10)
+        specs = ls.loads_for(int(n), int(config.get("seed", 0)))
+    except (OSError, ValueError, KeyError, TypeError):
+        return {}
+    return {spec.name: unbalance_kgm(spec) for spec in specs}
+
+
+def spread_loads(unbalance: Mapping[str, float], n: int = N_LOADS) -> list[str]:
+    """``n`` load names spread over the range of unbalance: the lowest, the highest and
+    evenly spaced ranks between (all of them when there are at most ``n``)."""
+    ranked = sorted(unbalance, key=lambda name: (unbalance[name], name))
+    if len(ranked) <= n:
+        return ranked
+    picks = np.linspace(0, len(ranked) - 1, n).round().astype(int)
+    return [ranked[i] for i in dict.fromkeys(picks.tolist())]
+
+
+def _first_seeds(traces: Sequence[Mapping[str, Any]], group_of: Mapping[str, str]
+                 ) -> dict[str, str]:
+    """Group label -> its member policy with the lowest training seed (the name sorts)."""
+    members: dict[str, list[str]] = {}
+    for tr in traces:
+        label = group_of.get(tr["policy"])
+        if label is not None:
+            members.setdefault(label, []).append(tr["policy"])
+    return {label: sorted(set(policies))[0] for label, policies in sorted(members.items())}
+
+
+def adaptation_figure(traces: Sequence[Mapping[str, Any]], unbalance: Mapping[str, float],
+                      group_of: Mapping[str, str], path: Path, title: str = ""
+                      ) -> Path | None:
+    """Write the figure; None (nothing written) without a trained group or a load."""
+    groups = _first_seeds(traces, group_of)
+    loads = spread_loads({k: v for k, v in unbalance.items()
+                          if any(tr["load"] == k for tr in traces)})
+    if not groups or not loads:
+        return None
+    by_key = {(tr["policy"], tr["load"]): tr for tr in traces}
+    fig, axes = new_figure((7.5, 2.4 * len(groups)), len(groups), 1)
+    for row, (label, policy) in enumerate(groups.items()):
+        ax = axes[row, 0]
+        for k, load in enumerate(loads):
+            colour = f"C{k}"
+            tr = by_key.get((policy, load))
+            if tr is not None and "level" in tr:
+                ax.step(tr["drum_rpm"], tr["level"][:, 0], where="post", color=colour,
+                        label=f"{load} (m r = {1000 * unbalance[load]:.0f} g m)")
+            sched = by_key.get((SCHEDULE, load))
+            if sched is not None and "level" in sched and k == 0:
+                ax.step(sched["drum_rpm"], sched["level"][:, 0], where="post", color="k",
+                        linestyle="--", linewidth=1.0, label=SCHEDULE)
+        ax.set(ylabel="damper level", ylim=(-0.5, 11.5), title=f"{label} ({policy})")
+        ax.legend(fontsize=7, loc="lower right")
+    axes[-1, 0].set_xlabel("drum speed (rpm)")
+    if title:
+        fig.suptitle(title)
+    return save_figure(fig, path)

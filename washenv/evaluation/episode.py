@@ -1,0 +1,65 @@
+"""One job run as one episode: its row of episodes.csv and, if asked for, its trace.
+
+Unstable episodes are recorded as unstable with empty metrics (the statistics exclude
+them and say how many there were); a trace keeps the steps before the simulation became
+unstable. The episode itself is :func:`washenv.evaluation.rollout.run_policy_episode`'s.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from washenv.evaluation.jobs import Job
+from washenv.evaluation.rollout import run_policy_episode
+from washenv.evaluation.schema import METRIC_COLUMNS, TRACE_KEYS
+
+
+def run_episode(job: Job, env_kwargs: Mapping[str, Any], trust_model: bool = False
+                ) -> tuple[dict[str, Any], dict[str, np.ndarray] | None]:
+    """Run one episode and return its CSV row (and its trace, if asked for)."""
+    import gymnasium as gym
+
+    from washenv.loads import LoadSpec
+    from washenv.policy import make_policy
+
+    t0 = time.perf_counter()
+    policy = make_policy(job.policy, trust_model=trust_model)
+    # No TimeLimit: the env ends every episode at its profile's end itself, and other
+    # profiles or control periods than the registered default have other lengths.
+    env = gym.make("washenv/SpinCycle-v0", **{"max_episode_steps": -1,
+                                              **(job.env if job.env is not None
+                                                 else env_kwargs)})
+    load = LoadSpec.from_dict(job.load)
+    trace: dict[str, list] = {k: [] for k in TRACE_KEYS}
+
+    def record(steps: int, info: Mapping[str, Any], done: bool) -> None:
+        if steps and job.record_trace and not info.get("unstable"):  # not the reset's info
+            for k in trace:
+                trace[k].append(info[k])
+
+    outcome = run_policy_episode(env, policy, seed=job.seed, load=load, on_step=record)
+    info, steps = outcome.info, outcome.steps
+    env.close()
+    ep = info["episode_summary"]
+    row: dict[str, Any] = {"policy": job.policy, "load": load.name, "seed": job.seed}
+    for col in METRIC_COLUMNS:  # no headline in an env built with score=None
+        row[col] = "" if ep["unstable"] else ep.get(col, float("nan"))
+    row.update(unstable=bool(ep["unstable"]), termination=";".join(info.get("termination", [])),
+               steps=steps, wall_s=round(time.perf_counter() - t0, 3))
+    if ep["unstable"]:
+        row["termination"] = "unstable"
+    # Not a column of episodes.csv: how and when the episode ended, for the console.
+    row["detail"] = {"unstable_reason": str(info.get("unstable_reason") or ""),
+                     "t_end_s": float(info.get("t", float("nan"))),
+                     "profile_s": float(getattr(getattr(env.unwrapped, "profile", None),
+                                                "duration", float("nan")))}
+    out = None
+    if job.record_trace:
+        out = {k: np.asarray(v, dtype=float) for k, v in trace.items()}
+        out["policy"] = np.asarray(job.policy)
+        out["load"] = np.asarray(load.name)
+    return row, out

@@ -1,0 +1,88 @@
+"""An evaluation's output directory: its lock, its preparation, and the check that an
+existing summary.json may be rebuilt.
+
+- **Two runs into one directory**: ``OUT/.lock`` is held (``fcntl.flock``) for the whole
+  run; a second run refuses at once, naming the holder's pid (:func:`output_lock`).
+- ``--overwrite`` empties the directory (the lock excepted), ``--resume`` keeps it, and
+  neither refuses a directory that is not empty (:func:`prepare_out_dir`).
+- **A corrupt summary.json** (truncated, not JSON): ``resume`` and ``washenv report``
+  refuse with a ValueError naming the file, and leave it as it is
+  (:func:`check_summary_file`).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import errno
+import fcntl
+import json
+import os
+import shutil
+from collections.abc import Iterator
+from pathlib import Path
+
+
+def check_summary_file(path: Path) -> None:
+    """ValueError naming ``path`` when it exists but is not a JSON object (truncated or
+    damaged): it is left as it is for inspection, and is rebuilt once removed."""
+    if not path.is_file():
+        return
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (ValueError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path}: not valid JSON ({exc}); left as it is: it is rebuilt "
+                         "from episodes.csv once you remove it") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: not a JSON object; left as it is: it is rebuilt from "
+                         "episodes.csv once you remove it")
+
+
+LOCK_NAME = ".lock"
+
+
+@contextlib.contextmanager
+def output_lock(out: Path) -> Iterator[None]:
+    """Hold ``out/.lock`` (an exclusive ``fcntl.flock``) for the block; ValueError naming
+    the holder's pid when another process holds it. The file is never removed (removing
+    a lock file lets two processes lock different files); it holds the last pid."""
+    path = out / LOCK_NAME
+    try:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+        writable = True
+    except OSError as exc:  # a read-only directory: lock an existing file for reading
+        if exc.errno not in (errno.EROFS, errno.EACCES, errno.EPERM) or not path.is_file():
+            raise OSError(exc.errno, exc.strerror, str(path)) from exc
+        fd, writable = os.open(path, os.O_RDONLY), False
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "unknown"
+            raise ValueError(f"--out {out}: another evaluation (pid {holder}) is writing to "
+                             f"this directory ({path} is locked); wait for it to finish or "
+                             "give another --out") from None
+        if writable:
+            with contextlib.suppress(OSError):  # the pid is for messages only
+                os.ftruncate(fd, 0)
+                os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        yield
+    finally:
+        os.close(fd)
+
+
+def prepare_out_dir(out: Path, *, overwrite: bool, resume: bool) -> None:
+    """Check (and with ``overwrite`` empty) ``out``; the caller holds its lock, which is
+    not counted as content and is kept."""
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {out}: exists and is not a directory")
+    contents = [p for p in out.iterdir() if p.name != LOCK_NAME] if out.is_dir() else []
+    if contents and not (overwrite or resume):
+        raise ValueError(f"--out {out}: directory exists and is not empty; pass --overwrite to "
+                         "replace it or --resume to continue an interrupted run")
+    if overwrite:
+        for p in contents:
+            if p.is_dir() and not p.is_symlink():
+                shutil.rmtree(p)
+            else:
+                p.unlink()
+    out.mkdir(parents=True, exist_ok=True)

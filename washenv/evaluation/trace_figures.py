@@ -1,0 +1,218 @@
+"""Figures drawn from traces: each signal over time against ``uncontrolled`` (the paper's
+Figures 7-18), omega_walk (Figure 19), the damper levels, and :func:`plot_trace`'s
+4-panel figure of one or more traces (``washenv rollout --plot``).
+
+A group of learned policies (the seeds of one training config) is drawn in one colour
+with one legend entry.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from washenv.evaluation import canvas
+from washenv.evaluation.canvas import UNCONTROLLED, cycle_color, new_figure, short_label
+from washenv.evaluation.traces import load_trace
+
+AXES = ("x", "y", "z")
+
+#: The paper's figure numbers (controlled, uncontrolled) of each signal.
+PAPER_FIGURES: dict[str, tuple[int, int]] = {
+    "theta_x": (7, 8), "theta_y": (9, 10), "theta_z": (11, 12),
+    "alpha_x": (13, 14), "alpha_y": (15, 16), "alpha_z": (17, 18),
+}
+
+
+def _style(policy: str, index: int) -> dict[str, Any]:
+    """Uncontrolled in grey behind, the others in the colour cycle on top (``index``
+    counts the policies other than uncontrolled)."""
+    if policy == UNCONTROLLED:
+        return {"color": "0.55", "lw": 1.0, "zorder": 1}
+    return {"color": cycle_color(index), "lw": 1.0, "zorder": 2, "alpha": 0.9}
+
+
+def _indexed(traces: Sequence[dict[str, Any]], group_of: Mapping[str, str] | None = None
+             ) -> list[tuple[int, dict[str, Any], str | None]]:
+    """Triples (colour index, trace, legend label or None): the index counts the controlled
+    policy groups, so a learned config's seeds share one colour and one legend entry."""
+    out: list[tuple[int, dict[str, Any], str | None]] = []
+    index: dict[str, int] = {}
+    for tr in traces:
+        label = short_label(tr["policy"], group_of)
+        first = label not in index
+        if first:
+            index[label] = len([k for k in index if k != UNCONTROLLED])
+        out.append((index[label], tr, label if first else None))
+    return out
+
+
+def _entry_style(policy: str, index: int, grouped: bool) -> dict[str, Any]:
+    st = _style(policy, index)
+    if grouped:
+        st.update(lw=0.8, alpha=0.55)
+    return st
+
+
+def _legend(ax: Any, n: int) -> None:
+    """A legend beside the axes when it is long (it would cover the traces), inside else."""
+    if n > 6:
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="x-small",
+                  borderaxespad=0.0)
+    else:
+        ax.legend(loc="upper right", fontsize="small")
+
+
+def signal_figure(sel: Sequence[dict[str, Any]], load: str, key: str, col: int,
+                  signal: str, unit: str, path: Path,
+                  group_of: Mapping[str, str] | None = None) -> Path | None:
+    have = [tr for tr in sel if key in tr and tr[key].shape[-1] > col]
+    if not have:
+        return None
+    fig, axes = new_figure((9.5, 3.8))
+    ax = axes[0, 0]
+    group_of = group_of or {}
+    n = 0
+    for i, tr, label in _indexed(have, group_of):
+        n += label is not None
+        ax.plot(tr["t"][: len(tr[key])], tr[key][:, col], label=label,
+                **_entry_style(tr["policy"], i, tr["policy"] in group_of))
+    c, u = PAPER_FIGURES[signal]
+    seeds = sorted({str(tr["seed"]) for tr in have})
+    ax.set_title(f"{signal}, load {load}, seed {', '.join(seeds)} (cf. paper Fig. {c}-{u})")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel(f"{signal} ({unit})")
+    ax.grid(True, alpha=0.3)
+    _legend(ax, n)
+    return canvas.save_figure(fig, path)
+
+
+def omega_figure(sel: Sequence[dict[str, Any]], load: str, path: Path,
+                 group_of: Mapping[str, str] | None = None) -> Path | None:
+    keys = (("omega_walk_paper_rpm", "paper-style (eq. 19, commanded forces)"),
+            ("omega_walk_measured_rpm", "measured (eq. 19, simulated forces)"))
+    if not any(k in tr for tr in sel for k, _ in keys):
+        return None
+    group_of = group_of or {}
+    fig, axes = new_figure((9.5, 5.8), 2, 1, sharex=True)
+    for ax, (key, title) in zip(axes[:, 0], keys, strict=True):
+        n = 0
+        for i, tr, label in _indexed([tr for tr in sel if key in tr], group_of):
+            n += label is not None
+            ax.plot(tr["t"][: len(tr[key])], tr[key], label=label,
+                    **_entry_style(tr["policy"], i, tr["policy"] in group_of))
+        ax.set_title(f"omega_walk {title}, load {load} (cf. paper Fig. 19)")
+        ax.set_ylabel("omega_walk (rpm)")
+        ax.grid(True, alpha=0.3)
+        if ax.lines:
+            _legend(ax, n)
+    axes[-1, 0].set_xlabel("time (s)")
+    return canvas.save_figure(fig, path)
+
+
+def levels_figure(sel: Sequence[dict[str, Any]], load: str, path: Path,
+                  group_of: Mapping[str, str] | None = None) -> Path | None:
+    """Small multiples: one panel per policy group (a learned config's seeds overlaid,
+    one colour each), shared axes."""
+    have = [tr for tr in sel if "level" in tr]
+    if not have:
+        return None
+    group_of = group_of or {}
+    panels: dict[str, list[dict[str, Any]]] = {}
+    for tr in have:
+        panels.setdefault(short_label(tr["policy"], group_of), []).append(tr)
+    ncols = min(3, len(panels))
+    nrows = math.ceil(len(panels) / ncols)
+    fig, axes = new_figure((3.4 * ncols + 0.6, 2.3 * nrows + 0.6), nrows, ncols,
+                           sharex=True, sharey=True)
+    flat = list(axes.ravel())
+    for ax, (label, trs) in zip(flat, panels.items(), strict=False):
+        for j, tr in enumerate(trs):
+            lv, t = tr["level"], tr["t"][: len(tr["level"])]
+            name = (f"seed {tr['policy'].rsplit('seed', 1)[-1]}" if len(trs) > 1
+                    and "seed" in tr["policy"] else short_label(tr["policy"]))
+            color = "0.45" if tr["policy"] == UNCONTROLLED else cycle_color(j)
+            ax.step(t, lv[:, 0], where="post", color=color, lw=1.0, label=name)
+            if lv.shape[1] > 1 and not np.array_equal(lv[:, 0], lv[:, 1]):
+                ax.step(t, lv[:, 1], where="post", color=color, lw=1.0, ls="--",
+                        label=f"{name} (right)")
+        ax.set_title(label, fontsize="small")
+        ax.set_ylim(-0.5, 11.5)
+        ax.set_yticks([0, 4, 8, 11])
+        ax.tick_params(labelsize="x-small")
+        ax.grid(True, alpha=0.3)
+        if len(ax.lines) > 1:
+            ax.legend(loc="lower right", fontsize="xx-small", ncol=2)
+    for ax in flat[len(panels):]:
+        ax.set_visible(False)
+    fig.supxlabel("time (s)", fontsize="small")
+    fig.supylabel("level (Table 1; 0 = largest force)", fontsize="small")
+    fig.suptitle(f"damper level, load {load}", fontsize="medium")
+    return canvas.save_figure(fig, path)
+
+
+def plot_trace(trace_npz_paths: Path | str | Sequence[Path | str],
+               out_png: Path | str) -> Path:
+    """Draw one or more traces in a 4-panel figure (theta, alpha, level, omega_walk over
+    time) and save it to ``out_png`` (its folder is created). Returns ``out_png``.
+
+    Each trace has its own colour; the axes x, y, z are solid, dashed and dotted; in the
+    omega_walk panel paper-style is solid and measured dashed. Raises ValueError when
+    no path is given and FileNotFoundError for a missing file.
+    """
+    if isinstance(trace_npz_paths, str | Path):
+        paths = [Path(trace_npz_paths)]
+    else:
+        paths = [Path(p) for p in trace_npz_paths]
+    if not paths:
+        raise ValueError("plot_trace: no trace file given")
+    traces = [load_trace(p) for p in paths]
+    out_png = Path(out_png)
+    fig, axes = new_figure((9.0, 10.0), 4, 1, sharex=True)
+    ax_th, ax_al, ax_lv, ax_om = axes[:, 0]
+    axis_ls = ("-", "--", ":")
+    multi = len(traces) > 1
+    for i, tr in enumerate(traces):
+        color = f"C{i % 10}"
+        name = f"{tr['policy']} / {tr['load']} / seed {tr['seed']}" if multi else ""
+        t = tr["t"]
+        for ax, key in ((ax_th, "theta_deg"), (ax_al, "alpha_dps2")):
+            if key not in tr:
+                continue
+            for c in range(min(3, tr[key].shape[1])):
+                label = f"{name} {AXES[c]}".strip()
+                ax.plot(t[: len(tr[key])], tr[key][:, c], color=color, ls=axis_ls[c],
+                        lw=0.9, label=label)
+        if "level" in tr:
+            lv = tr["level"]
+            ax_lv.step(t[: len(lv)], lv[:, 0], where="post", color=color, lw=1.0,
+                       label=f"{name} left".strip())
+            if lv.shape[1] > 1 and not np.array_equal(lv[:, 0], lv[:, 1]):
+                ax_lv.step(t[: len(lv)], lv[:, 1], where="post", color=color, ls="--",
+                           lw=1.0, label=f"{name} right".strip())
+        for key, ls, what in (("omega_walk_paper_rpm", "-", "paper-style"),
+                              ("omega_walk_measured_rpm", "--", "measured")):
+            if key in tr:
+                ax_om.plot(t[: len(tr[key])], tr[key], color=color, ls=ls, lw=1.0,
+                           label=f"{name} {what}".strip())
+        if "drum_rpm" in tr and not multi:
+            ax_om.plot(t[: len(tr["drum_rpm"])], tr["drum_rpm"], color="0.4", ls=":",
+                       lw=1.0, label="drum speed")
+    if not multi:
+        tr = traces[0]
+        fig.suptitle(f"{tr['policy']}, load {tr['load']}, seed {tr['seed']}")
+    ax_th.set_ylabel("theta (deg)")
+    ax_al.set_ylabel("alpha (deg/s$^2$)")
+    ax_lv.set_ylabel("damper level")
+    ax_lv.set_ylim(-0.5, 11.5)
+    ax_om.set_ylabel("omega_walk (rpm)")
+    ax_om.set_xlabel("time (s)")
+    for ax in axes[:, 0]:
+        ax.grid(True, alpha=0.3)
+        if ax.lines:
+            ax.legend(loc="upper right", fontsize="x-small", ncol=2 if multi else 1)
+    return canvas.save_figure(fig, out_png)
