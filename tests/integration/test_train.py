@@ -171,10 +171,11 @@ def test_training_envs_have_no_time_limit_shorter_than_their_episodes():
 
 
 def test_shipped_configs_parse():
-    for name in ("j_omega", "j_v", "combined"):
+    budgets = {"headline": 100_000, "j_v": 100_000, "j_omega": 50_000}  # issue 16's floors
+    for name, least in budgets.items():
         config = TrainConfig.from_yaml(name)
-        # train.yaml or a part of its support (tests/test_loads.py checks the part)
-        assert config.env["load"] in ("train", "train-walk") and config.total_timesteps >= 5000
+        assert config.env["load"] == "train" and config.total_timesteps >= least
+        assert config.validation_loads == "validation" and config.validation_episodes == 8
     assert os.path.basename(str(TINY)) == "tiny_ppo.yaml"
 
 
