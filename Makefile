@@ -37,7 +37,8 @@ wheel-smoke:
 
 # The shipped PPO models' training runs (issue 16): 5 seeds of headline and j_v, 3 of
 # j_omega, one after another, into $(RUNS)/CONFIG/seedN. Safe to rerun: a run with a
-# checkpoint is resumed (a finished one returns at once). Run it in the background:
+# checkpoint is resumed (a finished one returns at once); one killed before its first
+# checkpoint starts again. Run it in the background:
 #   nohup make train-all > train-all.log 2>&1 &
 # then `washenv ship` each run's best export into models/.
 RUNS ?= runs/honest
@@ -46,7 +47,7 @@ train-all: $(STAMP)
 	  config=$${spec%%:*}; \
 	  for seed in $$(echo $${spec#*:} | tr , ' '); do \
 	    dir=$(RUNS)/$$config/seed$$seed; \
-	    if [ -f $$dir/checkpoint.zip ]; then resume=--resume; else resume=; fi; \
+	    if [ -f $$dir/checkpoint.zip ]; then resume=--resume; else rm -rf $$dir; resume=; fi; \
 	    $(BIN)/washenv train --config $$config --seed $$seed --out $(RUNS) $$resume; \
 	  done; \
 	done

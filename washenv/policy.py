@@ -9,7 +9,10 @@ never imports the package that provides them: the families of the ``agents`` pac
 (and of any other installed package) come from the ``washenv.policies`` entry-point
 group of the installed distributions, each a hook ``hook(registry)`` that calls
 :meth:`PolicyRegistry.register`. A caller may register its own families on
-:data:`registry` or build a private :class:`PolicyRegistry`.
+:data:`registry` or build a private :class:`PolicyRegistry`. The harness's worker
+processes and Ray tasks build their policies afresh from the installed entry points: a
+family registered at run time reaches an evaluation only with ``workers=1`` (episodes in
+the calling process); for more workers, declare it as an entry point.
 """
 
 from __future__ import annotations
@@ -103,13 +106,19 @@ class PolicyRegistry:
         self._families[family] = PolicyFamily(family, entry_point, dict(specs))
 
     def load_plugins(self) -> None:
-        """Run every installed ``washenv.policies`` hook once."""
+        """Run every installed ``washenv.policies`` hook once; ValueError naming the
+        entry point of one that fails (the next call tries the hooks again)."""
         if not self._plugins_pending:
             return
-        self._plugins_pending = False
+        before = dict(self._families)
         for ep in sorted(metadata.entry_points(group=ENTRY_POINT_GROUP),
                          key=lambda e: e.name):
-            ep.load()(self)
+            try:
+                ep.load()(self)
+            except Exception as exc:  # noqa: BLE001 - any failure names its plugin
+                self._families = before  # no half-loaded registry
+                raise ValueError(f"policy plugin {ep.name!r} ({ep.value}): {exc}") from exc
+        self._plugins_pending = False
 
     def families(self) -> dict[str, PolicyFamily]:
         self.load_plugins()
@@ -126,7 +135,9 @@ class PolicyRegistry:
             raise ValueError(f"policy {spec!r}: must be one of {allowed}")
         family = self._families.get(spec.partition(":")[0])
         if family is None:
-            raise ValueError(f"policy {spec!r}: unknown; allowed: {allowed}")
+            hint = ("" if allowed else " (no policy is registered: is washenv installed, "
+                    "with `pip install -e .`, so that its entry points are found?)")
+            raise ValueError(f"policy {spec!r}: unknown; allowed: {allowed}{hint}")
         factory: PolicyFactory = load_entry_point(family.entry_point)
         return factory(spec, trust_model=trust_model)
 

@@ -77,7 +77,7 @@ class TrainConfig:
                            ("validation_loads", self.validation_loads)):
             # Nothing is chosen on a test split: not the training loads, not the
             # checkpoint validation keeps (the harness scores the test splits only).
-            if value in TEST_SPLITS:
+            if value is not None and Path(str(value)).stem in TEST_SPLITS:
                 raise ValueError(f"{key} = {value!r}: the test splits {list(TEST_SPLITS)} "
                                  "are held out, never trained or selected on")
         check_total_timesteps(self, self.total_timesteps, "total_timesteps")

@@ -57,7 +57,7 @@ def train(config: TrainConfig, seed: int, out: Path, *, resume: bool = False,
         VecNormalize,
     )
 
-    # SB3 (torch) only when a run starts: the config and sweep modules import this one.
+    # SB3 (torch) only when a run starts: the sweep module and the CLI import this one.
     from agents.training.callbacks import RunCallbacks
 
     out = Path(out)
@@ -127,6 +127,11 @@ def train(config: TrainConfig, seed: int, out: Path, *, resume: bool = False,
         if not interrupted:
             validated = [r["timesteps"] for r in state.validation]
             if not validated or validated[-1] < model.num_timesteps:
+                if remaining <= 0:  # learn() never ran: bind the callbacks and a logger
+                    from stable_baselines3.common.logger import configure
+
+                    model.set_logger(configure(None, []))  # like the final validation's
+                    callbacks.init_callback(model)         # scalars, never dumped
                 callbacks.validation.validate()  # the final policy competes for "best" too
             export_model(state, model, out / "final")
             if not (out / "best" / "policy.pt").exists():

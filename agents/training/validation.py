@@ -52,15 +52,16 @@ def validation_row(state: RunState, model: Any, env: Any) -> dict[str, Any]:
         outcome = run_policy_episode(env, policy, seed=VALIDATION_SEED + i, load=load)
         returns.append(outcome.total_reward)
         ep = outcome.info["episode_summary"]  # the env's; "episode" is VecMonitor's
-        j_v.append(float("nan") if ep["unstable"] else
-                   sum(v for k, v in ep.items() if k.startswith("J_v_")))
         # An unstable or tipped episode has no score worth ranking: it disqualifies
-        # this checkpoint (inf), as `washenv tune` disqualifies a candidate.
+        # this checkpoint (inf) on both criteria, as `washenv tune` disqualifies a
+        # candidate (a shorter, tipped episode would otherwise lower J_v).
+        failed = bool(ep["unstable"] or ep.get("tipped"))
+        j_v.append(float("inf") if failed else
+                   sum(v for k, v in ep.items() if k.startswith("J_v_")))
         h = ep.get("headline", float("nan"))
-        headline.append(float("inf") if ep["unstable"] or ep.get("tipped")
-                        or not np.isfinite(h) else float(h))
+        headline.append(float("inf") if failed or not np.isfinite(h) else float(h))
     return {"timesteps": model.num_timesteps, "return": float(np.mean(returns)),
-            "j_v_sum": float(np.nanmean(j_v)) if not all(np.isnan(j_v)) else float("nan"),
+            "j_v_sum": float(np.mean(j_v)),
             "headline": float(np.mean(headline)), "wall_s": round(state.wall_s, 1)}
 
 

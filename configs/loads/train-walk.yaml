@@ -1,5 +1,5 @@
 # The walking corner of the training distribution, for configs that learn from the
-# ground-truth walk penalty (configs/ppo/combined.yaml).
+# ground-truth walk penalty (reward `walk` or `combined`; no shipped config uses it).
 #
 # Why: a penalty teaches only where it is paid. On the full training distribution
 # (train.yaml) the machine walks more than 1 mm in about 1 episode in 5, by a few mm

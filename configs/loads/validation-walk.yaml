@@ -1,5 +1,5 @@
 # Validation loads for train-walk.yaml: a FIXED list of 8 loads drawn once from it, for
-# model selection in configs/ppo/combined.yaml. Inside the training support, outside
+# model selection by a config that trains on train-walk. Inside the training support, outside
 # the test set (tests/unit/test_load_split.py checks both, and regenerates the draw).
 #
 # Generated as validation.yaml's loads (same seed 692570, same rounding) with

@@ -114,7 +114,9 @@ def test_training_refuses_bad_configs_and_the_test_set(tmp_path: Path):
     for field, kwargs in (("env.load", {"env": {"load": "test"}}),
                           ("env.load", {"env": {"load": "test-id"}}),
                           ("validation_loads", {"validation_loads": "test"}),
-                          ("validation_loads", {"validation_loads": "test-id"})):
+                          ("validation_loads", {"validation_loads": "test-id"}),
+                          ("env.load", {"env": {"load": "configs/loads/test.yaml"}}),
+                          ("validation_loads", {"validation_loads": "/x/test-id.yaml"})):
         with pytest.raises(ValueError, match=f"{field} = .*held out, never trained or "
                                              "selected on"):
             TrainConfig(name="x", **kwargs)
@@ -195,3 +197,18 @@ def test_select_on_headline_keeps_the_lowest_validation_headline(tmp_path: Path)
     assert all(np.isfinite(headline)) and min(headline) > 0
     best = json.loads((out / "best" / "model.json").read_text())
     assert best["timesteps"] == int(rows[int(np.argmin(headline))]["timesteps"])
+
+
+def test_resuming_a_run_stopped_in_its_final_validation_finishes_it(tmp_path: Path):
+    """Killed after the last checkpoint but before the final validation: --resume has no
+    step left to train, validates, exports and finishes (learn() never ran to bind the
+    callbacks)."""
+    config = TrainConfig.from_yaml(TINY)
+    out = tmp_path / "run"
+    train(config, 2, out, progress=False)
+    validation = out / "validation.csv"
+    lines = validation.read_text().splitlines(keepends=True)
+    validation.write_text("".join(lines[:-1]))  # the final validation never happened
+    summary = train(config, 2, out, resume=True, progress=False)
+    assert summary["finished"] and summary["timesteps"] == 128
+    assert validation.read_text().splitlines()[-1].startswith("128,")

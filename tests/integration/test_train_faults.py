@@ -2,7 +2,7 @@
 
 The trainer saves the checkpoint of the last complete rollout, names the dead worker and
 how to resume on stderr and exits with 3; ``--resume`` ends on the same total timesteps
-as an undisturbed run (128 = 2 rollouts: tests/test_train.py checks an undisturbed run
+as an undisturbed run (128 = 2 rollouts: tests/integration/test_train.py checks an undisturbed run
 of the tiny config ends on it).
 """
 
@@ -85,7 +85,8 @@ def test_a_killed_env_worker_checkpoints_exits_3_and_resume_reaches_the_total(tm
     time.sleep(0.5)
     assert _gone(pids[0])  # the surviving worker was stopped, not orphaned
 
-    # the resume runs here (the CLI's --resume is this call; tests/test_train.py runs it)
+    # the resume runs here (the CLI's --resume is this call; integration/test_train.py
+    # runs it)
     summary = train(TrainConfig.from_yaml(config), 1, run, resume=True,
                     total_timesteps=TOTAL, progress=False)
     final = json.loads((run / "run.json").read_text())

@@ -42,3 +42,11 @@ def test_the_figure_has_a_panel_per_group_and_skips_without_one(tmp_path):
     assert path is not None and path.stat().st_size > 10_000
     assert adaptation_figure(traces, unbalance, {}, tmp_path / "none.png") is None
     assert not (tmp_path / "none.png").exists()
+
+
+def test_a_group_is_drawn_by_its_lowest_training_seed():
+    from washenv.evaluation.adaptation_figure import _first_seeds
+
+    traces = [{"policy": f"ppo:m/x-seed{k}", "load": "a"} for k in (10, 2, 3)]
+    group_of = {t["policy"]: "PPO-x" for t in traces}
+    assert _first_seeds(traces, group_of) == {"PPO-x": "ppo:m/x-seed2"}

@@ -69,3 +69,34 @@ def test_importing_washenv_policy_imports_no_agents_module():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.strip()
     assert out == "[]"
+
+
+def test_a_failing_plugin_is_named_and_leaves_no_half_loaded_registry(monkeypatch):
+    from importlib import metadata
+
+    class _EP:
+        def __init__(self, name: str, hook) -> None:
+            self.name, self.value, self._hook = name, f"{name}:hook", hook
+
+        def load(self):
+            return self._hook
+
+    def good(reg):
+        reg.register("const", f"{__name__}:build_constant", {"const:K": "level K held"})
+
+    def bad(reg):
+        raise ImportError("no module named torch_xyz")
+
+    monkeypatch.setattr(metadata, "entry_points",
+                        lambda group: [_EP("a_good", good), _EP("b_bad", bad)])
+    reg = PolicyRegistry()
+    with pytest.raises(ValueError, match=r"policy plugin 'b_bad' \(b_bad:hook\): no module"):
+        reg.make("const:1")
+    assert reg._families == {}  # the good plugin's family was rolled back too
+    monkeypatch.setattr(metadata, "entry_points", lambda group: [_EP("a_good", good)])
+    assert reg.make("const:4").act(None, {}) == 4  # the next call tries again
+
+
+def test_an_empty_registry_says_why():
+    with pytest.raises(ValueError, match="no policy is registered"):
+        PolicyRegistry(plugins=False).make("rule")

@@ -108,12 +108,10 @@ def add_plugin_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]
     for ep in sorted(metadata.entry_points(group=COMMANDS_ENTRY_POINT_GROUP),
                      key=lambda e: e.name):
         try:
-            hook = ep.load()
-        except ImportError as exc:
+            ep.load()(sub)
+        except Exception as exc:  # noqa: BLE001 - a broken plugin must not break --help
             warnings.warn(f"washenv: the commands of plugin {ep.name!r} ({ep.value}) are "
                           f"not available: {exc}", stacklevel=2)
-            continue
-        hook(sub)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

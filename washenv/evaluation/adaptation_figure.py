@@ -10,6 +10,7 @@ a policy whose lines lie on one another does not adapt, whatever its score.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -63,7 +64,14 @@ def _first_seeds(traces: Sequence[Mapping[str, Any]], group_of: Mapping[str, str
         label = group_of.get(tr["policy"])
         if label is not None:
             members.setdefault(label, []).append(tr["policy"])
-    return {label: sorted(set(policies))[0] for label, policies in sorted(members.items())}
+    return {label: min(set(policies), key=_seed_order)
+            for label, policies in sorted(members.items())}
+
+
+def _seed_order(policy: str) -> tuple[int, str]:
+    """Sort ``...seed10`` after ``...seed2``: by the trailing number, then the name."""
+    digits = re.search(r"(\d+)$", policy)
+    return (int(digits.group(1)) if digits else -1, policy)
 
 
 def adaptation_figure(traces: Sequence[Mapping[str, Any]], unbalance: Mapping[str, float],

@@ -55,6 +55,8 @@ FIGURE_CAPTIONS: dict[str, str] = {
     "omega_walk.png": "omega_walk over time, paper-style and measured (cf. paper Fig. 19)",
     "levels.png": "damper level over time, one panel per policy group",
     "boxplots.png": "per-episode metrics across episodes, one box per policy group",
+    "adaptation.png": "each learned group's damper level against drum speed on four loads "
+                      "of different unbalance, beside schedule:tuned (does it adapt?)",
     "iqm.png": "headline score IQM with 95 % stratified bootstrap CIs (rliable; lower is "
                "better)",
     "probability_of_improvement.png": "P(X < Y): probability that X scores a lower (better) "
