@@ -91,6 +91,8 @@ def read_episodes(path: Path, *, parse: bool = True) -> list[dict[str, Any]]:
     columns): dicts of strings; ValueError naming the file and line only for a row with
     more or fewer fields than the header (a truncated or damaged file).
     """
+    if path.is_dir():  # the old report.read_episodes took the run's directory
+        raise ValueError(f"{path}: a directory; pass its episodes.csv")
     if not path.is_file():
         return []
     with path.open(encoding="utf-8", newline="") as f:
