@@ -182,8 +182,7 @@ def select(scores: Mapping[str, float | None]) -> str:
 
 # ---------------------------------------------------------------- writing
 def _refuse_test_split(split: str) -> None:
-    name = str(split)
-    if name.lower().startswith("test") or Path(name).stem.lower().startswith("test"):
+    if _loads.is_test_split(split):
         raise ValueError(f"split {split!r}: baselines are selected on validation only; a "
                          "split whose name starts with 'test' is held out")
 

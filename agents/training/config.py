@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from agents.ppo.network import ACTIVATIONS
+from washenv.loads import is_test_split
 from washenv.params import CONFIG_DIR, check_range, config_file, read_yaml_mapping
 
 PPO_CONFIG_DIR = CONFIG_DIR / "ppo"
@@ -21,7 +22,9 @@ PPO_RANGES: dict[str, tuple[float, float, bool]] = {
     "max_grad_norm": (0.0, 1e6, True),
 }
 PPO_INTS = {"n_steps": (2, 10**6), "batch_size": (2, 10**6), "n_epochs": (1, 1000)}
-TEST_SPLITS = ("test", "test-id")  # configs/loads/ sets only the harness may score
+#: validation.csv column each ``select_on`` ranks by, and whether higher is better.
+SELECTION = {"return": ("return", True), "j_v": ("j_v_sum", False),
+             "headline": ("headline", False)}
 PPO_KEYS = set(PPO_RANGES) | set(PPO_INTS)
 SB3_DEFAULT_N_STEPS = 2048  # stable_baselines3.PPO's n_steps when a config sets none
 
@@ -45,7 +48,7 @@ class TrainConfig:
     checkpoint_every: int = 2_000  # timesteps
     # What validation ranks checkpoints by for best/: "return" (the training reward's
     # episode return, higher is better), "j_v" (J_v summed) or "headline" (the headline
-    # score), both lower is better; see agents.training.validation.SELECTION.
+    # score), both lower is better; see SELECTION.
     select_on: str = "return"
 
     def __post_init__(self) -> None:
@@ -68,18 +71,18 @@ class TrainConfig:
                                     for n in self.net_arch):
             raise ValueError(f"net_arch = {list(self.net_arch)}: a list of layer widths in "
                              "[1, 4096]")
-        if self.select_on not in ("return", "j_v", "headline"):
-            raise ValueError(f"select_on = {self.select_on!r}: allowed 'return', 'j_v', "
-                             "'headline'")
+        if self.select_on not in SELECTION:
+            raise ValueError(f"select_on = {self.select_on!r}: allowed "
+                             f"{', '.join(repr(k) for k in SELECTION)}")
         if self.activation not in ACTIVATIONS:
             raise ValueError(f"activation = {self.activation!r}: allowed {list(ACTIVATIONS)}")
         for key, value in (("env.load", self.env.get("load")),
                            ("validation_loads", self.validation_loads)):
             # Nothing is chosen on a test split: not the training loads, not the
             # checkpoint validation keeps (the harness scores the test splits only).
-            if value is not None and Path(str(value)).stem in TEST_SPLITS:
-                raise ValueError(f"{key} = {value!r}: the test splits {list(TEST_SPLITS)} "
-                                 "are held out, never trained or selected on")
+            if value is not None and is_test_split(value):
+                raise ValueError(f"{key} = {value!r}: a test split (a name or file starting "
+                                 "'test') is held out, never trained or selected on")
         check_total_timesteps(self, self.total_timesteps, "total_timesteps")
 
     @property

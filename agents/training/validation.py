@@ -11,15 +11,13 @@ from typing import Any
 
 import numpy as np
 
+from agents.training.config import SELECTION
 from agents.training.state import RunState
 from washenv.evaluation.rollout import run_policy_episode
 from washenv.loads import load_set
 from washenv.policy import PolicyContext
 
 VALIDATION_SEED = 10_000  # validation episode i runs with seed VALIDATION_SEED + i
-#: validation.csv column each ``select_on`` ranks by, and whether higher is better.
-SELECTION = {"return": ("return", True), "j_v": ("j_v_sum", False),
-             "headline": ("headline", False)}
 
 
 class TrainingModelPolicy:

@@ -201,3 +201,9 @@ def test_load_set_objects_validate_themselves():
     with pytest.raises(ValueError):
         LoadSet.fixed("empty", [])
     assert LoadSet.fixed("one", [spec]).contains(LoadSpec(**{**spec.__dict__, "name": "y"}))
+
+
+def test_an_evaluation_runs_each_fixed_load_once_or_ten_draws_by_default():
+    assert [ld.name for ld in TEST.evaluation_loads(None, 3)] == [ld.name for ld in TEST.loads]
+    assert len(TRAIN.evaluation_loads(None, 3)) == 10
+    assert TRAIN.evaluation_loads(4, 3) == TRAIN.loads_for(4, 3)

@@ -38,9 +38,8 @@ def load_unbalance(out_dir: Path) -> dict[str, float]:
 
     try:
         config = json.loads((out_dir / "config.json").read_text(encoding="utf-8"))
-        ls = load_set(config["loads"])
-        n = config.get("episodes") or (len(ls) if ls.kind == "fixed" else 10)
-        specs = ls.loads_for(int(n), int(config.get("seed", 0)))
+        specs = load_set(config["loads"]).evaluation_loads(config.get("episodes"),
+                                                           int(config.get("seed", 0)))
     except (OSError, ValueError, KeyError, TypeError):
         return {}
     return {spec.name: unbalance_kgm(spec) for spec in specs}

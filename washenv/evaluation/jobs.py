@@ -180,9 +180,8 @@ def plan_jobs(config: EvalConfig) -> list[Job]:
     envs = {spec: policy_env(spec, config.env_kwargs, model_env=config.model_env)
             for spec in config.policies}
     ls = load_set(config.loads)
-    n = config.episodes if config.episodes is not None else (
-        len(ls) if ls.kind == "fixed" else 10)
-    loads = select_loads(ls.loads_for(n, config.seed), tuple(config.load_names), ls.name)
+    loads = select_loads(ls.evaluation_loads(config.episodes, config.seed),
+                         tuple(config.load_names), ls.name)
     check_observation_sizes(config, made, envs)
     jobs = []
     seen_first: set[str] = set()

@@ -25,7 +25,14 @@ from washenv.loads.distribution import (
     UniformFeature,
     draw_name,
 )
-from washenv.loads.sets import LOAD_DIR, LOAD_SET_KINDS, LoadSet, available_load_sets, load_set
+from washenv.loads.sets import (
+    LOAD_DIR,
+    LOAD_SET_KINDS,
+    LoadSet,
+    available_load_sets,
+    is_test_split,
+    load_set,
+)
 from washenv.loads.spec import DEFAULT_FOOT_MU, DEFAULT_LOAD, MAX_LUMPS, LoadSpec, UnbalanceLump
 
 __all__ = [
@@ -44,6 +51,7 @@ __all__ = [
     "UnbalanceLump",
     "UniformFeature",
     "available_load_sets",
+    "is_test_split",
     "draw_name",
     "load_set",
 ]

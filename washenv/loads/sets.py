@@ -77,6 +77,13 @@ class LoadSet:
             raise TypeError(f"load set {self.name} is a distribution and has no length")
         return len(self.loads)
 
+    def evaluation_loads(self, episodes: int | None, seed: int) -> list[LoadSpec]:
+        """The loads of an evaluation of ``episodes`` episodes; None: one per load of a
+        fixed set, 10 draws of a distribution (what the harness plans and its figures
+        read back)."""
+        n = episodes if episodes is not None else (len(self) if self.kind == "fixed" else 10)
+        return self.loads_for(n, seed)
+
     def loads_for(self, n_episodes: int, seed: int) -> list[LoadSpec]:
         """The loads of ``n_episodes`` episodes: same seed, same list (any process)."""
         if not isinstance(n_episodes, int | np.integer) or isinstance(n_episodes, bool) \
@@ -97,6 +104,14 @@ class LoadSet:
             assert self.distribution is not None
             return self.distribution.contains(spec)
         return any(replace(spec, name=ld.name) == ld for ld in self.loads)
+
+
+def is_test_split(name_or_path: str | Path) -> bool:
+    """Whether a load-set name or YAML path names a held-out test split (``test``,
+    ``test-id``: any name or file stem starting with 'test'). Nothing is trained, tuned or
+    selected on one; only the harness scores it."""
+    name = str(name_or_path)
+    return name.lower().startswith("test") or Path(name).stem.lower().startswith("test")
 
 
 def available_load_sets() -> list[str]:
