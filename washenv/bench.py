@@ -94,30 +94,27 @@ def _timed_step_simulation(total: list[float]):
 def _start_engine_clock(plant: Any) -> None:
     from washenv.plant.stepper import clock_gettime_address
 
-    if plant.step_loop == "compiled":
-        plant.engine_clock = clock_gettime_address()
-        plant.engine_time_ns[0] = 0.0
+    if plant.loop is not None:
+        plant.loop.engine_clock = clock_gettime_address()
+        plant.loop.engine_time_ns[0] = 0.0
 
 
 def run_env(sim_seconds: float, *, time_steps: bool = False, step_loop: str = "compiled",
-            **env_kwargs: Any) -> dict:
+            state_stream: bool = True, **env_kwargs: Any) -> dict:
     """Run the env for ``sim_seconds`` simulated seconds (episodes back to back).
 
     ``time_steps``: also time the engine's step command alone (in the compiled loop
     with a C clock around the call; in the interpreted loop by wrapping
-    ``pybullet.stepSimulation``).
+    ``pybullet.stepSimulation``). ``state_stream=False``: the compiled loop takes the
+    C API's processed answers (capi.stream_layout), for the bench's comparison.
     """
-    from washenv.plant.plant import STEP_LOOP_ENV
+    from unittest.mock import patch
 
-    previous = os.environ.get(STEP_LOOP_ENV)
-    os.environ[STEP_LOOP_ENV] = step_loop
-    try:
+    from washenv.plant.plant import STEP_LOOP_ENV, STREAM_ENV
+
+    with patch.dict(os.environ, {STEP_LOOP_ENV: step_loop,
+                                 STREAM_ENV: "1" if state_stream else "0"}):
         env = _make_env(**env_kwargs)
-    finally:
-        if previous is None:
-            os.environ.pop(STEP_LOOP_ENV, None)
-        else:
-            os.environ[STEP_LOOP_ENV] = previous
     try:
         env.reset(seed=0)
         plant = env.unwrapped.plant
@@ -140,16 +137,17 @@ def run_env(sim_seconds: float, *, time_steps: bool = False, step_loop: str = "c
             if terminated or truncated:
                 episode += 1
                 if time_steps and plant.step_loop == "compiled":
-                    engine_ns += float(plant.engine_time_ns[0])
+                    engine_ns += float(plant.loop.engine_time_ns[0])
                 env.reset(seed=episode)
                 plant = env.unwrapped.plant
                 if time_steps:
                     _start_engine_clock(plant)
         if time_steps and plant.step_loop == "compiled":
-            engine_ns += float(plant.engine_time_ns[0])
+            engine_ns += float(plant.loop.engine_time_ns[0])
             step_time[0] = engine_ns * 1e-9
         result = {"physics_steps": physics_steps, "agent_steps": agent_steps, "wall_s": wall,
-                  "dt": plant.dt, "step_loop": plant.step_loop}
+                  "dt": plant.dt, "step_loop": plant.step_loop,
+                  "state_reads": plant.state_reads}
         if time_steps:
             result["step_simulation_s"] = step_time[0]
         return result
@@ -231,6 +229,7 @@ def run_benchmark(config: BenchConfig, log: Callable[[str], None] = print) -> di
     full = run_env(config.sim_seconds)
     steps = full["physics_steps"]
     figures["step_loop"] = full["step_loop"]
+    figures["state_reads"] = full["state_reads"]
     figures["full_step_us"] = full["wall_s"] / steps * 1e6
     # A second run with the engine step timed (the clock's own cost stays out of the
     # figures above): how much of the step the engine itself takes inside the loop.
@@ -243,6 +242,10 @@ def run_benchmark(config: BenchConfig, log: Callable[[str], None] = print) -> di
     interpreted = run_env(config.sim_seconds, step_loop="python")
     figures["python_loop_step_us"] = interpreted["wall_s"] / interpreted["physics_steps"] * 1e6
     figures["compiled_speedup"] = figures["python_loop_step_us"] / figures["full_step_us"]
+    log("the compiled loop on the C API's processed state answers ...")
+    processed = run_env(config.sim_seconds, state_stream=False)
+    figures["processed_reads_step_us"] = processed["wall_s"] / processed["physics_steps"] * 1e6
+    figures["stream_speedup"] = figures["processed_reads_step_us"] / figures["full_step_us"]
     figures["real_time_factor"] = steps * full["dt"] / full["wall_s"]
     figures["physics_steps_per_s"] = steps / full["wall_s"]
     figures["agent_steps_per_s_paper_0.6s"] = full["agent_steps"] / full["wall_s"]
@@ -277,6 +280,16 @@ def target_met(f: dict, key: str) -> bool:
     return value <= bound if op == "<=" else value >= bound if op == ">=" else value < bound
 
 
+def _stream_row(f: dict) -> list[tuple[str, str]]:
+    """The compiled loop with the C API's processed state answers, where the bench
+    measured it (JSON from before it did has no such figure)."""
+    if "processed_reads_step_us" not in f:
+        return []
+    return [("compiled loop, states copied by the C API (WASHENV_STATE_STREAM=0)",
+             f"{f['processed_reads_step_us']:.1f} us/physics step (reads "
+             f"{f.get('state_reads', '?')!r} above: {f['stream_speedup']:.2f}x faster)")]
+
+
 def format_figures(f: dict) -> str:
     w = f["config"]["workers"]
     rows = [
@@ -288,6 +301,7 @@ def format_figures(f: dict) -> str:
         ("full / engine", f"{f['full_over_engine']:.2f}x"),
         ("interpreted loop, same env", f"{f['python_loop_step_us']:.1f} us/physics step "
                                        f"(compiled is {f['compiled_speedup']:.2f}x faster)"),
+        *_stream_row(f),
         ("real-time factor", f"{f['real_time_factor']:.1f}x "
                              f"({f['physics_steps_per_s']:,.0f} physics steps/s)"),
         ("agent steps/s", f"{f['agent_steps_per_s_paper_0.6s']:.1f} (paper, 0.6 s), "
@@ -339,6 +353,7 @@ def format_markdown(f: dict) -> str:
         ("the same env on the interpreted loop (pybullet's Python API)",
          f"{f['python_loop_step_us']:.1f} us (compiled: {f['compiled_speedup']:.2f}x faster)",
          ""),
+        *[(name, value, "") for name, value in _stream_row(f)],
         ("real-time factor, one core",
          f"{f['real_time_factor']:.1f}x ({f['physics_steps_per_s']:,.0f} physics steps/s)",
          target("real_time_factor")),

@@ -8,8 +8,8 @@ from _support import make_env
 
 from washenv.loads import LoadSpec, UnbalanceLump, load_set
 from washenv.params import MachineParams
-from washenv.plant import Plant, PlantUnstable
-from washenv.plant.plant import STEP_LOOP_ENV, resolve_step_loop
+from washenv.plant import Plant, PlantUnstable, capi
+from washenv.plant.plant import STEP_LOOP_ENV, STREAM_ENV, resolve_step_loop
 from washenv.profiles import SpinProfile
 
 TEST_LOADS = {ld.name: ld for ld in load_set("test").loads}
@@ -45,6 +45,41 @@ def test_compiled_and_interpreted_loops_give_the_same_episode(name: str) -> None
     np.testing.assert_array_equal(compiled[1], interpreted[1])
     assert compiled[2:] == interpreted[2:]
     assert compiled[0][0:4].sum() > 0  # the feet carried load: contacts were read
+
+
+def test_the_loop_reads_states_from_the_stream_buffer_and_the_processed_path_agrees(
+        monkeypatch) -> None:
+    """The default compiled loop reads each state where the server wrote it
+    (capi.stream_layout found it on this wheel); WASHENV_STATE_STREAM=0 takes the C
+    API's processed answers instead. Both give the interpreted loop's episode exactly."""
+    load = TEST_LOADS["heavy-front-1.2kg"]
+    plant = Plant(MachineParams.from_preset(), load, SpinProfile.ramp(duration=2.0))
+    try:
+        assert plant.state_reads == "stream"
+        status, stream, qdot = plant.loop.link.tolist()
+        assert stream > status > 0 and qdot == 8 * 128  # MAX_DEGREE_OF_FREEDOM doubles
+    finally:
+        plant.close()
+    monkeypatch.setenv(STREAM_ENV, "0")
+    processed = _episode(load, "compiled")
+    monkeypatch.delenv(STREAM_ENV)
+    streamed = _episode(load, "compiled")
+    np.testing.assert_array_equal(processed[0], streamed[0])
+    np.testing.assert_array_equal(processed[1], streamed[1])
+    assert processed[2:] == streamed[2:]
+
+
+def test_a_stream_layout_that_cannot_be_verified_is_not_used() -> None:
+    plant = Plant(MachineParams.from_preset(), LoadSpec(), SpinProfile.ramp(duration=2.0))
+    try:
+        h, table = plant.loop.handle, plant.loop.fn
+        # No such body: no state to find, so no layout (the loop keeps the processed path).
+        assert capi.stream_layout(h, (plant.ids.cabinet, 999), table).tolist() == [0, 0, 0]
+        assert capi.stream_layout(h, (999,), table).tolist() == [0, 0, 0]
+        assert capi.stream_layout(h, (plant.ids.cabinet, plant.ids.tub),
+                                  table).tolist() == plant.loop.link.tolist()
+    finally:
+        plant.close()
 
 
 def test_a_repeated_command_takes_the_idle_motor_shortcut_and_changes_nothing() -> None:

@@ -14,6 +14,9 @@ built through pybullet's Python API, with no second world to keep in step:
   function pointer of the arguments' types. Addresses are runtime data, so the
   compiled loop stays cacheable across processes (ASLR moves them every run).
 
+:func:`stream_layout` finds where a submitted state request's answer lies in the
+client's own memory, and checks it, so that the loop can skip the client's copy of it.
+
 C ``int`` arguments are passed as ``np.int32``, pointers and handles as ``np.int64``,
 ``double`` as ``float``. :func:`handle` checks the handle it finds before handing it
 out; :class:`CApiUnavailable` says why when it cannot (the caller then falls back to
@@ -51,11 +54,12 @@ FUNCTIONS = (
     "b3JointControlSetKd",
     "b3JointControlSetMaximumForce",
     "b3GetStatusType",
+    "b3SubmitClientCommand",
 )
 (FN_SUBMIT, FN_STEP_INIT, FN_STATE_INIT, FN_GET_STATE, FN_FORCE_INIT, FN_APPLY_FORCE,
  FN_APPLY_TORQUE, FN_CONTACT_INIT, FN_FILTER_A, FN_FILTER_B, FN_GET_CONTACTS,
  FN_JOINT_INIT, FN_JOINT_VELOCITY, FN_JOINT_KD, FN_JOINT_MAX_FORCE,
- FN_STATUS_TYPE) = range(len(FUNCTIONS))
+ FN_STATUS_TYPE, FN_SUBMIT_ONLY) = range(len(FUNCTIONS))
 
 # SharedMemoryPublic.h
 EF_WORLD_FRAME = 2
@@ -71,6 +75,13 @@ CONTACT_FRICTION_1 = 14
 CONTACT_FRICTION_2 = 15
 CONTACT_FRICTION_DIR_1 = 16
 CONTACT_FRICTION_DIR_2 = 19
+
+# A state record (struct SendActualStateSharedMemoryStorage) starts with the base's
+# position and quaternion; the velocities follow at an offset read from the API itself.
+STATE_Q = 7
+STATE_QDOT = 6
+# How far past the status record the client's stream buffer is looked for (bytes).
+STREAM_SEARCH_BYTES = 1 << 21
 
 _CLIENTS_SYMBOL = "sPhysicsClients1"
 _ANCHOR_SYMBOL = "b3ConnectPhysicsDirect"
@@ -155,20 +166,89 @@ def handle(client: int, body: int, expected_pos: Any) -> int:
     return h
 
 
-def read_base_position(h: int, body: int, table: np.ndarray) -> tuple[float, ...] | None:
-    """A body's base position through the C API (ctypes; for the handle check)."""
+def _ctypes_api(table: np.ndarray) -> dict[str, Any]:
     fn = ctypes.CFUNCTYPE
     i64, i32 = ctypes.c_int64, ctypes.c_int
-    submit = fn(i64, i64, i64)(int(table[FN_SUBMIT]))
-    init = fn(i64, i64, i32)(int(table[FN_STATE_INIT]))
-    status_type = fn(i32, i64)(int(table[FN_STATUS_TYPE]))
-    get = fn(i32, i64, i64, i64, i64, i64, i64, i64, i64)(int(table[FN_GET_STATE]))
-    status = submit(h, init(h, body))
-    if status_type(status) != CMD_ACTUAL_STATE_UPDATE_COMPLETED:
+    return {
+        "submit": fn(i64, i64, i64)(int(table[FN_SUBMIT])),
+        "submit_only": fn(i32, i64, i64)(int(table[FN_SUBMIT_ONLY])),
+        "init": fn(i64, i64, i32)(int(table[FN_STATE_INIT])),
+        "status_type": fn(i32, i64)(int(table[FN_STATUS_TYPE])),
+        "get": fn(i32, i64, i64, i64, i64, i64, i64, i64, i64)(int(table[FN_GET_STATE])),
+    }
+
+
+def _read_state(api: dict[str, Any], h: int, body: int) -> tuple[int, int, int] | None:
+    """(status address, address of q, address of qdot) of a processed state request."""
+    status = api["submit"](h, api["init"](h, body))
+    if status == 0 or api["status_type"](status) != CMD_ACTUAL_STATE_UPDATE_COMPLETED:
         return None
     q = ctypes.POINTER(ctypes.c_double)()
-    get(status, 0, 0, 0, 0, ctypes.addressof(q), 0, 0)
-    return (q[0], q[1], q[2])
+    qd = ctypes.POINTER(ctypes.c_double)()
+    api["get"](status, 0, 0, 0, 0, ctypes.addressof(q), ctypes.addressof(qd), 0)
+    return status, ctypes.addressof(q.contents), ctypes.addressof(qd.contents)
+
+
+def read_base_position(h: int, body: int, table: np.ndarray) -> tuple[float, ...] | None:
+    """A body's base position through the C API (ctypes; for the handle check)."""
+    state = _read_state(_ctypes_api(table), h, body)
+    if state is None:
+        return None
+    return tuple((ctypes.c_double * 3).from_address(state[1]))
+
+
+def stream_layout(h: int, bodies: tuple[int, ...], table: np.ndarray) -> np.ndarray:
+    """Where a state request's answer can be read without the client's copy of it.
+
+    pybullet's direct client answers ``b3SubmitClientCommandAndWaitStatus`` for a state
+    request by copying the server's whole state record (about 28 KB, sized for 128
+    degrees of freedom) from its stream buffer into a cache, and ``b3GetStatusActualState``
+    points into that cache. ``b3SubmitClientCommand`` alone leaves the answer where the
+    server wrote it, so the compiled loop can read the few doubles it needs from the
+    stream buffer, and the status type from the status record, and skip both the copy
+    and the wait loop's clock reads.
+
+    Returns int64 (status address, stream buffer address, byte offset of qdot from q).
+    The buffer is found as the one copy of a freshly read state past the status record,
+    and the layout is accepted only if a second request, for every body, reads the same
+    doubles both ways; otherwise all three are 0 and the loop takes the processed path.
+    """
+    api = _ctypes_api(table)
+    none = np.zeros(3, dtype=np.int64)
+    first = _read_state(api, h, bodies[0])
+    if first is None:
+        return none
+    status, q, qd = first
+    pattern = ctypes.string_at(q, 8 * STATE_Q)
+    # The status record and the cache are members of one allocation, the stream buffer
+    # between them, so every byte searched here is the client's own memory.
+    span = min(STREAM_SEARCH_BYTES, q - status) if q > status else 0
+    region = ctypes.string_at(status, span)
+    found = [i for i in _all_matches(region, pattern) if (status + i) % 8 == 0]
+    if len(found) != 1:
+        return none
+    stream, qdot_offset = status + found[0], qd - q
+    for body in bodies:
+        expected = _read_state(api, h, body)
+        if expected is None or expected[0] != status:
+            return none
+        _, eq, eqd = expected
+        if api["submit_only"](h, api["init"](h, body)) != 1 or \
+                api["status_type"](status) != CMD_ACTUAL_STATE_UPDATE_COMPLETED:
+            return none
+        if (ctypes.string_at(stream, 8 * STATE_Q) != ctypes.string_at(eq, 8 * STATE_Q)
+                or ctypes.string_at(stream + qdot_offset, 8 * STATE_QDOT)
+                != ctypes.string_at(eqd, 8 * STATE_QDOT)):
+            return none
+    return np.array([status, stream, qdot_offset], dtype=np.int64)
+
+
+def _all_matches(region: bytes, pattern: bytes) -> list[int]:
+    out, i = [], region.find(pattern)
+    while i >= 0:
+        out.append(i)
+        i = region.find(pattern, i + 1)
+    return out
 
 
 # ----------------------------------------------------------------- numba intrinsics

@@ -35,6 +35,9 @@ from washenv.sensors import Imu, ImuSample
 #: (pybullet's Python API, for debugging); the environment variable sets the default.
 STEP_LOOPS = ("compiled", "python")
 STEP_LOOP_ENV = "WASHENV_STEP_LOOP"
+#: "0" keeps the compiled loop on the C API's processed answers (capi.stream_layout):
+#: the same numbers, slower; for checking the faster reads against them.
+STREAM_ENV = "WASHENV_STATE_STREAM"
 SETTLE_SECONDS = 1.5
 SETTLE_DAMPING = (2000.0, 100.0)  # N s/m, N m s/rad: about critical for the 3-7 Hz modes
 
@@ -97,6 +100,7 @@ class Plant:
             self._bump = kernel.new_bump_state()
             self._settle()
             self._saved_state = pb.saveState(physicsClientId=self.client)
+            self.loop: stepper.CompiledLoop | None = None
             if self.step_loop == "compiled":
                 self._init_compiled()
         except Exception:
@@ -194,26 +198,13 @@ class Plant:
         return self._advance_python(n)
 
     def _init_compiled(self) -> None:
-        ids = self.ids
-        kw = {"physicsClientId": self.client}
         try:
-            self._capi = capi.handle(self.client, ids.cabinet,
-                                     pb.getBasePositionAndOrientation(ids.cabinet, **kw)[0])
-            self._fn = capi.function_table()
+            self.loop = stepper.CompiledLoop.open(
+                self.client, self.ids, self.profile, os.environ.get(STREAM_ENV, "1") != "0")
         except capi.CApiUnavailable as exc:
             warnings.warn(f"the compiled step loop is unavailable ({exc}); using the "
                           "interpreted one", RuntimeWarning, stacklevel=3)
             self.step_loop = "python"
-            return
-        drum_u = pb.getJointInfo(ids.tub, ids.drum_joint, **kw)[4]
-        self._ids = np.array([ids.cabinet, ids.tub, ids.floor, drum_u], dtype=np.int64)
-        bps = self.profile.breakpoints
-        self._times = np.array([b[0] for b in bps])
-        self._rpms = np.array([b[1] for b in bps])
-        self._raw_arr, self._scratch, self._pointers, self._contact = stepper.new_buffers()
-        # The bench sets engine_clock to clock_gettime's address to time the engine step.
-        self.engine_clock = 0
-        self.engine_time_ns = np.zeros(1)
 
     def _force_schedule(self, n: int) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int]]]:
         """The damper force limits of the next n steps, and their levels: the motor is
@@ -234,19 +225,21 @@ class Plant:
     def _advance_compiled(self, n: int) -> PlantState:
         sim = self.params.sim
         f_left, f_right, levels = self._force_schedule(n)
-        raw = self._raw_arr
+        lp = self.loop
+        assert lp is not None
+        raw = lp.raw
         raw[:] = [v for part in self._raw for v in part]
         gyro, accel = self._gyro_buf, self._accel_buf
         new_samples: list[ImuSample] = []
         t, row, done = self.t, self._buf_i, 0
         while done < n:
             k, code, t, row, speed2 = stepper.run_steps(
-                self._fn, self._capi, self._ids, n - done, t, self.dt, sim.gravity,
+                lp.fn, lp.handle, lp.ids, n - done, t, self.dt, sim.gravity,
                 sim.max_body_speed ** 2, self.params.drum.motor_torque_limit,
                 sim.suspension_locked, sim.cabinet_fixed, f_left[done:], f_right[done:],
-                self._times, self._rpms, self.suspension.constants, self._geometry, self._out,
-                self._bump, self.truth.acc, gyro, accel, row, raw, self._scratch,
-                self._pointers, self._contact, self.engine_clock, self.engine_time_ns)
+                lp.times, lp.rpms, self.suspension.constants, self._geometry, self._out,
+                self._bump, self.truth.acc, gyro, accel, row, raw, lp.scratch, lp.pointers,
+                lp.contact, lp.link, lp.engine_clock, lp.engine_time_ns)
             done += k
             self.levels = levels[min(done, len(levels)) - 1]
             if code == stepper.UNSTABLE:
@@ -339,6 +332,11 @@ class Plant:
     def steps_to_next_imu_sample(self) -> int:
         """Physics steps until the IMU's next host sample completes."""
         return self.imu.block_length - self._buf_i
+
+    @property
+    def state_reads(self) -> str:
+        """"stream" or "processed" (stepper.CompiledLoop.state_reads), or "python"."""
+        return self.loop.state_reads if self.loop is not None else "python"
 
     def drum_rpm(self) -> float:
         w = pb.getJointState(self.ids.tub, self.ids.drum_joint, physicsClientId=self.client)[1]

@@ -2,10 +2,17 @@
 ground truth and the IMU buffer, in one numba loop over Bullet's C API (capi.py).
 
 :func:`run_steps` does for each physics step exactly what ``Plant._advance_python``
-does through pybullet's Python API, with the same C calls in the same order on the
-same doubles, so both paths give the same trajectory (a test compares them bit for
-bit). It returns to Python only when an IMU host sample is complete (the sensor model
-is numpy), when the requested steps are done, or when the state blows up.
+does through pybullet's Python API: the same commands, in the same order, on the same
+doubles, so both paths give the same trajectory (a test compares them bit for bit).
+It returns to Python only when an IMU host sample is complete (the sensor model is
+numpy), when the requested steps are done, or when the state blows up.
+
+Where :func:`capi.stream_layout` verified the client's layout (the default; ``state_reads
+== "stream"``), commands are only submitted (``b3SubmitClientCommand``: the direct client
+answers before it returns) and a state is read where the server wrote it. pybullet's
+``b3SubmitClientCommandAndWaitStatus`` would add a wait loop with three clock reads per
+command and, for a state, a copy of the whole 28 KB state record: about 1.5 us of a
+physics step's 11, measured by the bench in one run (``stream_speedup``).
 
 The body state lives in one float64 array ``raw``: cabinet position (3), quaternion
 (4), velocity (3), angular velocity (3), then the same for the tub (RAW_* below).
@@ -14,6 +21,8 @@ The body state lives in one float64 array ``raw``: cabinet position (3), quatern
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numba import carray, njit
@@ -21,6 +30,10 @@ from numba import carray, njit
 from washenv.plant import capi
 from washenv.plant.capi import call_i32, call_i64, call_void, double_pointer
 from washenv.plant.kernel import post_step_kernel, suspension_kernel
+
+if TYPE_CHECKING:
+    from washenv.plant.world import WorldIds
+    from washenv.profiles import SpinProfile
 
 RAW_CAB = 0
 RAW_TUB = 13
@@ -30,6 +43,9 @@ ID_CAB, ID_TUB, ID_FLOOR, ID_DRUM_U = range(4)
 # Return codes of run_steps.
 DONE, IMU_SAMPLE, UNSTABLE, API_ERROR = range(4)
 N_SCRATCH = 32
+# link array (capi.stream_layout): status record, stream buffer (0: processed path),
+# byte offset of the velocities from the positions in a state record
+LINK_STATUS, LINK_STREAM, LINK_QDOT = range(3)
 CLOCK_MONOTONIC = 1  # Linux
 
 _FORCE = capi.FN_FORCE_INIT
@@ -53,9 +69,25 @@ def _rad_s_at(times, rpms, t):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _apply(fn, h, body, force_at, position_at, torque_at, scratch):  # pragma: no cover
+def _submit(fn, h, cmd, link):  # pragma: no cover - compiled
+    """Submit a command; its status handle (0: none). With a stream layout (link[1] != 0,
+    capi.stream_layout) the command is only submitted: the direct client answers it
+    before returning, and its status stays unprocessed in the status record link[0], so
+    a state's answer is still in the stream buffer (no copy into the client's cache,
+    no wait loop and its clock reads)."""
+    if link[LINK_STREAM] != 0:
+        if call_i32(fn[capi.FN_SUBMIT_ONLY], (h, cmd)) != 1:
+            return np.int64(0)
+        return link[LINK_STATUS]
+    return call_i64(fn[capi.FN_SUBMIT], (h, cmd))
+
+
+@njit(cache=True)
+def _apply(fn, h, body, force_at, position_at, torque_at, scratch, link):  # pragma: no cover
     """Force at a point and a torque on a body's base, world frame: two commands, as
-    pybullet's applyExternalForce and applyExternalTorque send them."""
+    pybullet's applyExternalForce and applyExternalTorque send them. (One command with
+    both entries would save a submit, but b3ApplyExternalForce stores entry i's vector
+    at [i + k] where the server reads [3 i + k], so only single-entry commands work.)"""
     base = scratch.ctypes.data
     for i in range(3):
         scratch[i] = force_at[i]
@@ -65,24 +97,27 @@ def _apply(fn, h, body, force_at, position_at, torque_at, scratch):  # pragma: n
     cmd = call_i64(fn[_FORCE], (h,))
     call_void(fn[capi.FN_APPLY_FORCE], (cmd, b, np.int32(-1), base, base + 24,
                                         np.int32(capi.EF_WORLD_FRAME)))
-    call_i64(fn[capi.FN_SUBMIT], (h, cmd))
+    _submit(fn, h, cmd, link)
     cmd = call_i64(fn[_FORCE], (h,))
     call_void(fn[capi.FN_APPLY_TORQUE], (cmd, b, np.int32(-1), base + 48,
                                          np.int32(capi.EF_WORLD_FRAME)))
-    call_i64(fn[capi.FN_SUBMIT], (h, cmd))
+    _submit(fn, h, cmd, link)
 
 
 @njit(cache=True)
-def _read_body(fn, h, body, raw, at, pointers):  # pragma: no cover - compiled
-    status = call_i64(fn[capi.FN_SUBMIT], (h, call_i64(fn[capi.FN_STATE_INIT],
-                                                      (h, np.int32(body)))))
-    if call_i32(fn[capi.FN_STATUS_TYPE], (status,)) != _STATE_DONE:
+def _read_body(fn, h, body, raw, at, pointers, link):  # pragma: no cover - compiled
+    status = _submit(fn, h, call_i64(fn[capi.FN_STATE_INIT], (h, np.int32(body))), link)
+    if status == 0 or call_i32(fn[capi.FN_STATUS_TYPE], (status,)) != _STATE_DONE:
         return False
-    p = pointers.ctypes.data
-    call_i32(fn[capi.FN_GET_STATE], (status, np.int64(0), np.int64(0), np.int64(0),
-                                     np.int64(0), p, p + 8, np.int64(0)))
-    q = carray(double_pointer(pointers[0]), 7)
-    qd = carray(double_pointer(pointers[1]), 6)
+    if link[LINK_STREAM] != 0:
+        q = carray(double_pointer(link[LINK_STREAM]), 7)
+        qd = carray(double_pointer(link[LINK_STREAM] + link[LINK_QDOT]), 6)
+    else:
+        p = pointers.ctypes.data
+        call_i32(fn[capi.FN_GET_STATE], (status, np.int64(0), np.int64(0), np.int64(0),
+                                         np.int64(0), p, p + 8, np.int64(0)))
+        q = carray(double_pointer(pointers[0]), 7)
+        qd = carray(double_pointer(pointers[1]), 6)
     for i in range(7):
         raw[at + i] = q[i]
     for i in range(6):
@@ -91,14 +126,14 @@ def _read_body(fn, h, body, raw, at, pointers):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _floor_contact(fn, h, cab, floor, raw, pointers, contact):  # pragma: no cover
+def _floor_contact(fn, h, cab, floor, raw, pointers, contact, link):  # pragma: no cover
     """contact.floor_contact from the C API's contact points: each foot's normal force,
     then the floor's total reaction on the cabinet (world frame)."""
     cmd = call_i64(fn[capi.FN_CONTACT_INIT], (h,))
     call_void(fn[capi.FN_FILTER_A], (cmd, np.int32(cab)))
     call_void(fn[capi.FN_FILTER_B], (cmd, np.int32(floor)))
-    status = call_i64(fn[capi.FN_SUBMIT], (h, cmd))
-    if call_i32(fn[capi.FN_STATUS_TYPE], (status,)) != _CONTACT_DONE:
+    status = _submit(fn, h, cmd, link)
+    if status == 0 or call_i32(fn[capi.FN_STATUS_TYPE], (status,)) != _CONTACT_DONE:
         return False
     call_void(fn[capi.FN_GET_CONTACTS], (h, pointers.ctypes.data))
     count = pointers[0] & 0xFFFFFFFF  # struct b3ContactInformation {int n; ...* points}
@@ -141,7 +176,7 @@ def _now(clock, timespec):  # pragma: no cover - compiled
 @njit(cache=True)
 def run_steps(fn, h, ids, n, t, dt, gravity, max_speed2, torque, locked, cabinet_fixed,
               f_left, f_right, times, rpms, constants, geometry, out, bump, acc, gyro,
-              accel, row, raw, scratch, pointers, contact, clock,
+              accel, row, raw, scratch, pointers, contact, link, clock,
               timing):  # pragma: no cover - compiled
     """Up to ``n`` physics steps from time ``t``; returns (steps done, code, t, row,
     squared body speed). Step k takes the damper force limits f_left[k], f_right[k].
@@ -157,9 +192,9 @@ def run_steps(fn, h, ids, n, t, dt, gravity, max_speed2, torque, locked, cabinet
                           raw[16:20], raw[20:23], raw[23:26], f_left[k], f_right[k], bump,
                           out)
         if not locked:  # a welded tub: its constraint carries every load (Plant._apply)
-            _apply(fn, h, tub, out[0:3], raw[13:16], out[3:6], scratch)
+            _apply(fn, h, tub, out[0:3], raw[13:16], out[3:6], scratch, link)
             if not cabinet_fixed:
-                _apply(fn, h, cab, out[6:9], raw[0:3], out[9:12], scratch)
+                _apply(fn, h, cab, out[6:9], raw[0:3], out[9:12], scratch, link)
         target = _rad_s_at(times, rpms, t + dt)
         u = np.int32(drum_u)
         cmd = call_i64(fn[capi.FN_JOINT_INIT], (h, np.int32(tub),
@@ -167,17 +202,17 @@ def run_steps(fn, h, ids, n, t, dt, gravity, max_speed2, torque, locked, cabinet
         call_i32(fn[capi.FN_JOINT_VELOCITY], (cmd, u, target))
         call_i32(fn[capi.FN_JOINT_KD], (cmd, u, 1.0))
         call_i32(fn[capi.FN_JOINT_MAX_FORCE], (cmd, u, torque))
-        call_i64(fn[capi.FN_SUBMIT], (h, cmd))
+        _submit(fn, h, cmd, link)
         if clock != 0:
             start = _now(clock, pointers[2:4])
-            call_i64(fn[capi.FN_SUBMIT], (h, call_i64(fn[capi.FN_STEP_INIT], (h,))))
+            _submit(fn, h, call_i64(fn[capi.FN_STEP_INIT], (h,)), link)
             timing[0] += _now(clock, pointers[2:4]) - start
         else:
-            call_i64(fn[capi.FN_SUBMIT], (h, call_i64(fn[capi.FN_STEP_INIT], (h,))))
+            _submit(fn, h, call_i64(fn[capi.FN_STEP_INIT], (h,)), link)
         t += dt
-        if not (_read_body(fn, h, cab, raw, RAW_CAB, pointers)
-                and _read_body(fn, h, tub, raw, RAW_TUB, pointers)
-                and _floor_contact(fn, h, cab, floor, raw, pointers, contact)):
+        if not (_read_body(fn, h, cab, raw, RAW_CAB, pointers, link)
+                and _read_body(fn, h, tub, raw, RAW_TUB, pointers, link)
+                and _floor_contact(fn, h, cab, floor, raw, pointers, contact, link)):
             return k + 1, API_ERROR, t, row, speed2
         speed2 = post_step_kernel(geometry, raw[0:3], raw[3:7], raw[7:10], raw[10:13],
                                   raw[20:23], contact, out, acc, gyro, accel, row, dt, gravity)
@@ -189,9 +224,47 @@ def run_steps(fn, h, ids, n, t, dt, gravity, max_speed2, torque, locked, cabinet
     return n, DONE, t, row, speed2
 
 
-def new_buffers() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """raw state, scratch doubles, pointer and timespec slots, floor contact."""
-    return (np.zeros(N_RAW), np.zeros(N_SCRATCH), np.zeros(4, dtype=np.int64), np.zeros(7))
+@dataclass
+class CompiledLoop:
+    """What run_steps needs of one pybullet client besides the plant's own arrays."""
+
+    fn: np.ndarray  # capi.function_table()
+    handle: int  # the client's C handle
+    ids: np.ndarray  # ID_* above
+    times: np.ndarray  # the spin profile's breakpoints (s, rpm)
+    rpms: np.ndarray
+    link: np.ndarray  # LINK_* above
+    raw: np.ndarray = field(default_factory=lambda: np.zeros(N_RAW))
+    scratch: np.ndarray = field(default_factory=lambda: np.zeros(N_SCRATCH))
+    pointers: np.ndarray = field(default_factory=lambda: np.zeros(4, dtype=np.int64))
+    contact: np.ndarray = field(default_factory=lambda: np.zeros(7))
+    # The bench sets engine_clock to clock_gettime's address to time the engine step.
+    engine_clock: int = 0
+    engine_time_ns: np.ndarray = field(default_factory=lambda: np.zeros(1))
+
+    @classmethod
+    def open(cls, client: int, ids: WorldIds, profile: SpinProfile,
+             stream: bool = True) -> CompiledLoop:
+        """The loop on ``client``'s world; capi.CApiUnavailable if it cannot be reached.
+        ``stream=False`` keeps every state read on the C API's processed answers."""
+        import pybullet as pb
+
+        kw = {"physicsClientId": client}
+        h = capi.handle(client, ids.cabinet, pb.getBasePositionAndOrientation(ids.cabinet,
+                                                                              **kw)[0])
+        fn = capi.function_table()
+        link = (capi.stream_layout(h, (ids.cabinet, ids.tub), fn) if stream
+                else np.zeros(3, dtype=np.int64))
+        drum_u = pb.getJointInfo(ids.tub, ids.drum_joint, **kw)[4]
+        bps = profile.breakpoints
+        return cls(fn, h, np.array([ids.cabinet, ids.tub, ids.floor, drum_u], dtype=np.int64),
+                   np.array([b[0] for b in bps]), np.array([b[1] for b in bps]), link)
+
+    @property
+    def state_reads(self) -> str:
+        """"stream": states read where the server wrote them; "processed": the C API's
+        copies (no verified stream layout on this build, or ``stream=False``)."""
+        return "stream" if self.link[LINK_STREAM] != 0 else "processed"
 
 
 def clock_gettime_address() -> int:
