@@ -72,10 +72,18 @@ def test_the_loop_reads_states_from_the_stream_buffer_and_the_processed_path_agr
 def test_a_stream_layout_that_cannot_be_verified_is_not_used() -> None:
     plant = Plant(MachineParams.from_preset(), LoadSpec(), SpinProfile.ramp(duration=2.0))
     try:
+        # No unbalance and the drum at angle 0 when the world is built: the drum link's
+        # state repeats the tub's pose inside the state record, a second candidate
+        # that the search must pass over.
+        assert plant.state_reads == "stream"
         h, table = plant.loop.handle, plant.loop.fn
         # No such body: no state to find, so no layout (the loop keeps the processed path).
         assert capi.stream_layout(h, (plant.ids.cabinet, 999), table).tolist() == [0, 0, 0]
         assert capi.stream_layout(h, (999,), table).tolist() == [0, 0, 0]
+        # One body, or the same body twice, cannot tell a fresh answer from a stale one.
+        assert capi.stream_layout(h, (plant.ids.tub,), table).tolist() == [0, 0, 0]
+        assert capi.stream_layout(h, (plant.ids.tub, plant.ids.tub), table).tolist() \
+            == [0, 0, 0]
         assert capi.stream_layout(h, (plant.ids.cabinet, plant.ids.tub),
                                   table).tolist() == plant.loop.link.tolist()
     finally:

@@ -209,38 +209,57 @@ def stream_layout(h: int, bodies: tuple[int, ...], table: np.ndarray) -> np.ndar
     and the wait loop's clock reads.
 
     Returns int64 (status address, stream buffer address, byte offset of qdot from q).
-    The buffer is found as the one copy of a freshly read state past the status record,
-    and the layout is accepted only if a second request, for every body, reads the same
-    doubles both ways; otherwise all three are 0 and the loop takes the processed path.
+    The buffer is looked for as a copy of a freshly read state past the status record
+    (the first candidate that passes; a state record can repeat the pose further in, as
+    a link's state). A candidate passes only if, for each of the (two or more, distinct)
+    ``bodies``, a submitted request reads that body's state there right after the other
+    body's processed request left its own there: so only a client that answers a
+    command before ``b3SubmitClientCommand`` returns (pybullet's direct client; not the
+    GUI's shared memory) passes. Otherwise all three are 0 and the loop takes the
+    processed path.
     """
     api = _ctypes_api(table)
     none = np.zeros(3, dtype=np.int64)
-    first = _read_state(api, h, bodies[0])
-    if first is None:
+    states = [_read_state(api, h, body) for body in bodies]
+    if len(bodies) < 2 or any(s is None for s in states):
         return none
-    status, q, qd = first
+    status, q, qd = states[0]  # type: ignore[misc]
     pattern = ctypes.string_at(q, 8 * STATE_Q)
     # The status record and the cache are members of one allocation, the stream buffer
     # between them, so every byte searched here is the client's own memory.
     span = min(STREAM_SEARCH_BYTES, q - status) if q > status else 0
     region = ctypes.string_at(status, span)
     found = [i for i in _all_matches(region, pattern) if (status + i) % 8 == 0]
-    if len(found) != 1:
-        return none
-    stream, qdot_offset = status + found[0], qd - q
+    # Each body's state as the processed path reads it (the cache is reused: copy).
+    expected = []
     for body in bodies:
-        expected = _read_state(api, h, body)
-        if expected is None or expected[0] != status:
+        got = _read_state(api, h, body)
+        if got is None or got[0] != status:
             return none
-        _, eq, eqd = expected
+        expected.append(ctypes.string_at(got[1], 8 * STATE_Q)
+                        + ctypes.string_at(got[2], 8 * STATE_QDOT))
+    if len(set(expected)) != len(bodies):
+        return none  # bodies at the same state could not tell a fresh read from a stale one
+    for offset in found:  # the buffer's start first; later copies lie inside it
+        if _answers_in_place(api, h, bodies, expected, status, status + offset, qd - q):
+            return np.array([status, status + offset, qd - q], dtype=np.int64)
+    return none
+
+
+def _answers_in_place(api: dict[str, Any], h: int, bodies: tuple[int, ...],
+                      expected: list[bytes], status: int, stream: int,
+                      qdot_offset: int) -> bool:
+    for i, body in enumerate(bodies):
+        if _read_state(api, h, bodies[i - 1]) is None:  # the other body's answer is there now
+            return False
         if api["submit_only"](h, api["init"](h, body)) != 1 or \
                 api["status_type"](status) != CMD_ACTUAL_STATE_UPDATE_COMPLETED:
-            return none
-        if (ctypes.string_at(stream, 8 * STATE_Q) != ctypes.string_at(eq, 8 * STATE_Q)
-                or ctypes.string_at(stream + qdot_offset, 8 * STATE_QDOT)
-                != ctypes.string_at(eqd, 8 * STATE_QDOT)):
-            return none
-    return np.array([status, stream, qdot_offset], dtype=np.int64)
+            return False
+        read = (ctypes.string_at(stream, 8 * STATE_Q)
+                + ctypes.string_at(stream + qdot_offset, 8 * STATE_QDOT))
+        if read != expected[i]:
+            return False
+    return True
 
 
 def _all_matches(region: bytes, pattern: bytes) -> list[int]:

@@ -102,7 +102,7 @@ class Plant:
             self._saved_state = pb.saveState(physicsClientId=self.client)
             self.loop: stepper.CompiledLoop | None = None
             if self.step_loop == "compiled":
-                self._init_compiled()
+                self._init_compiled(stream=not gui)
         except Exception:
             self.close()
             raise
@@ -197,10 +197,11 @@ class Plant:
             return self._advance_compiled(n)
         return self._advance_python(n)
 
-    def _init_compiled(self) -> None:
+    def _init_compiled(self, stream: bool) -> None:
+        # The GUI's client answers through shared memory: stream_layout would refuse it.
+        stream = stream and os.environ.get(STREAM_ENV, "1") != "0"
         try:
-            self.loop = stepper.CompiledLoop.open(
-                self.client, self.ids, self.profile, os.environ.get(STREAM_ENV, "1") != "0")
+            self.loop = stepper.CompiledLoop.open(self.client, self.ids, self.profile, stream)
         except capi.CApiUnavailable as exc:
             warnings.warn(f"the compiled step loop is unavailable ({exc}); using the "
                           "interpreted one", RuntimeWarning, stacklevel=3)
