@@ -112,9 +112,14 @@ def run_env(sim_seconds: float, *, time_steps: bool = False, step_loop: str = "c
 
     from washenv.plant.plant import STEP_LOOP_ENV, STREAM_ENV
 
+    # For the whole run: the env builds its plant in reset, and again for each new load.
     with patch.dict(os.environ, {STEP_LOOP_ENV: step_loop,
                                  STREAM_ENV: "1" if state_stream else "0"}):
-        env = _make_env(**env_kwargs)
+        return _run_env(sim_seconds, time_steps, env_kwargs)
+
+
+def _run_env(sim_seconds: float, time_steps: bool, env_kwargs: dict[str, Any]) -> dict:
+    env = _make_env(**env_kwargs)
     try:
         env.reset(seed=0)
         plant = env.unwrapped.plant
@@ -244,6 +249,9 @@ def run_benchmark(config: BenchConfig, log: Callable[[str], None] = print) -> di
     figures["compiled_speedup"] = figures["python_loop_step_us"] / figures["full_step_us"]
     log("the compiled loop on the C API's processed state answers ...")
     processed = run_env(config.sim_seconds, state_stream=False)
+    if processed["state_reads"] != "processed" or full["step_loop"] != "compiled":
+        raise RuntimeError(f"the bench's loops did not run as asked: {full['step_loop']}, "
+                           f"{processed['state_reads']}")
     figures["processed_reads_step_us"] = processed["wall_s"] / processed["physics_steps"] * 1e6
     figures["stream_speedup"] = figures["processed_reads_step_us"] / figures["full_step_us"]
     figures["real_time_factor"] = steps * full["dt"] / full["wall_s"]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pybullet as pb
 import pytest
 from _support import make_env
 
@@ -31,7 +32,7 @@ def _episode(load: LoadSpec, step_loop: str, overrides: dict | None = None,
             samples += [np.concatenate([s.theta_deg, s.alpha_dps2, s.gyro_rms_dps])
                         for s in state.imu_samples]
         return (plant.truth.acc.copy(), np.array(samples), plant.body_states(), levels,
-                plant.last_output, plant.drum_rpm())
+                plant.last_output, plant.drum_rpm(), plant.state_reads)
     finally:
         plant.close()
 
@@ -43,7 +44,8 @@ def test_compiled_and_interpreted_loops_give_the_same_episode(name: str) -> None
     # The same C calls on the same doubles in the same order: identical, not just close.
     np.testing.assert_array_equal(compiled[0], interpreted[0])
     np.testing.assert_array_equal(compiled[1], interpreted[1])
-    assert compiled[2:] == interpreted[2:]
+    assert compiled[2:-1] == interpreted[2:-1]
+    assert (compiled[-1], interpreted[-1]) == ("stream", "python")
     assert compiled[0][0:4].sum() > 0  # the feet carried load: contacts were read
 
 
@@ -66,17 +68,24 @@ def test_the_loop_reads_states_from_the_stream_buffer_and_the_processed_path_agr
     streamed = _episode(load, "compiled")
     np.testing.assert_array_equal(processed[0], streamed[0])
     np.testing.assert_array_equal(processed[1], streamed[1])
-    assert processed[2:] == streamed[2:]
+    assert processed[2:-1] == streamed[2:-1]
+    assert (processed[-1], streamed[-1]) == ("processed", "stream")
 
 
 def test_a_stream_layout_that_cannot_be_verified_is_not_used() -> None:
     plant = Plant(MachineParams.from_preset(), LoadSpec(), SpinProfile.ramp(duration=2.0))
     try:
-        # No unbalance and the drum at angle 0 when the world is built: the drum link's
-        # state repeats the tub's pose inside the state record, a second candidate
-        # that the search must pass over.
         assert plant.state_reads == "stream"
         h, table = plant.loop.handle, plant.loop.fn
+        # No unbalance and the drum at angle 0 (as when the world is built): the drum
+        # link's state repeats the tub's pose inside the state record, so the tub's pose
+        # has a second candidate; the first is the buffer's start and is the one taken.
+        pb.resetJointState(plant.ids.tub, plant.ids.drum_joint, 0.0,
+                           physicsClientId=plant.client)
+        candidates = capi.stream_candidates(h, plant.ids.tub, table)
+        assert len(candidates) == 2
+        assert capi.stream_layout(h, (plant.ids.cabinet, plant.ids.tub), table)[1] == \
+            plant.loop.link[0] + candidates[0] == plant.loop.link[1]
         # No such body: no state to find, so no layout (the loop keeps the processed path).
         assert capi.stream_layout(h, (plant.ids.cabinet, 999), table).tolist() == [0, 0, 0]
         assert capi.stream_layout(h, (999,), table).tolist() == [0, 0, 0]

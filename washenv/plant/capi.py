@@ -220,16 +220,12 @@ def stream_layout(h: int, bodies: tuple[int, ...], table: np.ndarray) -> np.ndar
     """
     api = _ctypes_api(table)
     none = np.zeros(3, dtype=np.int64)
-    states = [_read_state(api, h, body) for body in bodies]
-    if len(bodies) < 2 or any(s is None for s in states):
+    if len(bodies) < 2 or any(_read_state(api, h, body) is None for body in bodies):
         return none
-    status, q, qd = states[0]  # type: ignore[misc]
-    pattern = ctypes.string_at(q, 8 * STATE_Q)
-    # The status record and the cache are members of one allocation, the stream buffer
-    # between them, so every byte searched here is the client's own memory.
-    span = min(STREAM_SEARCH_BYTES, q - status) if q > status else 0
-    region = ctypes.string_at(status, span)
-    found = [i for i in _all_matches(region, pattern) if (status + i) % 8 == 0]
+    candidates = _candidates(api, h, bodies[-1])
+    if candidates is None:
+        return none
+    (status, q, qd), found = candidates
     # Each body's state as the processed path reads it (the cache is reused: copy).
     expected = []
     for body in bodies:
@@ -246,6 +242,27 @@ def stream_layout(h: int, bodies: tuple[int, ...], table: np.ndarray) -> np.ndar
     return none
 
 
+def stream_candidates(h: int, body: int, table: np.ndarray) -> list[int]:
+    """The offsets past the status record that :func:`stream_layout` tries, in order."""
+    candidates = _candidates(_ctypes_api(table), h, body)
+    return candidates[1] if candidates is not None else []
+
+
+def _candidates(api: dict[str, Any], h: int,
+                body: int) -> tuple[tuple[int, int, int], list[int]] | None:
+    """A processed read of ``body`` and the aligned copies of its pose found past the
+    status record (offsets from it, in address order)."""
+    state = _read_state(api, h, body)
+    if state is None:
+        return None
+    status, q, _ = state
+    # The status record and the cache are members of one allocation, the stream buffer
+    # between them, so every byte searched here is the client's own memory.
+    region = ctypes.string_at(status, min(STREAM_SEARCH_BYTES, q - status) if q > status else 0)
+    return state, [i for i in _all_matches(region, ctypes.string_at(q, 8 * STATE_Q))
+                   if (status + i) % 8 == 0]
+
+
 def _answers_in_place(api: dict[str, Any], h: int, bodies: tuple[int, ...],
                       expected: list[bytes], status: int, stream: int,
                       qdot_offset: int) -> bool:
@@ -259,7 +276,12 @@ def _answers_in_place(api: dict[str, Any], h: int, bodies: tuple[int, ...],
                 + ctypes.string_at(stream + qdot_offset, 8 * STATE_QDOT))
         if read != expected[i]:
             return False
-    return True
+    # The cache is a copy of the buffer: the whole q and qdot arrays (joints and unused
+    # entries too) must agree byte for byte, which also pins the velocities' offset (a
+    # freshly built world is at rest, so the velocities checked above are zeros).
+    last = _read_state(api, h, bodies[-1])
+    span = 2 * qdot_offset  # q[MAX_DEGREE_OF_FREEDOM], then qdot[MAX_DEGREE_OF_FREEDOM]
+    return last is not None and ctypes.string_at(stream, span) == ctypes.string_at(last[1], span)
 
 
 def _all_matches(region: bytes, pattern: bytes) -> list[int]:

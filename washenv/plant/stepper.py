@@ -250,6 +250,8 @@ class CompiledLoop:
         import pybullet as pb
 
         kw = {"physicsClientId": client}
+        # stream_layout reads the direct client's own memory; no other client is searched.
+        stream = stream and pb.getConnectionInfo(**kw)["connectionMethod"] == pb.DIRECT
         h = capi.handle(client, ids.cabinet, pb.getBasePositionAndOrientation(ids.cabinet,
                                                                               **kw)[0])
         fn = capi.function_table()
