@@ -6,14 +6,12 @@ import json
 
 import pytest
 
-from washenv.bench import (
+from washenv.bench import BenchConfig, import_time, run_benchmark
+from washenv.bench_report import (
     README_END,
     README_START,
     TARGETS,
-    BenchConfig,
     format_figures,
-    import_time,
-    run_benchmark,
     update_readme,
     write_json,
 )
@@ -31,11 +29,13 @@ def test_benchmark_reports_every_figure(tmp_path):
     for key in ("engine_step_us", "full_step_us", "python_loop_step_us", "compiled_speedup",
                 "real_time_factor", "agent_steps_per_s_paper_0.6s", "agent_steps_per_s_rl_0.1s",
                 "reset_same_load_ms", "reset_new_load_ms", "rss_env_mb", "workers_1_steps_per_s",
-                "workers_2_steps_per_s", *TARGETS):
+                "workers_2_steps_per_s", "processed_reads_step_us", "stream_speedup", *TARGETS):
         assert figures[key] > 0 or key == "rss_growth_mb", key
-    # The full step contains an engine step, so it can never be cheaper than one.
-    assert figures["full_step_us"] > figures["engine_step_us"]
+    # The full step contains an engine step, so it can never be cheaper than one (in the
+    # run that timed both: another run's full step may come from a faster moment).
+    assert figures["full_over_engine"] > 1.0
     assert figures["step_loop"] == "compiled" and figures["cpu_model"] and figures["date"]
+    assert figures["state_reads"] == "stream"
     text = format_figures(figures)
     assert "real-time factor" in text and "targets" in text
     write_json(figures, tmp_path / "b.json")

@@ -26,7 +26,8 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("washenv.plant", "washenv.sensors"),
     ("washenv.envs",),
     ("washenv.policy",),
-    ("washenv.evaluation", "washenv.video", "washenv.listing", "washenv.bench"),
+    ("washenv.evaluation", "washenv.video", "washenv.listing", "washenv.bench",
+     "washenv.bench_report"),
     ("washenv.cli",),
     ("agents",),
 )

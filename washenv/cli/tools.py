@@ -57,7 +57,8 @@ def list_command(args: argparse.Namespace) -> int:
 def bench_command(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from washenv.bench import BenchConfig, format_figures, run_benchmark, write_json
+    from washenv.bench import BenchConfig, run_benchmark
+    from washenv.bench_report import format_figures, write_json
 
     if args.from_json:
         import json
@@ -73,7 +74,7 @@ def bench_command(args: argparse.Namespace) -> int:
         write_json(figures, Path(args.json))
         print(f"figures written to {args.json}")
     if args.readme:
-        from washenv.bench import update_readme
+        from washenv.bench_report import update_readme
 
         update_readme(Path(args.readme), figures)
         print(f"performance table of {args.readme} regenerated")
