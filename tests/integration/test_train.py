@@ -212,3 +212,23 @@ def test_resuming_a_run_stopped_in_its_final_validation_finishes_it(tmp_path: Pa
     summary = train(config, 2, out, resume=True, progress=False)
     assert summary["finished"] and summary["timesteps"] == 128
     assert validation.read_text().splitlines()[-1].startswith("128,")
+
+
+def test_a_configs_name_labels_a_run_and_changes_none_of_its_numbers(tmp_path: Path):
+    """The name only labels (the output folder, the progress bar, the group in reports):
+    the same settings under two names train byte-identical weights and validation."""
+    from dataclasses import replace
+
+    config = TrainConfig.from_yaml(TINY)
+    for name in ("tiny", "another-name"):
+        train(replace(config, name=name), 5, tmp_path / name, progress=False)
+    a, b = tmp_path / "tiny", tmp_path / "another-name"
+    for part in ("best/policy.pt", "final/policy.pt"):
+        assert (a / part).read_bytes() == (b / part).read_bytes(), part
+
+    def validation(run: Path) -> list[list[str]]:  # every column but the wall time
+        rows = [line.split(",") for line in (run / "validation.csv").read_text().splitlines()]
+        assert rows[0][-1] == "wall_s"
+        return [r[:-1] for r in rows]
+
+    assert validation(a) == validation(b)

@@ -11,8 +11,9 @@ Where :func:`capi.stream_layout` verified the client's layout (the default; ``st
 == "stream"``), commands are only submitted (``b3SubmitClientCommand``: the direct client
 answers before it returns) and a state is read where the server wrote it. pybullet's
 ``b3SubmitClientCommandAndWaitStatus`` would add a wait loop with three clock reads per
-command and, for a state, a copy of the whole 28 KB state record: about 1.5 us of a
-physics step's 11, measured by the bench in one run (``stream_speedup``).
+command and, for a state, a copy of the whole 28 KB state record: 3.3 us of C API a
+physics step instead of 1.4 us (per-call timings in the README's performance section;
+the bench's ``stream_speedup`` compares whole env runs).
 
 The body state lives in one float64 array ``raw``: cabinet position (3), quaternion
 (4), velocity (3), angular velocity (3), then the same for the tub (RAW_* below).
