@@ -220,7 +220,7 @@ def stream_layout(h: int, bodies: tuple[int, ...], table: np.ndarray) -> np.ndar
     """
     api = _ctypes_api(table)
     none = np.zeros(3, dtype=np.int64)
-    if len(bodies) < 2 or any(_read_state(api, h, body) is None for body in bodies):
+    if len(bodies) < 2:
         return none
     candidates = _candidates(api, h, bodies[-1])
     if candidates is None:

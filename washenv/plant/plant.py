@@ -102,7 +102,7 @@ class Plant:
             self._saved_state = pb.saveState(physicsClientId=self.client)
             self.loop: stepper.CompiledLoop | None = None
             if self.step_loop == "compiled":
-                self._init_compiled(stream=not gui)
+                self._init_compiled()
         except Exception:
             self.close()
             raise
@@ -197,9 +197,9 @@ class Plant:
             return self._advance_compiled(n)
         return self._advance_python(n)
 
-    def _init_compiled(self, stream: bool) -> None:
-        # The GUI's client answers through shared memory: stream_layout would refuse it.
-        stream = stream and os.environ.get(STREAM_ENV, "1") != "0"
+    def _init_compiled(self) -> None:
+        # CompiledLoop.open keeps any client but a DIRECT one (the GUI) on processed reads.
+        stream = os.environ.get(STREAM_ENV, "1") != "0"
         try:
             self.loop = stepper.CompiledLoop.open(self.client, self.ids, self.profile, stream)
         except capi.CApiUnavailable as exc:
