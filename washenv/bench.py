@@ -245,13 +245,17 @@ def run_benchmark(config: BenchConfig, log: Callable[[str], None] = print) -> di
     interpreted = run_env(config.sim_seconds, step_loop="python")
     figures["python_loop_step_us"] = interpreted["wall_s"] / interpreted["physics_steps"] * 1e6
     figures["compiled_speedup"] = figures["python_loop_step_us"] / figures["full_step_us"]
-    log("the compiled loop on the C API's processed state answers ...")
-    processed = run_env(config.sim_seconds, state_stream=False)
-    if processed["state_reads"] != "processed" or full["step_loop"] != "compiled":
-        raise RuntimeError(f"the bench's loops did not run as asked: {full['step_loop']}, "
-                           f"{processed['state_reads']}")
-    figures["processed_reads_step_us"] = processed["wall_s"] / processed["physics_steps"] * 1e6
-    figures["stream_speedup"] = figures["processed_reads_step_us"] / figures["full_step_us"]
+    # Where the compiled loop is unavailable (its warning says why) there is nothing to
+    # compare: the figures say step_loop "python" and have no processed run.
+    if full["step_loop"] == "compiled":
+        log("the compiled loop on the C API's processed state answers ...")
+        processed = run_env(config.sim_seconds, state_stream=False)
+        if processed["state_reads"] != "processed":
+            raise RuntimeError("the bench's processed run read states as "
+                               f"{processed['state_reads']!r}, not 'processed'")
+        figures["processed_reads_step_us"] = (processed["wall_s"] / processed["physics_steps"]
+                                              * 1e6)
+        figures["stream_speedup"] = figures["processed_reads_step_us"] / figures["full_step_us"]
     figures["real_time_factor"] = steps * full["dt"] / full["wall_s"]
     figures["physics_steps_per_s"] = steps / full["wall_s"]
     figures["agent_steps_per_s_paper_0.6s"] = full["agent_steps"] / full["wall_s"]
