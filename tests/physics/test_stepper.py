@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import ctypes
+
 import numpy as np
 import pybullet as pb
 import pytest
@@ -79,13 +81,31 @@ def test_a_stream_layout_that_cannot_be_verified_is_not_used() -> None:
         h, table = plant.loop.handle, plant.loop.fn
         # No unbalance and the drum at angle 0 (as when the world is built): the drum
         # link's state repeats the tub's pose inside the state record, so the tub's pose
-        # has a second candidate; the first is the buffer's start and is the one taken.
+        # has a candidate past the buffer's start, which must not be taken. Copies can lie
+        # before it too, what the client's memory held earlier (CI once saw 12992 and
+        # 23232 before 43752 and 53992): those are not rewritten by a fresh request, so
+        # they fail the check and are passed over as well.
         pb.resetJointState(plant.ids.tub, plant.ids.drum_joint, 0.0,
                            physicsClientId=plant.client)
         candidates = capi.stream_candidates(h, plant.ids.tub, table)
-        assert len(candidates) == 2
+        taken = int(plant.loop.link[1] - plant.loop.link[0])
+        assert taken in candidates and max(candidates) > taken
         assert capi.stream_layout(h, (plant.ids.cabinet, plant.ids.tub), table)[1] == \
-            plant.loop.link[0] + candidates[0] == plant.loop.link[1]
+            plant.loop.link[1]
+        # A stale copy (memory no request writes) holds one body's state whatever was
+        # asked: it fails, while the buffer the layout found passes the same check.
+        api, bodies = capi._ctypes_api(table), (plant.ids.cabinet, plant.ids.tub)
+        status, stream, qdot_offset = (int(v) for v in plant.loop.link)
+        expected = []
+        for body in bodies:
+            _, q, qdot = capi._read_state(api, h, body)
+            expected.append(ctypes.string_at(q, 8 * capi.STATE_Q)
+                            + ctypes.string_at(qdot, 8 * capi.STATE_QDOT))
+        stale = ctypes.create_string_buffer(2 * qdot_offset)  # the tub's answer, kept
+        ctypes.memmove(stale, stream, 2 * qdot_offset)
+        assert not capi._answers_in_place(api, h, bodies, expected, status,
+                                          ctypes.addressof(stale), qdot_offset)
+        assert capi._answers_in_place(api, h, bodies, expected, status, stream, qdot_offset)
         # No such body: no state to find, so no layout (the loop keeps the processed path).
         assert capi.stream_layout(h, (plant.ids.cabinet, 999), table).tolist() == [0, 0, 0]
         assert capi.stream_layout(h, (999,), table).tolist() == [0, 0, 0]
