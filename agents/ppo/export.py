@@ -47,6 +47,8 @@ def export_weights(model: Any, where: Path, metadata: Mapping[str, Any]) -> None
         "activation": activation,
         "obs_normalization": obs_norm,
         "env": dict(metadata.get("config", {}).get("env", {})),
+        # The base schedule and span of a residual policy (agents.ppo.residual), or None.
+        "residual": metadata.get("config", {}).get("residual"),
         "versions": {"stable_baselines3": stable_baselines3.__version__,
                      "torch": torch.__version__.split("+")[0], "washenv": washenv.__version__,
                      "gymnasium": gym.__version__},

@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from agents.ppo.network import ACTIVATIONS
+from agents.ppo.residual import ResidualSpec
 
 FORMAT = "washenv-ppo-weights/1"
 WEIGHTS = "policy.pt"
@@ -68,5 +69,14 @@ def read_metadata(path: Path) -> dict[str, Any]:
         for key in ("clip", "epsilon"):
             if not isinstance(norm.get(key), int | float) or not norm[key] > 0:
                 raise ValueError(f"{path}: obs_normalization.{key} must be a positive number")
+    residual = meta.get("residual")
+    if residual is not None:
+        try:
+            spec = ResidualSpec.from_mapping(residual)
+        except ValueError as exc:
+            raise ValueError(f"{path}: {exc}") from None
+        if action != {"type": "Discrete", "n": spec.n_actions}:
+            raise ValueError(f"{path}: residual.span = {spec.span} needs action_space "
+                             f"Discrete(n={spec.n_actions}), not {action!r}")
     meta["observation_bounds"] = [float(lo), float(hi)]
     return meta

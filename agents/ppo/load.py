@@ -11,6 +11,7 @@ import numpy as np
 
 from agents.ppo.format import METADATA, WEIGHTS, read_metadata
 from agents.ppo.network import PPOPolicy, SB3Policy, activation_class
+from agents.ppo.residual import ResidualSpec
 
 
 def _check_torch_archive(weights: Path, name: str) -> None:
@@ -82,7 +83,9 @@ def load_weights_policy(where: Path, name: str) -> PPOPolicy:
         raise ValueError(f"policy {name!r}: {weights} does not match the architecture in "
                          f"{METADATA}: {str(exc).splitlines()[0]}") from None
     policy.set_training_mode(False)
-    return PPOPolicy(policy, meta["obs_normalization"], name, meta)
+    residual = meta.get("residual")
+    return PPOPolicy(policy, meta["obs_normalization"], name, meta,
+                     None if residual is None else ResidualSpec.from_mapping(residual))
 
 
 def load_ppo_policy(path: Path, *, trust_model: bool, name: str) -> PPOPolicy:

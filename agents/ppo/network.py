@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from agents.ppo.residual import ResidualMap, ResidualSpec
 from washenv.policy import PolicyContext
 
 ACTIVATIONS = ("tanh", "relu")
@@ -21,11 +22,14 @@ def activation_class(name: str) -> Any:
 
 
 class PPOPolicy:
-    """A deterministic PPO policy: normalise the observation, take the most likely action."""
+    """A deterministic PPO policy: normalise the observation, take the most likely action
+    (for a residual export, the level that action's offset gives)."""
 
     def __init__(self, policy: Any, obs_norm: Mapping[str, Any] | None, name: str,
-                 metadata: Mapping[str, Any]) -> None:
+                 metadata: Mapping[str, Any], residual: ResidualSpec | None = None) -> None:
         self.policy = policy
+        # A residual export's action is an offset from its base schedule's level.
+        self.residual = None if residual is None else ResidualMap(residual)
         self.name = name
         self.metadata = dict(metadata)
         self.obs_dim = int(policy.observation_space.shape[0])
@@ -42,6 +46,8 @@ class PPOPolicy:
             raise ValueError(f"policy {self.name!r} expects {self.obs_dim} observations, the "
                              f"env gives {len(context.observation_names)}: make the env with "
                              "the same history and raw_imu as in training (model.json 'env')")
+        if self.residual is not None:
+            self.residual.reset(context)
 
     def normalize(self, obs: np.ndarray) -> np.ndarray:
         if self._norm is None:
@@ -52,6 +58,8 @@ class PPOPolicy:
 
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> Any:
         action, _ = self.policy.predict(self.normalize(obs), deterministic=True)
+        if self.residual is not None:
+            return self.residual.level(obs, action)
         return int(action) if np.ndim(action) == 0 else np.asarray(action)
 
 

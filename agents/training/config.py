@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from agents.ppo.network import ACTIVATIONS
+from agents.ppo.residual import ResidualSpec
 from washenv.loads import is_test_split
 from washenv.params import CONFIG_DIR, check_range, config_file, read_yaml_mapping
 
@@ -50,6 +51,9 @@ class TrainConfig:
     # episode return, higher is better), "j_v" (J_v summed) or "headline" (the headline
     # score), both lower is better; see SELECTION.
     select_on: str = "return"
+    # Residual PPO (agents.ppo.residual): {base: a schedule spec, span: K}; the network
+    # then picks an offset in -K..K from the base schedule's level. None: the level itself.
+    residual: Mapping[str, Any] | None = None
 
     def __post_init__(self) -> None:
         _check_int("total_timesteps", self.total_timesteps, 1, 10**8)
@@ -74,6 +78,8 @@ class TrainConfig:
         if self.select_on not in SELECTION:
             raise ValueError(f"select_on = {self.select_on!r}: allowed "
                              f"{', '.join(repr(k) for k in SELECTION)}")
+        if self.residual is not None:
+            ResidualSpec.from_mapping(self.residual)  # raises naming residual.<field>
         if self.activation not in ACTIVATIONS:
             raise ValueError(f"activation = {self.activation!r}: allowed {list(ACTIVATIONS)}")
         for key, value in (("env.load", self.env.get("load")),
@@ -84,6 +90,10 @@ class TrainConfig:
                 raise ValueError(f"{key} = {value!r}: a test split (a name or file starting "
                                  "'test') is held out, never trained or selected on")
         check_total_timesteps(self, self.total_timesteps, "total_timesteps")
+
+    @property
+    def residual_spec(self) -> ResidualSpec | None:
+        return None if self.residual is None else ResidualSpec.from_mapping(self.residual)
 
     @property
     def rollout_steps(self) -> int:
@@ -114,6 +124,7 @@ class TrainConfig:
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)
         d["env"], d["ppo"], d["net_arch"] = dict(self.env), dict(self.ppo), list(self.net_arch)
+        d["residual"] = None if self.residual is None else dict(self.residual)
         return d
 
 

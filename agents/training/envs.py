@@ -8,17 +8,22 @@ import signal
 from collections.abc import Callable, Mapping
 from typing import Any
 
+from agents.ppo.residual import ResidualSpec, residual_actions
 
-def make_env(env_kwargs: Mapping[str, Any]) -> Any:
+
+def make_env(env_kwargs: Mapping[str, Any], residual: ResidualSpec | None = None) -> Any:
     """The training env: gym.make's kwargs; no TimeLimit unless the config names one (the
-    env truncates at its profile's end, whatever its control period)."""
+    env truncates at its profile's end, whatever its control period). With ``residual``,
+    its actions are offsets from the base schedule's level (agents.ppo.residual)."""
     import gymnasium as gym
 
-    return gym.make("washenv:washenv/SpinCycle-v0", **{"max_episode_steps": -1,
-                                                        **dict(env_kwargs)})
+    env = gym.make("washenv:washenv/SpinCycle-v0", **{"max_episode_steps": -1,
+                                                       **dict(env_kwargs)})
+    return env if residual is None else residual_actions(env, residual)
 
 
-def make_env_fn(env_kwargs: Mapping[str, Any], rank: int, seed: int) -> Callable[[], Any]:
+def make_env_fn(env_kwargs: Mapping[str, Any], rank: int, seed: int,
+                residual: ResidualSpec | None = None) -> Callable[[], Any]:
     def thunk() -> Any:
         import multiprocessing
 
@@ -27,7 +32,7 @@ def make_env_fn(env_kwargs: Mapping[str, Any], rank: int, seed: int) -> Callable
             # should react (checkpoint, then close the workers).
             signal.signal(signal.SIGINT, signal.SIG_IGN)
 
-        env = make_env(env_kwargs)
+        env = make_env(env_kwargs, residual)
         env.reset(seed=seed + 1000 * rank)
         env.action_space.seed(seed + 1000 * rank)
         return env

@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from agents.ppo.residual import ResidualMap, ResidualSpec
 from agents.training.config import SELECTION
 from agents.training.state import RunState
 from washenv.evaluation.rollout import run_policy_episode
@@ -22,20 +23,27 @@ VALIDATION_SEED = 10_000  # validation episode i runs with seed VALIDATION_SEED 
 
 class TrainingModelPolicy:
     """The SB3 model in training as a washenv Policy: its observations normalised by the
-    training VecNormalize's current statistics, its most likely action."""
+    training VecNormalize's current statistics, its most likely action (for a residual
+    config, the level that action's offset gives, as the exported policy does)."""
 
     name = "validation"
 
-    def __init__(self, model: Any) -> None:
+    def __init__(self, model: Any, residual: ResidualSpec | None = None) -> None:
         self.model = model
         self.venv = model.get_vec_normalize_env()
+        self.residual = None if residual is None else ResidualMap(residual)
 
     def reset(self, seed: int | None, context: PolicyContext) -> None:
-        pass  # an MLP policy carries nothing from one episode to the next
+        # An MLP policy carries nothing from one episode to the next; a residual's base
+        # schedule restarts its speed estimate.
+        if self.residual is not None:
+            self.residual.reset(context)
 
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> int:
         norm = self.venv.normalize_obs(obs) if self.venv is not None else obs
         action, _ = self.model.predict(norm, deterministic=True)
+        if self.residual is not None:
+            return self.residual.level(obs, action)
         return int(action)
 
 
@@ -44,7 +52,7 @@ def validation_row(state: RunState, model: Any, env: Any) -> dict[str, Any]:
     deterministic policy over the validation episodes, run in ``env``."""
     config = state.config
     loads = load_set(config.validation_loads).loads_for(config.validation_episodes, 0)
-    policy = TrainingModelPolicy(model)
+    policy = TrainingModelPolicy(model, config.residual_spec)
     returns, j_v, headline = [], [], []
     for i, load in enumerate(loads):
         outcome = run_policy_episode(env, policy, seed=VALIDATION_SEED + i, load=load)

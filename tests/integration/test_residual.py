@@ -1,0 +1,153 @@
+"""Residual PPO (agents.ppo.residual): offsets from a base schedule's level, the same map
+in training and in the exported policy."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+from _support import TINY_PPO, make_env
+
+pytest.importorskip("stable_baselines3")
+
+from agents.baselines import ScheduleLevel  # noqa: E402
+from agents.ppo import load_ppo_policy  # noqa: E402
+from agents.ppo.residual import ResidualMap, ResidualSpec, residual_actions  # noqa: E402
+from agents.training.config import TrainConfig  # noqa: E402
+from agents.training.run import train  # noqa: E402
+from washenv.policy import PolicyContext  # noqa: E402
+
+BASE = "schedule:4@250,11"
+RAMP = {"ramp": {"start_rpm": 200, "end_rpm": 400, "duration": 6.0}}  # crosses 250 rpm
+
+
+@pytest.mark.parametrize("data, field", [
+    ({"base": "fixed:3", "span": 2}, "residual.base"),
+    ({"base": "schedule:tuned", "span": 2}, "residual.base"),
+    ({"base": "schedule:4@250", "span": 2}, "schedule"),
+    ({"base": BASE, "span": 0}, "residual.span"),
+    ({"base": BASE, "span": 12}, "residual.span"),
+    ({"base": BASE, "span": True}, "residual.span"),
+    ({"base": BASE}, "residual: keys"),
+    ({"base": BASE, "span": 2, "scale": 1}, "residual: keys"),
+    ({"base": BASE, "span": 2, "zero_logit": -1.0}, "residual.zero_logit"),
+    ({"base": BASE, "span": 2, "zero_logit": 21}, "residual.zero_logit"),
+    ({"base": BASE, "span": 2, "zero_logit": "high"}, "residual.zero_logit"),
+    ("schedule:0@300,11", "residual = "),
+])
+def test_a_bad_residual_is_refused_naming_the_field(data, field):
+    with pytest.raises(ValueError, match=field):
+        ResidualSpec.from_mapping(data)
+    with pytest.raises(ValueError, match=field):
+        TrainConfig(name="x", residual=data)
+
+
+def test_the_zero_offset_is_the_base_schedule_bit_for_bit():
+    spec = ResidualSpec(BASE, 3)
+    wrapped = residual_actions(make_env(config="rl", profile=RAMP), spec)
+    plain = make_env(config="rl", profile=RAMP)
+    schedule = ScheduleLevel.from_spec(BASE)
+    a, _ = wrapped.reset(seed=5)
+    b, _ = plain.reset(seed=5)
+    schedule.reset(None, PolicyContext.from_env(plain))
+    levels, done = [], False
+    while not done:
+        np.testing.assert_array_equal(a, b)
+        levels.append(int(schedule.act(b, {})))
+        a, ra, term, trunc, _ = wrapped.step(spec.span)  # offset 0
+        b, rb, term_b, trunc_b, _ = plain.step(levels[-1])
+        assert ra == rb and (term, trunc) == (term_b, trunc_b)
+        done = term or trunc
+    assert {4, 11} <= set(levels)  # the base switched inside the episode
+    with pytest.raises(ValueError, match=r"residual action 7: must be an integer in \[0, 6\]"):
+        wrapped.reset(seed=5)
+        wrapped.step(7)
+    wrapped.close()
+    plain.close()
+
+
+def test_offsets_move_the_level_and_clip_at_the_table_ends():
+    env = make_env(config="rl", profile=RAMP)
+    context = PolicyContext.from_env(env)
+    rpm = context.index("drum_rpm")
+    mapping = ResidualMap(ResidualSpec(BASE, 3))
+
+    def levels(speed: float) -> list[int]:
+        out = []
+        for action in range(7):
+            mapping.reset(context)  # no speed history: no latency lead
+            obs = np.zeros(len(context.observation_names), dtype=np.float32)
+            obs[rpm] = speed / 1000.0
+            out.append(mapping.level(obs, np.int64(action)))
+        return out
+
+    assert levels(220.0) == [1, 2, 3, 4, 5, 6, 7]
+    assert levels(300.0) == [8, 9, 10, 11, 11, 11, 11]
+    env.close()
+
+
+def test_a_residual_run_exports_a_policy_that_acts_as_in_training(tmp_path: Path):
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    from agents.training.envs import make_env_fn
+
+    tiny = TrainConfig.from_yaml(TINY_PPO)
+    config = TrainConfig(**{**tiny.__dict__, "residual": {"base": BASE, "span": 2}})
+    out = tmp_path / "seed0"
+    assert train(config, 0, out, progress=False)["finished"]
+    meta = json.loads((out / "final" / "model.json").read_text())
+    assert meta["residual"] == {"base": BASE, "span": 2}
+    assert meta["action_space"] == {"type": "Discrete", "n": 5}
+    policy = load_ppo_policy(out / "final", trust_model=False, name="ppo:final")
+    model = PPO.load(str(out / "checkpoint.zip"), device="cpu")
+    venv = VecNormalize.load(str(out / "checkpoint_vecnormalize.pkl"),
+                             DummyVecEnv([make_env_fn(config.env, 0, 0, config.residual_spec)]))
+    env = make_env(**config.env)
+    obs, _ = env.reset(seed=1)
+    context = PolicyContext.from_env(env)
+    policy.reset(1, context)
+    mapping = ResidualMap(config.residual_spec)
+    mapping.reset(context)
+    got, expected, done = [], [], False
+    while not done:
+        offset, _ = model.predict(venv.normalize_obs(obs), deterministic=True)
+        expected.append(mapping.level(obs, offset))
+        got.append(policy.act(obs, {}))
+        obs, _, term, trunc, _ = env.step(got[-1])
+        done = term or trunc
+    assert got == expected and all(0 <= lv <= 11 for lv in got)
+    venv.close()
+    env.close()
+    # A model.json whose action space does not fit its span is refused, naming both.
+    bad = tmp_path / "bad"
+    shutil.copytree(out / "final", bad)
+    meta["residual"]["span"] = 3
+    (bad / "model.json").write_text(json.dumps(meta))
+    with pytest.raises(ValueError, match=r"residual.span = 3 needs action_space "
+                                         r"Discrete\(n=7\)"):
+        load_ppo_policy(bad, trust_model=False, name="ppo:bad")
+
+
+def test_the_zero_logit_makes_the_base_the_untrained_policys_choice():
+    from stable_baselines3 import PPO
+
+    spec = ResidualSpec(BASE, 3, zero_logit=2.0)
+    env = residual_actions(make_env(config="rl", profile=RAMP), spec)
+    rng = np.random.default_rng(0)
+    obs = rng.normal(size=(300, env.observation_space.shape[0])).astype(np.float32)
+    model = PPO("MlpPolicy", env, seed=0, device="cpu", n_steps=64, batch_size=32)
+    before, _ = model.predict(obs, deterministic=True)
+    spec.favour_zero_offset(model.policy)
+    after, _ = model.predict(obs, deterministic=True)
+    assert set(before.tolist()) != {3} and set(after.tolist()) == {3}
+    import torch
+
+    with torch.no_grad():
+        p0 = model.policy.get_distribution(torch.as_tensor(obs)).distribution.probs[:, 3]
+    # e^2 / (e^2 + 6) = 0.552 with the head's other logits near zero
+    assert 0.50 < float(p0.min()) and float(p0.max()) < 0.60
+    env.close()
