@@ -1,0 +1,36 @@
+# PPO minimising the headline score as a residual policy around schedule:tuned
+# (agents/ppo/residual.py): everything as configs/ppo/headline.yaml, but the network picks
+# an offset in -3..+3 from the level of schedule:4@250,11 (schedule:tuned's spec, tuned on
+# validation), clipped to 0..11. zero_logit 2 adds 2 to the zero offset's initial logit, so
+# the untrained policy is the schedule and samples off it on 45 % of steps.
+# Validation headline of best/ (seed 0): 0.4467, its base 0.4465 in this timing; plain
+# PPO's shipped seeds 0.4506-0.4531 (docs/results/ppo-headline-trials.md).
+# 102,400 steps: about 9 min a seed on 2 cores.
+env:
+  config: rl
+  load: train
+  reward: headline
+total_timesteps: 102400   # 171 whole-profile episodes, 50 rollouts
+n_envs: 2
+normalize_obs: true
+normalize_reward: true
+net_arch: [64, 64]
+activation: tanh
+ppo:
+  learning_rate: 0.0003
+  n_steps: 1024         # per env: 2048 samples (about 3.4 episodes) per update
+  batch_size: 256
+  n_epochs: 10
+  gamma: 0.95           # a 20-step (2 s) horizon: validation headline 0.461 at 41k steps against 0.535 with 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.001       # 0.01 kept the policy hedging between levels
+validation_loads: validation
+validation_episodes: 8  # all of them
+validation_every: 20480  # every 10 rollouts
+checkpoint_every: 10240
+select_on: headline      # best/ = the lowest validation headline score
+residual:
+  base: "schedule:4@250,11"   # schedule:tuned (configs/baselines/schedule-tuned.yaml)
+  span: 3
+  zero_logit: 2.0
