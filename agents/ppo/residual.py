@@ -5,8 +5,9 @@ al., arXiv:1812.06298).
 The base is a speed schedule (:class:`agents.baselines.ScheduleLevel`, latency
 compensation included), e.g. ``schedule:tuned``'s spec. Action ``a`` in ``0 .. 2*span``
 is the offset ``a - span``, and the level sent to the dampers is ``clip(base + offset,
-0, 11)``. An untrained network therefore already behaves like the schedule give or take
-``span`` levels, and what it learns is where and for which load to leave it.
+0, 11)``. An untrained network therefore behaves like the schedule give or take
+``span`` levels (exactly like it, with ``zero_logit``), and what it learns is where and
+for which load to leave it.
 
 One :class:`ResidualMap` serves training (:class:`ResidualActions`, the gym wrapper the
 vectorised env steps) and evaluation (the exported policy, :mod:`agents.ppo.network`):
