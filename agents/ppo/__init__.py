@@ -21,10 +21,10 @@ The modules, lowest first (none imports torch before a model is built or loaded)
 """
 
 from agents.ppo.export import export_weights, replace_dir
-from agents.ppo.format import FORMAT, METADATA, WEIGHTS, read_metadata
+from agents.ppo.format import FORMAT, FORMAT_RESIDUAL, METADATA, WEIGHTS, read_metadata
 from agents.ppo.load import load_ppo_policy, load_weights_policy
 from agents.ppo.network import ACTIVATIONS, PPOPolicy, SB3Policy, activation_class
 
-__all__ = ["ACTIVATIONS", "FORMAT", "METADATA", "WEIGHTS", "PPOPolicy", "SB3Policy",
-           "activation_class", "export_weights", "load_ppo_policy", "load_weights_policy",
-           "read_metadata", "replace_dir"]
+__all__ = ["ACTIVATIONS", "FORMAT", "FORMAT_RESIDUAL", "METADATA", "WEIGHTS", "PPOPolicy",
+           "SB3Policy", "activation_class", "export_weights", "load_ppo_policy",
+           "load_weights_policy", "read_metadata", "replace_dir"]

@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from agents.ppo.format import FORMAT, METADATA, WEIGHTS
+from agents.ppo.format import FORMAT, FORMAT_RESIDUAL, METADATA, WEIGHTS
 from agents.ppo.network import ACTIVATIONS, activation_class
 
 
@@ -36,8 +36,9 @@ def export_weights(model: Any, where: Path, metadata: Mapping[str, Any]) -> None
         obs_norm = {"mean": venv.obs_rms.mean.tolist(), "var": venv.obs_rms.var.tolist(),
                     "clip": float(venv.clip_obs), "epsilon": float(venv.epsilon)}
     activation = next(a for a in ACTIVATIONS if activation_class(a) is policy.activation_fn)
+    residual = metadata.get("config", {}).get("residual")
     meta = {
-        "format": FORMAT,
+        "format": FORMAT if residual is None else FORMAT_RESIDUAL,
         "observation_dim": int(model.observation_space.shape[0]),
         "observation_bounds": [float(model.observation_space.low.min()),
                                float(model.observation_space.high.max())],
@@ -48,7 +49,7 @@ def export_weights(model: Any, where: Path, metadata: Mapping[str, Any]) -> None
         "obs_normalization": obs_norm,
         "env": dict(metadata.get("config", {}).get("env", {})),
         # The base schedule and span of a residual policy (agents.ppo.residual), or None.
-        "residual": metadata.get("config", {}).get("residual"),
+        "residual": residual,
         "versions": {"stable_baselines3": stable_baselines3.__version__,
                      "torch": torch.__version__.split("+")[0], "washenv": washenv.__version__,
                      "gymnasium": gym.__version__},

@@ -14,6 +14,10 @@ from agents.ppo.network import ACTIVATIONS
 from agents.ppo.residual import ResidualSpec
 
 FORMAT = "washenv-ppo-weights/1"
+# A residual export's actions are offsets, not levels: a reader that knows only /1 must
+# refuse it rather than send the offsets to the dampers as levels.
+FORMAT_RESIDUAL = "washenv-ppo-weights/2"
+FORMATS = (FORMAT, FORMAT_RESIDUAL)
 WEIGHTS = "policy.pt"
 METADATA = "model.json"
 
@@ -29,8 +33,8 @@ def read_metadata(path: Path) -> dict[str, Any]:
         meta = json.loads(path.read_text())
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise ValueError(f"{path}: not a readable JSON file ({exc})") from None
-    if not isinstance(meta, dict) or meta.get("format") != FORMAT:
-        raise ValueError(f"{path}: field 'format' must be {FORMAT!r}")
+    if not isinstance(meta, dict) or meta.get("format") not in FORMATS:
+        raise ValueError(f"{path}: field 'format' must be one of {list(FORMATS)}")
     dim = _field(meta, "observation_dim", int, path)
     if not 1 <= dim <= 100_000:
         raise ValueError(f"{path}: observation_dim = {dim}: must be in [1, 100000]")
@@ -70,6 +74,9 @@ def read_metadata(path: Path) -> dict[str, Any]:
             if not isinstance(norm.get(key), int | float) or not norm[key] > 0:
                 raise ValueError(f"{path}: obs_normalization.{key} must be a positive number")
     residual = meta.get("residual")
+    if (residual is not None) != (meta["format"] == FORMAT_RESIDUAL):
+        raise ValueError(f"{path}: format {meta['format']!r} with residual = {residual!r}: "
+                         f"a residual export is {FORMAT_RESIDUAL!r}, any other {FORMAT!r}")
     if residual is not None:
         try:
             spec = ResidualSpec.from_mapping(residual)
@@ -78,5 +85,9 @@ def read_metadata(path: Path) -> dict[str, Any]:
         if action != {"type": "Discrete", "n": spec.n_actions}:
             raise ValueError(f"{path}: residual.span = {spec.span} needs action_space "
                              f"Discrete(n={spec.n_actions}), not {action!r}")
+        env = meta.get("env")
+        if isinstance(env, Mapping) and env.get("per_side"):
+            raise ValueError(f"{path}: residual with env.per_side: the base schedule "
+                             "commands one level for both dampers")
     meta["observation_bounds"] = [float(lo), float(hi)]
     return meta

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from agents.ppo.residual import ResidualMap, ResidualSpec
+from washenv.params import N_LEVELS
 from washenv.policy import PolicyContext
 
 ACTIVATIONS = ("tanh", "relu")
@@ -48,6 +49,17 @@ class PPOPolicy:
                              "the same history and raw_imu as in training (model.json 'env')")
         if self.residual is not None:
             self.residual.reset(context)
+            return
+        # Without its residual map, a model with offset actions would send them to the
+        # dampers as levels: the action space must be the env's.
+        space = self.policy.action_space
+        n = np.atleast_1d(getattr(space, "nvec", getattr(space, "n", 0))).tolist()
+        levels = [N_LEVELS, N_LEVELS] if context.per_side else [N_LEVELS]
+        if n != levels:
+            raise ValueError(f"policy {self.name!r} picks among {n} actions, the env's levels "
+                             f"are {levels}: a residual run's model loads from its export "
+                             "(model.json records the residual), not from its SB3 archive; "
+                             "otherwise make the env with per_side as in training")
 
     def normalize(self, obs: np.ndarray) -> np.ndarray:
         if self._norm is None:

@@ -6,8 +6,8 @@ The base is a speed schedule (:class:`agents.baselines.ScheduleLevel`, latency
 compensation included), e.g. ``schedule:tuned``'s spec. Action ``a`` in ``0 .. 2*span``
 is the offset ``a - span``, and the level sent to the dampers is ``clip(base + offset,
 0, 11)``. An untrained network therefore behaves like the schedule give or take
-``span`` levels (exactly like it, with ``zero_logit``), and what it learns is where and
-for which load to leave it.
+``span`` levels (exactly like it with a ``zero_logit`` of 1 or more), and what it learns
+is where and for which load to leave it.
 
 One :class:`ResidualMap` serves training (:class:`ResidualActions`, the gym wrapper the
 vectorised env steps) and evaluation (the exported policy, :mod:`agents.ppo.network`):
@@ -54,7 +54,10 @@ class ResidualSpec:
             raise ValueError(f"residual.base = {self.base!r}: must be an explicit schedule "
                              f"spec (not 'schedule:tuned', so that a model keeps its base "
                              f"when the tuned file changes); {SCHEDULE_GRAMMAR}")
-        parse_schedule(self.base)  # a malformed spec raises, naming the grammar
+        try:
+            parse_schedule(self.base)
+        except ValueError as exc:
+            raise ValueError(f"residual.base = {self.base!r}: {exc}") from None
         if isinstance(self.span, bool) or not isinstance(self.span, int) \
                 or not 1 <= self.span <= N_LEVELS - 1:
             raise ValueError(f"residual.span = {self.span!r}: must be an integer in "
@@ -74,7 +77,8 @@ class ResidualSpec:
             raise ValueError(f"residual = {data!r}: must be a mapping with keys "
                              f"{list(RESIDUAL_KEYS)}")
         if not set(RESIDUAL_KEYS) <= set(data) <= set(RESIDUAL_KEYS + RESIDUAL_OPTIONAL):
-            raise ValueError(f"residual: keys {sorted(data)}; must be {list(RESIDUAL_KEYS)}, "
+            raise ValueError(f"residual: keys {sorted(map(str, data))}; must be "
+                             f"{list(RESIDUAL_KEYS)}, "
                              f"optionally {list(RESIDUAL_OPTIONAL)}")
         return cls(base=data["base"], span=data["span"],
                    zero_logit=data.get("zero_logit", 0.0))

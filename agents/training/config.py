@@ -51,8 +51,9 @@ class TrainConfig:
     # episode return, higher is better), "j_v" (J_v summed) or "headline" (the headline
     # score), both lower is better; see SELECTION.
     select_on: str = "return"
-    # Residual PPO (agents.ppo.residual): {base: a schedule spec, span: K}; the network
-    # then picks an offset in -K..K from the base schedule's level. None: the level itself.
+    # Residual PPO (agents.ppo.residual): {base: a schedule spec, span: K, zero_logit: B};
+    # the network then picks an offset in -K..K from the base schedule's level, the zero
+    # offset favoured by B at the start. None: the network picks the level itself.
     residual: Mapping[str, Any] | None = None
 
     def __post_init__(self) -> None:
@@ -80,6 +81,9 @@ class TrainConfig:
                              f"{', '.join(repr(k) for k in SELECTION)}")
         if self.residual is not None:
             ResidualSpec.from_mapping(self.residual)  # raises naming residual.<field>
+            if self.env.get("per_side"):
+                raise ValueError("residual with env.per_side: the base schedule commands "
+                                 "one level for both dampers")
         if self.activation not in ACTIVATIONS:
             raise ValueError(f"activation = {self.activation!r}: allowed {list(ACTIVATIONS)}")
         for key, value in (("env.load", self.env.get("load")),

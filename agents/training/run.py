@@ -69,6 +69,8 @@ def train(config: TrainConfig, seed: int, out: Path, *, resume: bool = False,
     checkpoint = out / "checkpoint.zip"
     if resume and not checkpoint.exists():
         raise ValueError(f"--resume: no checkpoint in {out}")
+    if resume:
+        check_resumed_config(out, config)
     if not resume and out.exists() and any(out.iterdir()):
         raise ValueError(f"--out {out}: exists and is not empty; pass --resume to continue "
                          "or choose another directory")
@@ -145,6 +147,27 @@ def train(config: TrainConfig, seed: int, out: Path, *, resume: bool = False,
     finally:
         pids_file.unlink(missing_ok=True)
         vec.close()
+
+
+def check_resumed_config(out: Path, config: TrainConfig) -> None:
+    """A resumed run must go on under the config it started with (its total aside): a
+    changed base schedule or reward would otherwise continue silently from weights
+    trained for another task. Keys a run.json predates count as their defaults."""
+    import json
+
+    try:
+        previous = json.loads((out / "run.json").read_text())["config"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return  # load_checkpoint names an unreadable run.json
+    now = config.to_dict()
+    if not isinstance(previous, dict):
+        return
+    changed = sorted(k for k in now if k != "total_timesteps"
+                     and previous.get(k, TrainConfig.__dataclass_fields__[k].default) != now[k])
+    if changed:
+        raise ValueError(f"--resume: the config differs from the run's in {changed} "
+                         f"({out / 'run.json'}); resume with the config the run started "
+                         "with, or train afresh in another directory")
 
 
 def run_dir(base: Path, config: TrainConfig, seed: int) -> Path:

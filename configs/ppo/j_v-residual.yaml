@@ -2,7 +2,7 @@
 # paper's timing) as a residual policy (agents/ppo/residual.py): the network picks an offset
 # in -3..+3 from the level of schedule:4@250,11, clipped to 0..11. That base has the lowest
 # validation J_v summed of every baseline and schedule tried: 3.383, against the rule's
-# 3.447; lower on each of the 8 validation loads. zero_logit 2 makes the untrained policy
+# 3.447; lower than the rule's on each of the 8 validation loads. zero_logit 2 makes the untrained policy
 # the base. 100,352 steps: about 15-25 min a seed on 2 cores.
 env:
   config: paper

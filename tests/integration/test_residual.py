@@ -14,7 +14,7 @@ from _support import TINY_PPO, make_env
 pytest.importorskip("stable_baselines3")
 
 from agents.baselines import ScheduleLevel  # noqa: E402
-from agents.ppo import load_ppo_policy  # noqa: E402
+from agents.ppo import FORMAT, FORMAT_RESIDUAL, load_ppo_policy  # noqa: E402
 from agents.ppo.residual import ResidualMap, ResidualSpec, residual_actions  # noqa: E402
 from agents.training.config import TrainConfig  # noqa: E402
 from agents.training.run import train  # noqa: E402
@@ -27,7 +27,7 @@ RAMP = {"ramp": {"start_rpm": 200, "end_rpm": 400, "duration": 6.0}}  # crosses 
 @pytest.mark.parametrize("data, field", [
     ({"base": "fixed:3", "span": 2}, "residual.base"),
     ({"base": "schedule:tuned", "span": 2}, "residual.base"),
-    ({"base": "schedule:4@250", "span": 2}, "schedule"),
+    ({"base": "schedule:4@250", "span": 2}, "residual.base = 'schedule:4@250': schedule"),
     ({"base": BASE, "span": 0}, "residual.span"),
     ({"base": BASE, "span": 12}, "residual.span"),
     ({"base": BASE, "span": True}, "residual.span"),
@@ -43,6 +43,11 @@ def test_a_bad_residual_is_refused_naming_the_field(data, field):
         ResidualSpec.from_mapping(data)
     with pytest.raises(ValueError, match=field):
         TrainConfig(name="x", residual=data)
+
+
+def test_a_residual_with_per_side_dampers_is_refused():
+    with pytest.raises(ValueError, match="residual with env.per_side"):
+        TrainConfig(name="x", env={"per_side": True}, residual={"base": BASE, "span": 2})
 
 
 def test_the_zero_offset_is_the_base_schedule_bit_for_bit():
@@ -123,13 +128,39 @@ def test_a_residual_run_exports_a_policy_that_acts_as_in_training(tmp_path: Path
     venv.close()
     env.close()
     # A model.json whose action space does not fit its span is refused, naming both.
+    assert meta["format"] == FORMAT_RESIDUAL
     bad = tmp_path / "bad"
     shutil.copytree(out / "final", bad)
-    meta["residual"]["span"] = 3
-    (bad / "model.json").write_text(json.dumps(meta))
-    with pytest.raises(ValueError, match=r"residual.span = 3 needs action_space "
-                                         r"Discrete\(n=7\)"):
-        load_ppo_policy(bad, trust_model=False, name="ppo:bad")
+
+    def refused(changes: dict, match: str) -> None:
+        (bad / "model.json").write_text(json.dumps({**meta, **changes}))
+        with pytest.raises(ValueError, match=match):
+            load_ppo_policy(bad, trust_model=False, name="ppo:bad")
+
+    refused({"residual": {"base": BASE, "span": 3}},
+            r"residual.span = 3 needs action_space Discrete\(n=7\)")
+    # A reader of format /1 would take the offsets for levels: /1 with a residual, or /2
+    # without one, is refused.
+    refused({"format": FORMAT}, "a residual export is 'washenv-ppo-weights/2'")
+    refused({"residual": None}, "a residual export is 'washenv-ppo-weights/2'")
+    # Stripped of its residual, the model's 5 offsets are not the env's 12 levels: it
+    # loads as format /1 and is refused when an episode starts.
+    (bad / "model.json").write_text(json.dumps({**meta, "format": FORMAT, "residual": None}))
+    stripped = load_ppo_policy(bad, trust_model=False, name="ppo:bad")
+    with pytest.raises(ValueError, match=r"picks among \[5\] actions, the env's levels are "
+                                         r"\[12\]"):
+        stripped.reset(0, context)
+    # So is the run's SB3 archive, which does not record the residual.
+    archive = load_ppo_policy(out / "checkpoint.zip", trust_model=True, name="ppo:zip")
+    with pytest.raises(ValueError, match="loads from its export"):
+        archive.reset(0, context)
+    # A resumed run keeps its base: another base is refused before anything is written.
+    other = TrainConfig(**{**config.__dict__, "residual": {"base": "schedule:2@300,11",
+                                                           "span": 2}})
+    before = (out / "run.json").read_bytes()
+    with pytest.raises(ValueError, match=r"the config differs from the run's in \['residual'\]"):
+        train(other, 0, out, resume=True, total_timesteps=256, progress=False)
+    assert (out / "run.json").read_bytes() == before
 
 
 def test_the_zero_logit_makes_the_base_the_untrained_policys_choice():

@@ -106,6 +106,10 @@ def test_a_stream_layout_that_cannot_be_verified_is_not_used() -> None:
         assert not capi._answers_in_place(api, h, bodies, expected, status,
                                           ctypes.addressof(stale), qdot_offset)
         assert capi._answers_in_place(api, h, bodies, expected, status, stream, qdot_offset)
+        # The layout is the first candidate that passes, the ones before it failed.
+        passing = [c for c in candidates if capi._answers_in_place(
+            api, h, bodies, expected, status, status + c, qdot_offset)]
+        assert passing[0] == taken
         # No such body: no state to find, so no layout (the loop keeps the processed path).
         assert capi.stream_layout(h, (plant.ids.cabinet, 999), table).tolist() == [0, 0, 0]
         assert capi.stream_layout(h, (999,), table).tolist() == [0, 0, 0]
