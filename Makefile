@@ -35,8 +35,8 @@ ci: lint typecheck test
 wheel-smoke:
 	PYTHON=$(PYTHON) bash .ci/wheel-smoke
 
-# The shipped PPO models' training runs (issue 16): 5 seeds of headline, j_v and their
-# residual versions, 3 of j_omega, one after another, into $(RUNS)/CONFIG/seedN. Safe to
+# The shipped PPO models' training runs (issue 16): 5 seeds of headline, j_v and
+# headline-residual, 3 of j_omega, one after another, into $(RUNS)/CONFIG/seedN. Safe to
 # rerun: a run with a checkpoint is resumed (a finished one returns at once); one killed before its first
 # checkpoint starts again. Run it in the background:
 #   nohup make train-all > train-all.log 2>&1 &
@@ -44,7 +44,7 @@ wheel-smoke:
 RUNS ?= runs/honest
 train-all: $(STAMP)
 	set -e; for spec in headline:0,1,2,3,4 j_v:0,1,2,3,4 j_omega:0,1,2 \
-	    headline-residual:0,1,2,3,4 j_v-residual:0,1,2,3,4; do \
+	    headline-residual:0,1,2,3,4; do \
 	  config=$${spec%%:*}; \
 	  for seed in $$(echo $${spec#*:} | tr , ' '); do \
 	    dir=$(RUNS)/$$config/seed$$seed; \
