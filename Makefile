@@ -36,9 +36,9 @@ wheel-smoke:
 	PYTHON=$(PYTHON) bash .ci/wheel-smoke
 
 # The shipped PPO models' training runs (issue 16): 5 seeds of headline, j_v and
-# headline-residual, 3 of j_omega, one after another, into $(RUNS)/CONFIG/seedN. Safe to
-# rerun: a run with a checkpoint is resumed (a finished one returns at once); one killed before its first
-# checkpoint starts again. Run it in the background:
+# headline-residual, 3 of j_omega, one after another, into $(RUNS)/CONFIG/seedN. Safe
+# to rerun: a run with a checkpoint is resumed (a finished one returns at once); one
+# killed before its first checkpoint starts again. Run it in the background:
 #   nohup make train-all > train-all.log 2>&1 &
 # then `washenv ship` each run's best export into models/.
 RUNS ?= runs/honest
