@@ -1,11 +1,12 @@
 # PPO minimising the headline score as a residual policy around schedule:tuned
 # (agents/ppo/residual.py): configs/ppo/headline.yaml with 102,400 steps (not 153,600)
 # and a residual: the network picks an offset in -3..+3 from the level of
-# schedule:4@250,11 (schedule:tuned's spec, tuned on validation), clipped to 0..11. zero_logit 2 adds 2 to the zero offset's initial logit, so
-# the untrained policy is the schedule and samples off it on 45 % of steps.
-# Validation headline of best/ (seed 0): 0.4467, its base 0.4465 in this timing; plain
-# PPO's shipped seeds 0.4506-0.4531 (docs/results/ppo-headline-trials.md).
-# 102,400 steps: about 9 min a seed on 2 cores.
+# schedule:4@250,11 (schedule:tuned's spec, tuned on validation), clipped to 0..11.
+# zero_logit 2 adds 2 to the zero offset's initial logit, so the untrained policy is the
+# schedule and samples off it on 45 % of steps.
+# Validation headline of best/, 5 seeds: 0.4443-0.4467 (mean 0.4460), its base 0.4465 in
+# this timing; plain PPO's shipped seeds 0.4506-0.4531 (docs/results/ppo-headline-trials.md).
+# 102,400 steps: 9-12 min a seed on 2 cores.
 env:
   config: rl
   load: train
