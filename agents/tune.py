@@ -7,8 +7,9 @@ provenance and read back by :mod:`agents.registry`:
   machine, W = (95th percentile of the positive G values) / 11, so that the uncontrolled
   machine's G spans all 12 levels (:func:`calibrate_rule_bin_width`);
 - ``fixed:best``: the fixed level (``fixed:0`` .. ``fixed:11``) with the lowest score;
-- ``schedule:tuned``: the speed schedule (:func:`candidates_schedule`) with the lowest
-  score.
+- ``schedule:tuned``: the speed schedule with the lowest score, coarse to fine: the grid
+  of :func:`candidates_schedule`, then the neighbourhood of its winner
+  (:func:`candidates_schedule_refined`) on the same episodes.
 
 Score of a candidate: the mean of the criterion column (``headline``, lower is better)
 over its episodes; a candidate with any unstable episode is disqualified. Selection reads
@@ -80,6 +81,33 @@ def candidates_schedule() -> list[str]:
         specs.append(f"schedule:11@{b},0")
     canonical = [ScheduleLevel.from_spec(s).name for s in specs]  # validates every one
     return list(dict.fromkeys(canonical))
+
+
+REFINE_LEVEL_STEP = 2      # stiff levels tried around the coarse winner's: L-2 .. L+2
+REFINE_RPM = (-40, 40, 10)  # breakpoints tried around its breakpoint: B-40 .. B+40, 10 apart
+
+
+def candidates_schedule_refined(winner: str) -> list[str]:
+    """The second stage around the coarse grid's winner, when it is a two-piece schedule
+    ``L@B,S``: stiff levels L-2..L+2 (within the table), breakpoints B-40..B+40 rpm in
+    steps of 10 (above 0), the same soft level S; the coarse candidates excluded. The
+    coarse grid steps 50 rpm; on validation a breakpoint 20 rpm later than its winner
+    scored 0.0014 lower, as much as every learned policy's margin over it. Any other
+    winner: no refinement (an empty list)."""
+    levels, breaks = ScheduleLevel.from_spec(winner).levels, \
+        ScheduleLevel.from_spec(winner).breakpoints_rpm
+    if len(levels) != 2:
+        return []
+    stiff, soft = levels
+    lo, hi, step = REFINE_RPM
+    specs = [f"schedule:{lv}@{breaks[0] + d:g},{soft}"
+             for lv in range(max(0, stiff - REFINE_LEVEL_STEP),
+                             min(N_LEVELS - 1, stiff + REFINE_LEVEL_STEP) + 1)
+             if lv != soft
+             for d in range(lo, hi + 1, step) if breaks[0] + d > 0]
+    coarse = set(candidates_schedule())
+    canonical = [ScheduleLevel.from_spec(s).name for s in specs]
+    return [s for s in dict.fromkeys(canonical) if s not in coarse]
 
 
 # ---------------------------------------------------------------- the rule's bin width
@@ -197,14 +225,20 @@ def atomic_write_yaml(path: Path, data: Mapping[str, Any], header: str = "") -> 
 
 def _harness_evaluate(workers: int, env_kwargs: Mapping[str, Any],
                       results_dir: Path | None) -> EvaluateFn:
+    calls = 0
+
     def run(policies: Sequence[str], split: str, seed: int) -> list[dict[str, Any]]:
         from washenv.evaluation.harness import evaluate
         from washenv.evaluation.jobs import EvalConfig
 
+        nonlocal calls
+        calls += 1
         cfg = EvalConfig(policies=tuple(policies), loads=split, seed=seed,
                          env_kwargs=dict(env_kwargs), workers=workers, trace_seeds=0)
         if results_dir is not None:
-            return evaluate(cfg, Path(results_dir), overwrite=True)
+            # The refinement stage keeps its own run beside the grid's, not over it.
+            where = Path(results_dir) if calls == 1 else Path(results_dir) / f"stage{calls}"
+            return evaluate(cfg, where, overwrite=True)
         with tempfile.TemporaryDirectory(prefix="washenv-tune-") as tmp:
             return evaluate(cfg, Path(tmp) / "eval", overwrite=True)
 
@@ -247,6 +281,10 @@ def tune_baselines(split: str = "validation", seed: int = 0,
     sched_scores = score_candidates(rows, sched, criterion)
     rule_scores = score_candidates(rows, rule_cands, criterion)
     best_fixed = select(fixed_scores)
+    # Coarse to fine: the grid's winner, then its neighbourhood on the same episodes.
+    refined = candidates_schedule_refined(select(sched_scores))
+    if refined:
+        sched_scores.update(score_candidates(run(refined, split, seed), refined, criterion))
     best_sched = select(sched_scores)
     choices: dict[str, Any] = {
         "rule:calibrated": width,

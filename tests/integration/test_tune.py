@@ -98,8 +98,11 @@ def test_tune_baselines_writes_three_files_with_provenance(tmp_path):
     w = float(f"{95.05 / 11:.6g}")
     assert choices == {"rule:calibrated": w, "fixed:best": 3,
                        "schedule:tuned": "2@350,11"}
-    assert len(calls) == 1 and calls[0][1:] == ("validation", 0)
+    # The grid, then the neighbourhood of its winner on the same split and seed.
+    refined = tune.candidates_schedule_refined("schedule:2@350,11")
+    assert len(calls) == 2 and calls[0][1:] == calls[1][1:] == ("validation", 0)
     assert set(calls[0][0]) >= set(tune.candidates_fixed()) | set(tune.candidates_schedule())
+    assert list(calls[1][0]) == refined
     assert sorted(p.name for p in tmp_path.iterdir()) == [
         "fixed-best.yaml", "rule-calibrated.yaml", "schedule-tuned.yaml"]  # no temp left
     files = {p.stem: yaml.safe_load(p.read_text()) for p in tmp_path.iterdir()}
@@ -116,7 +119,7 @@ def test_tune_baselines_writes_three_files_with_provenance(tmp_path):
     assert list(fixed_scores) == tune.candidates_fixed()
     assert fixed_scores["fixed:0"] is None  # an unstable episode disqualifies
     assert fixed_scores["fixed:3"] == pytest.approx(1.035)
-    assert list(files["schedule-tuned"]["scores"]) == tune.candidates_schedule()
+    assert list(files["schedule-tuned"]["scores"]) == tune.candidates_schedule() + refined
     assert set(files["rule-calibrated"]["scores"]) == {f"rule:bin={w:g}", "rule"}
 
     # the registry reads what tune wrote
@@ -125,6 +128,27 @@ def test_tune_baselines_writes_three_files_with_provenance(tmp_path):
         assert make_policy("fixed:best").level == 3
         assert make_policy("rule:calibrated").bin_width == w
         assert make_policy("schedule:tuned").breakpoints_rpm == (350.0,)
+
+
+def test_the_refinement_stage_steps_10_rpm_around_the_grids_winner_and_can_win(tmp_path):
+    refined = tune.candidates_schedule_refined("schedule:4@250,11")
+    assert {"schedule:4@270,11", "schedule:6@210,11", "schedule:2@290,11"} <= set(refined)
+    assert not set(refined) & set(tune.candidates_schedule())  # the grid's are not rerun
+    assert len(refined) == 5 * 9 - 2  # 5 stiff levels x 9 breakpoints, less 2@250 and 4@250
+    assert tune.candidates_schedule_refined("schedule:11@220,0@350,11") == []
+    assert all(lv <= 11 for s in tune.candidates_schedule_refined("schedule:10@250,11")
+               for lv in ScheduleLevel.from_spec(s).levels)
+
+    def evaluate_fn(policies, split, seed):
+        rows = _fake_rows(policies, split, seed)
+        for r in rows:  # a refined neighbour of the grid's winner is better still
+            if r["policy"] == "schedule:1@370,11":
+                r["headline"] = 0.6
+        return rows
+
+    choices = tune.tune_baselines(out_dir=tmp_path, evaluate_fn=evaluate_fn,
+                                  collect_g_fn=_fake_g)
+    assert choices["schedule:tuned"] == "1@370,11"
 
 
 def test_tune_baselines_accepts_any_criterion_column_and_names_a_missing_one(tmp_path):
