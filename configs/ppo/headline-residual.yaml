@@ -1,7 +1,8 @@
 # PPO minimising the headline score as a residual policy around schedule:tuned
 # (agents/ppo/residual.py): configs/ppo/headline.yaml with 102,400 steps (not 153,600)
 # and a residual: the network picks an offset in -3..+3 from the level of
-# schedule:4@250,11 (schedule:tuned's spec, tuned on validation), clipped to 0..11.
+# schedule:4@250,11 (the 50-rpm tuning grid's winner on validation: schedule:tuned before
+# its fine stage, now 2@270,11), clipped to 0..11.
 # zero_logit 2 adds 2 to the zero offset's initial logit, so the untrained policy is the
 # schedule and samples off it on 45 % of steps.
 # Validation headline of best/, 5 seeds: 0.4443-0.4467 (mean 0.4460), its base 0.4465 in
@@ -32,6 +33,6 @@ validation_every: 20480  # every 10 rollouts
 checkpoint_every: 10240
 select_on: headline      # best/ = the lowest validation headline score
 residual:
-  base: "schedule:4@250,11"   # schedule:tuned (configs/baselines/schedule-tuned.yaml)
+  base: "schedule:4@250,11"   # the tuning grid's winner (configs/baselines/schedule-tuned.yaml)
   span: 3
   zero_logit: 2.0

@@ -8,8 +8,8 @@
 # A whole 60 s profile is 600 decisions: 153,600 steps are 256 episodes, 9-15 min on 2
 # cores (170-340 agent steps/s with n_envs 2, plus validation). Tried on seed 0 first
 # (validation headline of best/): gamma 0.99, ent_coef 0.01, 200k steps: 0.467;
-# gamma 0.95, ent_coef 0.001, 102k steps: 0.463 (0.461 already at 41k). schedule:tuned
-# scores 0.446 on the same loads.
+# gamma 0.95, ent_coef 0.001, 102k steps: 0.463 (0.461 already at 41k). The tuning grid's
+# 4@250,11 scores 0.446 on the same loads (schedule:tuned, refined to 2@270,11, 0.443).
 env:
   config: rl
   load: train
