@@ -30,7 +30,7 @@ import numpy as np
 import yaml
 
 import washenv.loads as _loads
-from agents.baselines import ScheduleLevel
+from agents.baselines import ScheduleLevel, parse_schedule
 from washenv.params import N_LEVELS
 from washenv.tuned import BASELINES_DIR, TUNED
 
@@ -94,8 +94,7 @@ def candidates_schedule_refined(winner: str) -> list[str]:
     coarse grid steps 50 rpm; on validation a breakpoint 20 rpm later than its winner
     scored 0.0014 lower, as much as every learned policy's margin over it. Any other
     winner: no refinement (an empty list)."""
-    levels, breaks = ScheduleLevel.from_spec(winner).levels, \
-        ScheduleLevel.from_spec(winner).breakpoints_rpm
+    levels, breaks = parse_schedule(winner)
     if len(levels) != 2:
         return []
     stiff, soft = levels

@@ -83,9 +83,6 @@ class ResidualSpec:
         return cls(base=data["base"], span=data["span"],
                    zero_logit=data.get("zero_logit", 0.0))
 
-    def to_dict(self) -> dict[str, Any]:
-        return {"base": self.base, "span": self.span, "zero_logit": self.zero_logit}
-
     def favour_zero_offset(self, policy: Any) -> None:
         """Add ``zero_logit`` to the zero offset's logit of an SB3 policy's action head
         (once, when a run starts; a resumed run keeps its trained weights)."""

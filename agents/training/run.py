@@ -77,8 +77,8 @@ def train(config: TrainConfig, seed: int, out: Path, *, resume: bool = False,
     out.mkdir(parents=True, exist_ok=True)
     torch.set_num_threads(1)  # the envs own the cores; PPO's small MLP does not need them
 
-    env_fns = [make_env_fn(config.env, rank, seed, config.residual_spec)
-               for rank in range(config.n_envs)]
+    residual = config.residual_spec
+    env_fns = [make_env_fn(config.env, rank, seed, residual) for rank in range(config.n_envs)]
     subproc = (SubprocVecEnv(env_fns, start_method="spawn") if config.n_envs > 1
                else None)
     vec: VecEnv = VecMonitor(subproc if subproc is not None else DummyVecEnv(env_fns))
@@ -98,8 +98,8 @@ def train(config: TrainConfig, seed: int, out: Path, *, resume: bool = False,
                         policy_kwargs={"net_arch": list(config.net_arch),
                                        "activation_fn": activation},
                         **dict(config.ppo))
-            if config.residual_spec is not None:
-                config.residual_spec.favour_zero_offset(model.policy)
+            if residual is not None:
+                residual.favour_zero_offset(model.policy)
             wall_before = 0.0
         state = RunState(config, seed, out, total, wall_before=wall_before)
         callbacks = RunCallbacks(state, stop, progress=progress)
