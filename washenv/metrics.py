@@ -54,6 +54,7 @@ __all__ = [
     "PAPER_TABLE3",
     "PAPER_TABLE4",
     "RAD_S_TO_RPM",
+    "REFERENCE_IMU_PERIOD",
     "SIGNALS",
     "WalkGeometry",
     "gradient_g",
@@ -69,6 +70,11 @@ __all__ = [
 ]
 
 RAD_S_TO_RPM = 60.0 / (2.0 * math.pi)
+
+#: The host period (s) of the reference measurement chain: the paper's 300 ms. Every
+#: reported J_v, J_omega and G is computed from the IMU read at this period, whatever
+#: period the policy reads it at, so policies in different timings compare on one chain.
+REFERENCE_IMU_PERIOD = 0.3
 
 #: The six signals of eq. 23 and Tables 3-4, in the paper's order.
 SIGNALS: tuple[str, ...] = ("theta_x", "theta_y", "theta_z", "alpha_x", "alpha_y", "alpha_z")

@@ -13,9 +13,10 @@ run that ends early does not look better by design: episodes run the whole profi
 and one that ends in a catastrophe (the cabinet tips over) is charged at least the worst
 score seen on its load (``washenv.evaluation.summary``).
 
-For training, :meth:`HeadlineScore.step_cost` splits the score into per-control-step
-terms whose episode sum is ``(floor_rms / ref)^2 + walk + strike``: the square makes
-the floor term additive over steps, and is monotone in the RMS it stands for.
+For training, the env's ``headline`` reward telescopes: each control step earns
+S_{t-1} - S_t, S_t being this score of the episode so far with its floor RMS normalised
+over a whole episode's physics steps, so an episode's return is minus its score
+(``washenv.envs.spin_cycle.reward.StepReward``).
 """
 
 from __future__ import annotations
@@ -92,19 +93,6 @@ class HeadlineScore:
             raise ValueError(f"headline score: inputs {dict(zip(INPUT_COLUMNS, vals, strict=True))}"
                              " must be finite and >= 0")
         return sum(self.terms(*vals).values())
-
-    def step_cost(self, floor_sq_mean_n2: float, steps_fraction: float,
-                  slip_increment_mm: float, impulse_increment_ns: float) -> float:
-        """A control step's share of the score (see the module docstring).
-
-        ``floor_sq_mean_n2`` is the mean squared dynamic floor force over the step's
-        physics steps and ``steps_fraction`` the step's share of the whole profile's
-        physics steps, so that the steps' floor terms sum to (RMS / ref)^2.
-        """
-        w = self.weights
-        return (w["floor"] * floor_sq_mean_n2 * steps_fraction / self.floor_force_ref_n ** 2
-                + w["walk"] * slip_increment_mm / self.walk_tolerance_mm
-                + w["strike"] * impulse_increment_ns / self.strike_impulse_ref_ns)
 
 
 def write_calibration(path: Path, floor_force_ref_n: float, provenance: Mapping[str, Any]

@@ -13,7 +13,7 @@ from agents.ppo.residual import ResidualSpec, residual_actions
 
 def make_env(env_kwargs: Mapping[str, Any], residual: ResidualSpec | None = None) -> Any:
     """The training env: gym.make's kwargs; no TimeLimit unless the config names one (the
-    env truncates at its profile's end, whatever its control period). With ``residual``,
+    env terminates at its profile's end, whatever its control period). With ``residual``,
     its actions are offsets from the base schedule's level (agents.ppo.residual)."""
     import gymnasium as gym
 

@@ -97,7 +97,9 @@ def test_spaces_names_and_info():
     env.close()
 
 
-def test_truncated_at_profile_end_with_episode_summary():
+def test_terminated_at_profile_end_with_episode_summary():
+    """The profile's end is the end of the task (Gymnasium: a terminal state of the MDP
+    is ``terminated``), so SB3 does not bootstrap a value past it."""
     env = make(control_period=0.6)
     env.reset(seed=1)
     steps = 0
@@ -106,7 +108,7 @@ def test_truncated_at_profile_end_with_episode_summary():
         steps += 1
         if term or trunc:
             break
-    assert trunc and not term and steps == 5
+    assert term and not trunc and steps == 5 and info["termination"] == []
     ep = info["episode_summary"]
     assert ep["n_samples"] == 10
     for k in metrics.SIGNALS:
@@ -263,15 +265,15 @@ def test_both_ids_register_a_time_limit_as_long_as_their_episodes():
     assert gym.make(washenv.RL_ENV_ID, history=1).unwrapped.config.history == 1
 
 
-def test_a_time_limit_shorter_than_the_episode_is_refused_at_reset():
+def test_the_registered_time_limit_shorter_than_the_episode_is_refused_at_reset():
     env = gym.make("washenv/SpinCycle-v0", config="rl")  # 600 steps under a 100-step limit
     with pytest.raises(ValueError, match=r"max_episode_steps = 100 .* 600 control steps"
                                          r".*max_episode_steps=600.*-1"):
         env.reset(seed=0)
     env.close()
     long = {"ramp": {"duration": 90.0}}  # 150 steps at 0.6 s
-    with pytest.raises(ValueError, match="max_episode_steps = 120 .* 150"):
-        make(profile=long, max_episode_steps=120).reset(seed=0)
+    with pytest.raises(ValueError, match="max_episode_steps = 100 .* 150"):
+        make(profile=long).reset(seed=0)
     for limit in (150, -1):  # long enough, or no TimeLimit at all
         env = make(profile=long, max_episode_steps=limit)
         env.reset(seed=0)
@@ -281,6 +283,20 @@ def test_a_time_limit_shorter_than_the_episode_is_refused_at_reset():
     env.spec = gym.spec("washenv/SpinCycle-v0")
     with pytest.raises(ValueError, match="max_episode_steps = 100"):
         env.reset(seed=0)
+    env.close()
+
+
+def test_an_explicit_shorter_time_limit_truncates_the_episode():
+    """A TimeLimit asked for explicitly cuts the episode short: truncated, not
+    terminated (the task did not end)."""
+    env = make(max_episode_steps=3)  # the short ramp has 5 steps at 0.6 s
+    env.reset(seed=0)
+    flags = []
+    for _ in range(3):
+        _, _, term, trunc, info = env.step(0)
+        flags.append((term, trunc))
+    assert flags == [(False, False), (False, False), (False, True)]
+    assert "episode_summary" not in info  # the env did not end it: no summary
     env.close()
 
 

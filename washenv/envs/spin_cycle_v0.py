@@ -88,15 +88,25 @@ class SpinCycleEnv(gym.Env, EpisodeLengthAware):
     and ``phase`` (fraction of the profile elapsed). Values are clipped to +-10. The
     unscaled physical values are in ``info``.
 
+    **The reference chain.** What the policy observes is read every ``imu_period``; every
+    reported metric is computed from the same sensor read every 0.3 s (the paper's host
+    period, ``washenv.metrics.REFERENCE_IMU_PERIOD``): J_v, J_omega, ``info["J"]`` and
+    ``info["G"]``, whatever ``imu_period``, ``history``, ``control_period`` or
+    ``window_rms`` the policy uses. Both hosts read the same FIFO codes (one sensor, one
+    noise realisation), so a fixed level reports the same numbers in every timing.
+
     ## Rewards
     A weighted sum of terms (``reward``; see washenv.rewards): ``"j_v"`` (default, minus
     the normalised |theta| and |alpha|), ``"j_v_paper"`` (minus the plain sum of |theta| in
     deg and |alpha| in deg/s^2: eq. 23 summed over the six signals), ``"j_omega"`` (the
     paper's walking margin with commanded forces, krpm), ``"j_omega_measured"`` (the
     same from simulated forces), ``"walk"`` (minus ground-truth slip in mm and lift-off
-    time), ``"combined"`` (j_v + walk), ``"headline"`` (minus the step's share of the
-    headline score, washenv.score: its episode sum is minus (floor RMS / ref)^2 plus the
-    walk and strike terms), or a mapping of weights. The terms of each step are in
+    time), ``"combined"`` (j_v + walk), ``"headline"`` (S_{t-1} - S_t, S_t the headline
+    score of the episode so far with its floor RMS normalised over a whole episode's
+    physics steps: it telescopes, so **a whole episode's return equals minus its headline
+    score**, ``info["episode_summary"]["headline"]``), or a mapping of weights. The
+    ``j_v``, ``j_v_paper`` and ``j_omega`` terms are computed from the reference chain
+    (below), like the metrics they stand for. The terms of each step are in
     ``info["reward_terms"]``. When an episode is terminated before the profile's end
     (``terminate_on``, or a catastrophe), the rest of it is charged in the last step's
     reward: every remaining control step at the worst (lowest, if negative) reward of the
@@ -110,24 +120,29 @@ class SpinCycleEnv(gym.Env, EpisodeLengthAware):
     restores a saved PyBullet state; a different load rebuilds the world.
 
     ## Episode End
-    Truncated at the end of the spin profile: by default every episode runs the whole
-    profile. Walking, lift-off and tub strikes (the tub meeting the bump stop beyond
-    ``tub.clearance``) are measured, never ended on, unless named in ``terminate_on``
-    (any of "walked": drift beyond ``max_walk`` m, "lift_off": a foot off the floor
-    longer than ``max_lift_off`` s, "tub_strike": the first strike), which is meant for
-    training. Always terminated: a catastrophe the plant cannot go on from, the cabinet
-    tilted more than ``max_tilt_deg`` (30 deg: it has tipped over; reason "tipped"),
-    and an unstable simulation (``info["unstable"] = True``; the observation stays
-    finite). The last step's info holds the summary ``info["episode_summary"]``: J_omega
-    (paper and measured), J_v per signal, the ground truth (dynamic floor force, cabinet
-    vibration, tub excursion, strikes, slip, drift, lift-off, tilt) and the headline
-    score (``info["episode"]`` is left to RecordEpisodeStatistics and SB3's Monitor).
-    An episode has ``ceil(profile.duration / control_period)`` steps
+    **Terminated** at the end of the spin profile: the profile's end is the end of the
+    task (its phase is in the observation), so a learner must not bootstrap a value past
+    it. By default every episode runs the whole profile. Walking, lift-off and tub
+    strikes (the tub meeting the bump stop beyond ``tub.clearance``) are measured, never
+    ended on, unless named in ``terminate_on`` (any of "walked": drift beyond
+    ``max_walk`` m, "lift_off": a foot off the floor longer than ``max_lift_off`` s,
+    "tub_strike": the first strike), which is meant for training. Always terminated
+    early: a catastrophe the plant cannot go on from, the cabinet tilted more than
+    ``max_tilt_deg`` (30 deg: it has tipped over; reason "tipped"), and an unstable
+    simulation (``info["unstable"] = True``; the observation stays finite).
+    ``info["termination"]`` lists the reasons of an early end (empty at the profile's
+    end). The terminating step's info holds the summary ``info["episode_summary"]``:
+    J_omega (paper and measured), J_v per signal, the ground truth (dynamic floor force,
+    cabinet vibration, tub excursion, strikes, slip, drift, lift-off, tilt) and the
+    headline score (``info["episode"]`` is left to RecordEpisodeStatistics and SB3's
+    Monitor). **Truncated** only by a TimeLimit that cuts an episode short: one given
+    explicitly (``gym.make(..., max_episode_steps=N)``) is honoured, and that episode has
+    no summary. An episode has ``ceil(profile.duration / control_period)`` steps
     (``env.unwrapped.episode_steps``): 100 by default, 600 with ``config="rl"``.
     ``washenv/SpinCycle-v0`` registers ``max_episode_steps=100`` and
     ``washenv/SpinCycleRL-v0`` (``config="rl"``) 600; ``reset`` raises ValueError when
-    Gymnasium's TimeLimit is shorter than the episode (pass ``max_episode_steps=N`` to
-    ``gym.make``, or -1 for none).
+    the *registered* TimeLimit is shorter than the episode (another profile or control
+    period: pass ``max_episode_steps=N`` to ``gym.make``, or -1 for none).
 
     ## Arguments
     ``config`` (a file of defaults in ``configs/env/``: "paper", or "rl" for a 0.1 s
@@ -152,6 +167,14 @@ class SpinCycleEnv(gym.Env, EpisodeLengthAware):
     * v0: initial release. Since the verdict revision: whole-profile episodes by default
       (``terminate_on`` opt-in, with the rest of the episode charged), a physical bump
       stop, ground-truth floor force and vibration, the headline score, window RMS.
+      Since the fair-comparison revision: the profile's end is ``terminated`` (it was
+      ``truncated``, which made SB3 bootstrap past the end of the task) and an explicit
+      shorter TimeLimit truncates; the ``headline`` reward telescopes, so its return is
+      minus the score (it was minus (floor RMS / ref)^2 plus the other terms:
+      PPO-headline and PPO-headline-residual were trained on that); J_v, J_omega and G
+      come from the 0.3 s reference chain whatever the policy's timing (they came from
+      the policy's own samples, so in the ``rl`` timing J_v's alpha terms were about 10x
+      larger). The paper timing's episodes are unchanged, bit for bit.
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
@@ -173,8 +196,8 @@ class SpinCycleEnv(gym.Env, EpisodeLengthAware):
         self._observation = Observation(self.config)
         self.observation_names = self._observation.names
         self.observation_space = self._observation.space
-        self._reward = StepReward(self.config.reward, self.score, self.profile,
-                                  self.params.sim.dt)
+        self._reward = StepReward(self.config.reward, self.score,
+                                  self.episode_steps * self._physics_steps)
         self._episode = Episode()
         self.plant: Plant | None = None
         self.load: LoadSpec | None = None
@@ -194,11 +217,11 @@ class SpinCycleEnv(gym.Env, EpisodeLengthAware):
     def reset(self, *, seed: int | None = None,
               options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
-        limit = self.time_limit
-        if limit is None and self.spec is not None:
-            limit = self.spec.max_episode_steps
+        limit, registered = self.time_limit, self.time_limit_registered
+        if limit is None and self.spec is not None:  # a TimeLimit without our wrapper
+            limit, registered = self.spec.max_episode_steps, True
         check_time_limit(limit, self.episode_steps, self.profile.duration,
-                         self.config.control_period)
+                         self.config.control_period, registered=registered)
         load = draw_load(self._load_source, options, self.np_random)
         if self.plant is None or load != self.load:
             if self.plant is not None:
@@ -211,6 +234,7 @@ class SpinCycleEnv(gym.Env, EpisodeLengthAware):
         plant = self.plant
         state = plant.reset(np.random.default_rng(self.np_random.integers(2**63)))
         self._observation.reset(state.imu_samples[-1])
+        self._reference = [state.reference_samples[-1]] * 2  # for J and G in info
         self._episode.start()
         self._reward.reset(plant.truth)
         self._walking = WalkingIndex(plant, self.load)
@@ -231,23 +255,26 @@ class SpinCycleEnv(gym.Env, EpisodeLengthAware):
         except PlantUnstable as exc:
             return self._end_unstable(exc)
         self._episode.add(samples)
+        self._reference = (self._reference + samples.reference)[-2:]
         observation = self._last_obs = self._observation.build(plant)
         reward, terms = self._reward.step(samples, plant.truth)
         reasons = termination_reasons(plant.truth, self.config)
-        terminated = bool(reasons)
-        # A count, not the accumulated time: t drifts by ~1e-11 s a step, which over a
-        # long profile would run one control step past its end.
-        truncated = self._episode.control_steps >= self.episode_steps
+        # The profile's end is the end of the task (its phase is observed): terminated,
+        # so that a learner does not bootstrap a value past it. A count, not the
+        # accumulated time: t drifts by ~1e-11 s a step, which over a long profile would
+        # run one control step past its end.
+        at_end = self._episode.control_steps >= self.episode_steps
+        terminated = bool(reasons) or at_end
         charged = 0
-        if terminated and not truncated:
+        if reasons and not at_end:
             charged, charge = self._reward.charge_rest(self.episode_steps
                                                        - self._episode.control_steps)
             reward += charge
         info = self._step_info(samples, terms, reasons)
-        if terminated or truncated:
+        if terminated:
             info[SUMMARY_KEY] = self._episode.end(plant, self.score, unstable=False,
                                                   charged_steps=charged)
-        return observation, reward, terminated, bool(truncated and not terminated), info
+        return observation, reward, terminated, False, info
 
     def _end_unstable(self, exc: PlantUnstable
                       ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
@@ -264,7 +291,7 @@ class SpinCycleEnv(gym.Env, EpisodeLengthAware):
     def _step_info(self, samples: StepSamples, terms: dict[str, float],
                    reasons: list[str]) -> dict[str, Any]:
         assert self.plant is not None
-        j, g = vibration_j_g(self._observation.samples, self.config.imu_period)
+        j, g = vibration_j_g(self._reference, self.plant.reference.period)
         omegas_p, omegas_m = samples.omega_paper, samples.omega_measured
         info = step_info(self.plant, self.profile, self.load, self._observation.samples[-1],
                          self.plant.last_output, j=j, g=g,

@@ -19,6 +19,7 @@ import numpy as np
 import pybullet as pb
 
 from washenv.loads import LoadSpec
+from washenv.metrics import REFERENCE_IMU_PERIOD
 from washenv.params import MachineParams
 from washenv.plant import capi, kernel, stepper
 from washenv.plant.actuator import StepMotor
@@ -29,7 +30,7 @@ from washenv.plant.suspension import BodyState, Suspension, SuspensionOutput, ou
 from washenv.plant.truth import GroundTruth
 from washenv.plant.world import WorldIds, build_world
 from washenv.profiles import SpinProfile
-from washenv.sensors import Imu, ImuSample
+from washenv.sensors import HostReader, Imu, ImuSample
 
 #: The inner step loop: "compiled" (numba over Bullet's C API, stepper.py) or "python"
 #: (pybullet's Python API, for debugging); the environment variable sets the default.
@@ -62,6 +63,8 @@ class PlantState:
     suspension: SuspensionOutput
     truth: GroundTruth
     imu_samples: list[ImuSample] = field(default_factory=list)
+    #: The reference chain's new samples (the same objects when both periods agree).
+    reference_samples: list[ImuSample] = field(default_factory=list)
 
 
 def resolve_step_loop(step_loop: str | None) -> str:
@@ -92,7 +95,17 @@ class Plant:
                                          self.suspended_mass * params.sim.gravity)
             self.motor = StepMotor(params.actuator)
             self.dampers = DamperBank(params.damper, params.sim)
-            self.imu = Imu(params.imu, self.dt, np.random.default_rng(0))
+            # One sensor, two hosts: the policy's reads every imu.sample_period, the
+            # reference chain every REFERENCE_IMU_PERIOD, which every reported metric
+            # (J_v, J_omega, G) is computed from whatever a policy observes. The noise is
+            # drawn per reference block, so both see the same FIFO codes and the
+            # reference's numbers do not depend on the policy's period.
+            n_ref = max(1, round(REFERENCE_IMU_PERIOD / self.dt))
+            self.imu = Imu(params.imu, self.dt, np.random.default_rng(0), noise_chunk=n_ref)
+            self.reference: HostReader = (self.imu.host if self.imu.block_length == n_ref
+                                          else self.imu.reader(n_ref))
+            # The loop stops wherever either host completes a sample.
+            self._stop_rows = math.gcd(self.imu.block_length, n_ref)
             self._geometry = np.array([*self.ids.imu_local,
                                        *(v for foot in self.ids.feet_local for v in foot),
                                        self.total_mass * params.sim.gravity])
@@ -163,15 +176,16 @@ class Plant:
         self.truth.acc[kernel.IMU_PREV_VEL:kernel.IMU_PREV_VEL + 3] = \
             self._imu_point_velocity(cab)
         first = self.imu.reset(rng)
-        n = self.imu.block_length
+        n = self._stop_rows
         self._gyro_buf = np.zeros((n, 3))
         self._accel_buf = np.zeros((n, 3))
         self._buf_i = 0
         self.imu_samples: list[ImuSample] = [first]
+        self.reference_samples: list[ImuSample] = [first]
         self._bump[:] = 0.0
         self.suspension.compute_into(self._out, cab, tub, *self.dampers.applied(self.levels),
                                      self._bump)
-        return self.snapshot([first])
+        return self.snapshot([first], [first])
 
     def close(self) -> None:
         if getattr(self, "client", None) is not None:
@@ -232,6 +246,7 @@ class Plant:
         raw[:] = [v for part in self._raw for v in part]
         gyro, accel = self._gyro_buf, self._accel_buf
         new_samples: list[ImuSample] = []
+        new_reference: list[ImuSample] = []
         t, row, done = self.t, self._buf_i, 0
         while done < n:
             k, code, t, row, speed2 = stepper.run_steps(
@@ -251,7 +266,7 @@ class Plant:
                 raise PlantUnstable(f"Bullet's C API returned an unexpected status at t = "
                                     f"{t:.3f} s (state or contact query failed)")
             if code == stepper.IMU_SAMPLE:
-                new_samples.append(self.imu.process(gyro, accel))
+                self._read_imu(gyro, accel, new_samples, new_reference)
                 row = 0
         self.t = t
         self.step_count += n
@@ -261,10 +276,24 @@ class Plant:
                      (v[20], v[21], v[22]), (v[23], v[24], v[25]))
         self._buf_i = row
         self.imu_samples.extend(new_samples)
-        return self.snapshot(new_samples)
+        self.reference_samples.extend(new_reference)
+        return self.snapshot(new_samples, new_reference)
+
+    def _read_imu(self, gyro: np.ndarray, accel: np.ndarray, samples: list[ImuSample],
+                  reference: list[ImuSample]) -> None:
+        """A full buffer of physics rows: the sensor's codes to both hosts."""
+        imu = self.imu
+        codes = imu.codes(gyro, accel)
+        smp = imu.host.push(codes)
+        if smp is not None:
+            samples.append(smp)
+        ref = smp if self.reference is imu.host else self.reference.push(codes)
+        if ref is not None:
+            reference.append(ref)
 
     def _advance_python(self, n: int) -> PlantState:
         new_samples: list[ImuSample] = []
+        new_reference: list[ImuSample] = []
         client = self.client
         ids = self.ids
         cab_id, tub_id, joint, floor = ids.cabinet, ids.tub, ids.drum_joint, ids.floor
@@ -309,7 +338,7 @@ class Plant:
                 raise PlantUnstable.too_fast(speed2, sim.max_body_speed, t)
             row += 1
             if row == block:
-                new_samples.append(self.imu.process(gyro, accel))
+                self._read_imu(gyro, accel, new_samples, new_reference)
                 row = 0
         self.t = t
         self.step_count += n
@@ -318,21 +347,23 @@ class Plant:
         self._raw = (cp, cq, cv, cw, tp, tq, tv, tw)
         self._buf_i = row
         self.imu_samples.extend(new_samples)
-        return self.snapshot(new_samples)
+        self.reference_samples.extend(new_reference)
+        return self.snapshot(new_samples, new_reference)
 
     @property
     def last_output(self) -> SuspensionOutput:
         """The suspension forces and element states the last physics step was taken with."""
         return output_from_array(self._out)
 
-    def snapshot(self, samples: list[ImuSample]) -> PlantState:
+    def snapshot(self, samples: list[ImuSample],
+                 reference: list[ImuSample] | None = None) -> PlantState:
         return PlantState(self.t, self.levels, self.drum_rpm(), self.last_output, self.truth,
-                          samples)
+                          samples, samples if reference is None else reference)
 
     @property
     def steps_to_next_imu_sample(self) -> int:
-        """Physics steps until the IMU's next host sample completes."""
-        return self.imu.block_length - self._buf_i
+        """Physics steps until the next host sample of either chain completes."""
+        return self._stop_rows - self._buf_i
 
     @property
     def state_reads(self) -> str:

@@ -4,6 +4,7 @@ sum, and the charge for the steps an early end cuts off.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 
 import numpy as np
@@ -13,42 +14,50 @@ from washenv.envs.spin_cycle.observation import SIGNAL_SCALES
 from washenv.envs.spin_cycle.simulation import StepSamples
 from washenv.plant import kernel
 from washenv.plant.truth import GroundTruth
-from washenv.profiles import SpinProfile
 from washenv.rewards import failure_cost, j_v_term, walk_term
 from washenv.score import HeadlineScore
 
 # eq. 23 summed over the signals as the paper reports them: deg and deg/s^2, unweighted.
 PAPER_UNITS: dict[str, float] = dict.fromkeys(SIGNAL_SCALES, 1.0)
 
-TruthSums = tuple[float, float, float, float]
-
-
-def truth_sums(truth: GroundTruth) -> TruthSums:
-    """Physics steps, sum of squared dynamic floor force, slip (m), strike impulse."""
-    a = truth.acc
-    return (float(a[kernel.STEPS]), float(a[kernel.SUM_FLOOR_V2] + a[kernel.SUM_FLOOR_H2]),
-            truth.slip, float(a[kernel.STRIKE_IMPULSE]))
-
 
 class StepReward:
-    """The reward of each control step of an episode, and the worst one so far."""
+    """The reward of each control step of an episode, and the worst one so far.
+
+    The ``headline`` term telescopes: with S_t the headline score of the episode so far,
+    its floor RMS normalised over the physics steps of a whole episode
+    (``whole_steps``), the step's term is S_{t-1} - S_t. Over a whole episode the terms
+    sum to S_0 - S_T = -score exactly (up to rounding), so the return a learner
+    maximises is minus the benchmark's score, and the shaping stays dense.
+    """
 
     def __init__(self, weights: Mapping[str, float], score: HeadlineScore | None,
-                 profile: SpinProfile, dt: float) -> None:
+                 whole_steps: int) -> None:
         self._weights = weights
         self._score = score
-        self._profile_steps = round(profile.duration / dt)
+        self._whole_steps = max(int(whole_steps), 1)
         self._failure_cost = failure_cost(weights)
         self._prev_slip = self._prev_lift = 0.0
-        self._prev_truth: TruthSums = (0.0, 0.0, 0.0, 0.0)
+        self._prev_score = 0.0
         self._worst = 0.0
 
     def reset(self, truth: GroundTruth) -> None:
-        """Start an episode: increments are taken from ``truth`` (the plant's, just reset)."""
+        """Start an episode (``truth`` is the plant's, just reset)."""
         self._prev_slip = 0.0
         self._prev_lift = 0.0
-        self._prev_truth = truth_sums(truth)
+        self._prev_score = self.score_so_far(truth)
         self._worst = 0.0
+
+    def score_so_far(self, truth: GroundTruth) -> float:
+        """S_t: the headline score of the episode so far, its floor RMS taken over a whole
+        episode's physics steps (0 without a score)."""
+        if self._score is None:
+            return 0.0
+        a, n = truth.acc, self._whole_steps
+        floor_rms = math.hypot(math.sqrt(float(a[kernel.SUM_FLOOR_V2]) / n),
+                               math.sqrt(float(a[kernel.SUM_FLOOR_H2]) / n))
+        return sum(self._score.terms(floor_rms, 1e3 * truth.slip,
+                                     truth.strike_impulse).values())
 
     def step(self, samples: StepSamples, truth: GroundTruth) -> tuple[float, dict[str, float]]:
         """This step's reward and its terms (all of them, weighted or not)."""
@@ -58,7 +67,7 @@ class StepReward:
         return reward, terms
 
     def terms(self, samples: StepSamples, truth: GroundTruth) -> dict[str, float]:
-        omegas_p, omegas_m, thetas, alphas = samples
+        omegas_p, omegas_m, thetas, alphas, _ = samples
         terms = {"j_omega": float(np.mean(omegas_p)) / 1000.0 if omegas_p else 0.0,
                  "j_omega_measured": float(np.mean(omegas_m)) / 1000.0 if omegas_m else 0.0}
         if thetas:
@@ -72,16 +81,9 @@ class StepReward:
         terms["walk"] = walk_term(truth.slip - self._prev_slip,
                                   truth.lift_off_time - self._prev_lift)
         self._prev_slip, self._prev_lift = truth.slip, truth.lift_off_time
-        sums = truth_sums(truth)
-        if self._score is not None:
-            steps, floor2, slip, impulse = (b - a for a, b in zip(self._prev_truth, sums,
-                                                                   strict=True))
-            terms["headline"] = -self._score.step_cost(floor2 / max(steps, 1.0),
-                                                       steps / self._profile_steps,
-                                                       1e3 * slip, impulse)
-        else:
-            terms["headline"] = 0.0
-        self._prev_truth = sums
+        score = self.score_so_far(truth)
+        terms["headline"] = self._prev_score - score
+        self._prev_score = score
         return terms
 
     def charge_rest(self, steps_left: int) -> tuple[int, float]:
