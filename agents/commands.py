@@ -61,7 +61,7 @@ def _ship(args: argparse.Namespace) -> int:
     from agents.training.ship import ship
 
     for run in args.run:
-        print(f"shipped {run} -> {ship(Path(run), Path(args.models))}")
+        print(f"shipped {run} -> {ship(Path(run), Path(args.models), force=args.force)}")
     return 0
 
 
@@ -106,6 +106,8 @@ def register_commands(sub: Any) -> None:
     sh = sub.add_parser("ship", help="copy finished runs' best models into models/")
     sh.add_argument("run", nargs="+", help="run directories (runs/CONFIG/seedN)")
     sh.add_argument("--models", default="models")
+    sh.add_argument("--force", action="store_true",
+                    help="replace a model already shipped under the same name")
     sh.set_defaults(func=_ship)
 
     tu = sub.add_parser("tune", help="calibrate the headline score and select the tuned "

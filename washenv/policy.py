@@ -137,9 +137,26 @@ class PolicyRegistry:
         if family is None:
             hint = ("" if allowed else " (no policy is registered: is washenv installed, "
                     "with `pip install -e .`, so that its entry points are found?)")
-            raise ValueError(f"policy {spec!r}: unknown; allowed: {allowed}{hint}")
+            raise ValueError(f"policy {spec!r}: unknown{self._did_you_mean(spec)}; "
+                             f"allowed: {allowed}{hint}")
         factory: PolicyFactory = load_entry_point(family.entry_point)
-        return factory(spec, trust_model=trust_model)
+        try:
+            return factory(spec, trust_model=trust_model)
+        except ValueError as exc:
+            hint = self._did_you_mean(spec)
+            if not hint or "did you mean" in str(exc):
+                raise
+            raise ValueError(f"{exc}{hint}") from None
+
+    def _did_you_mean(self, spec: str) -> str:
+        """``"; did you mean 'X'?"`` for the closest concrete spec or family, else ""."""
+        import difflib
+
+        # Spec forms with an upper-case placeholder (fixed:K, ppo:DIR) are grammar, not
+        # names; the families stand for them.
+        names = [s for s in self.specs() if s == s.lower()] + list(self._families)
+        close = difflib.get_close_matches(spec, names, n=1, cutoff=0.7)
+        return f"; did you mean {close[0]!r}?" if close and close[0] != spec else ""
 
 
 #: The registry the harness, the CLI and ``washenv.evaluation`` build policies from.

@@ -222,8 +222,7 @@ class Imu:
         if noise_chunk is not None and (isinstance(noise_chunk, bool)
                                         or not isinstance(noise_chunk, int) or noise_chunk < 1):
             raise ValueError(f"noise_chunk = {noise_chunk!r}: must be None or an integer >= 1")
-        # A tiny tolerance so that sample_period == dt, written as two float literals
-        # that differ in the last bit, still means one row per sample.
+        # A tolerance: sample_period == dt written as two floats a bit apart is one row.
         if params.sample_period < dt * (1.0 - 1e-9):
             raise ValueError(f"imu.sample_period = {params.sample_period}: must be >= dt = {dt}"
                              " (the host cannot sample faster than the physics)")

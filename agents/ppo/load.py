@@ -100,4 +100,9 @@ def load_ppo_policy(path: Path, *, trust_model: bool, name: str) -> PPOPolicy:
                          "only for a file you trust")
     from stable_baselines3 import PPO
 
-    return SB3Policy(PPO.load(str(path), device="cpu"), name)
+    from agents.ppo.sidecar import read_env, read_vec_normalize
+
+    env, source = read_env(path)
+    policy = SB3Policy(PPO.load(str(path), device="cpu"), name, env,
+                       read_vec_normalize(path), source)
+    return policy

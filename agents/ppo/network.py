@@ -33,6 +33,9 @@ class PPOPolicy:
         self.residual = None if residual is None else ResidualMap(residual)
         self.name = name
         self.metadata = dict(metadata)
+        # The env it was trained in (washenv.policy: the harness runs it there).
+        self.env: Mapping[str, Any] | None = self.metadata.get("env")
+        self.env_source = "its model.json"
         self.obs_dim = int(policy.observation_space.shape[0])
         # (mean, 1/std, clip), as VecNormalize.normalize_obs applies them
         self._norm: tuple[np.ndarray, np.ndarray, float] | None = None
@@ -76,7 +79,23 @@ class PPOPolicy:
 
 
 class SB3Policy(PPOPolicy):
-    """A trusted SB3 archive (its own VecNormalize, if any, is not part of a .zip)."""
+    """A trusted SB3 archive, with the env and the VecNormalize statistics of its sidecar
+    (agents.ppo.sidecar): observations are normalised by that VecNormalize object itself,
+    exactly as in training."""
 
-    def __init__(self, model: Any, name: str) -> None:
+    def __init__(self, model: Any, name: str, env: Mapping[str, Any] | None = None,
+                 vec_normalize: Any = None, source: str = "") -> None:
         super().__init__(model.policy, None, name, {})
+        self.env = env
+        self.env_source = source
+        # A .zip records no env: without a sidecar's it must be bound explicitly.
+        self.requires_env = True
+        self.normalization = ("observations normalised by its sidecar's vecnormalize.pkl"
+                              if vec_normalize is not None else
+                              "no sidecar vecnormalize.pkl: observations used as they come")
+        self._vec_normalize = vec_normalize
+
+    def normalize(self, obs: np.ndarray) -> np.ndarray:
+        if self._vec_normalize is None:
+            return np.asarray(obs, dtype=np.float32)
+        return np.asarray(self._vec_normalize.normalize_obs(obs), dtype=np.float32)

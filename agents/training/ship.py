@@ -10,11 +10,12 @@ from pathlib import Path
 from agents.ppo.export import replace_dir
 
 
-def ship(run: Path, models: Path, name: str | None = None) -> Path:
+def ship(run: Path, models: Path, name: str | None = None, *, force: bool = False) -> Path:
     """Copy a finished run's best export to ``models/NAME`` with its curves.
 
     model.json gains the run's totals (timesteps, training wall time); the result loads
-    as ``ppo:models/NAME``.
+    as ``ppo:models/NAME``. A shipped model already at ``models/NAME`` is refused unless
+    ``force`` (its results were published: replacing it silently would change them).
     """
     run = Path(run)
     try:
@@ -25,6 +26,9 @@ def ship(run: Path, models: Path, name: str | None = None) -> Path:
         raise ValueError(f"{run}: the run has not finished; resume it first")
     name = name or f"ppo-{summary['config']['name']}-seed{summary['seed']}"
     models = Path(models)
+    if (models / name).exists() and not force:
+        raise ValueError(f"{models / name} exists: a shipped model is not replaced without "
+                         "--force (its published results would change)")
     models.mkdir(parents=True, exist_ok=True)
     tmp = models / f".{name}.tmp"
     if tmp.exists():

@@ -11,7 +11,7 @@ from washenv.evaluation.jobs import EvalConfig, plan_jobs
 from washenv.evaluation.schema import read_episodes
 from washenv.loads import load_set
 
-ENV = {"profile": {"ramp": {"duration": 1.8}}, "control_period": 0.6}
+ENV = {"profile": {"ramp": {"duration": 1.8}}}
 
 
 def _config(**kw):

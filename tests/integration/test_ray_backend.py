@@ -10,7 +10,7 @@ from washenv.evaluation.jobs import EvalConfig
 
 ray = pytest.importorskip("ray")
 
-ENV = {"profile": {"ramp": {"duration": 1.8}}, "control_period": 0.6}
+ENV = {"profile": {"ramp": {"duration": 1.8}}}
 POLICIES = ("uncontrolled", "resonance", "random")
 
 

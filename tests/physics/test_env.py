@@ -153,7 +153,7 @@ def test_unstable_simulation_is_reported_not_returned_as_numbers():
 
 
 def test_bad_input_is_refused_clearly():
-    with pytest.raises(TypeError, match="unknown argument.*allowed"):
+    with pytest.raises(TypeError, match="unknown env argument.*allowed"):
         SpinCycleEnv(colour="blue")
     with pytest.raises(ValueError, match="reward"):
         SpinCycleEnv(reward="happiness")

@@ -147,7 +147,7 @@ def _episode(level: int, **kw):
 
 def test_episodes_run_the_whole_profile_through_strikes_by_default() -> None:
     ret, steps, term, info = _episode(11)
-    assert not term and steps == 100
+    assert term and steps == 100 and info["termination"] == []  # the profile's end
     assert info["episode_summary"]["strikes"] > 0  # it struck, and went on
     assert info["episode_summary"]["max_penetration_mm"] < 5.0
 

@@ -68,3 +68,42 @@ def test_ended_early_is_the_percentage_of_terminated_stable_episodes():
     summary = build_summary(rows, {})
     got = summary["policies"]["rule"]["ended_early"]
     assert got["mean"] == pytest.approx(25.0) and got["n_episodes"] == 4
+
+
+def _export(tmp_path, name: str, config: dict, seed: int) -> str:
+    d = tmp_path / name
+    d.mkdir()
+    (d / "model.json").write_text(json.dumps({"config": config, "seed": seed}))
+    return f"ppo:{d}"
+
+
+def test_models_are_grouped_by_config_budget_and_env_never_by_name_alone(tmp_path):
+    """A 2k-step trial and a shipped 153k-step model of one config name were once
+    reported together as one group of 2 seeds, with a CI that hid both."""
+    shipped = {"name": "headline", "total_timesteps": 153600, "env": {"config": "rl"}}
+    trial = {**shipped, "total_timesteps": 2048}
+    other_env = {**shipped, "env": {"config": "paper"}}
+    specs = [_export(tmp_path, "s0", shipped, 0), _export(tmp_path, "s1", shipped, 1),
+             _export(tmp_path, "t0", trial, 0), _export(tmp_path, "e0", other_env, 0)]
+    rows = [_row(p, load, e, 1.0 + 0.1 * i + e) for i, p in enumerate(specs)
+            for e, load in enumerate(("a", "b"))]
+    groups = build_summary(rows, {})["groups"]
+    assert len(groups) == 3 and "PPO-headline (2,048 steps)" in groups
+    twins = [k for k in groups if k.startswith("PPO-headline (153,600 steps, config ")]
+    assert len(twins) == 2  # one budget, two envs: told apart by the config's digest
+    by_members = {tuple(g["policies"]): g for g in groups.values()}
+    assert by_members[tuple(specs[:2])]["budget_steps"] == 153600
+    assert by_members[(specs[2],)]["training_seeds"] == [0]
+
+
+def test_one_seed_is_reported_without_an_interval(tmp_path):
+    spec = _export(tmp_path, "only", {"name": "j_v", "total_timesteps": 100}, 0)
+    rows = [_row(spec, load, e, 1.0 + e) for e, load in enumerate(("a", "b"))]
+    rows += [_row("rule", "a", 0, 1.0)]
+    summary = build_summary(rows, {})
+    stat = summary["groups"]["PPO-j_v"]["metrics"]["headline"]
+    assert stat["mean"] == pytest.approx(1.5) and stat["ci_low"] is None
+    assert summary["policies"]["rule"]["headline"]["ci_low"] is None  # one episode
+    from washenv.evaluation.markdown import format_ci
+
+    assert format_ci(stat) == "1.50"  # not "1.50 [1.50, 1.50]"

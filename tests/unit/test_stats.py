@@ -115,7 +115,7 @@ def test_summarize_fields():
     assert (s["n_seeds"], s["n_episodes"]) == (3, 6)
     assert s["ci_low"] <= s["mean"] <= s["ci_high"]
     one = summarize({0: [1.0, 2.0]}, rng=0)
-    assert (one["ci_low"], one["ci_high"], one["std"]) == (1.5, 1.5, 0.0)
+    assert (one["ci_low"], one["ci_high"], one["std"]) == (None, None, 0.0)  # one seed
 
 
 def test_array_forms():

@@ -49,10 +49,10 @@ def parse_env_pairs(pairs: Sequence[str]) -> dict:
 
 
 def env_kwargs(args: argparse.Namespace) -> dict:
-    """The env arguments of the command line: ``--env-config``'s file, then ``--env``
-    pairs, then the explicit flags (each later one wins). Evaluation has one protocol:
-    the whole profile (the env's default); walking, lift-off and strikes are measured,
-    never ended on."""
+    """The run's env arguments on the command line: ``--env-config``'s file, then
+    ``--env`` pairs, then the explicit flags (each later one wins). Evaluation has one
+    protocol: the whole profile (the env's default); walking, lift-off and strikes are
+    measured, never ended on."""
     kw: dict = {}
     if getattr(args, "env_config", None):
         from washenv.envs.spin_cycle_v0 import load_env_config
@@ -61,12 +61,20 @@ def env_kwargs(args: argparse.Namespace) -> dict:
     kw.update(parse_env_pairs(getattr(args, "env", None) or ()))
     if args.preset is not None:
         kw["preset"] = args.preset
-    if args.control_period is not None:
-        kw["control_period"] = args.control_period
     if args.profile_duration is not None:
         kw["profile"] = {"ramp": {"duration": args.profile_duration}}
     return kw
 
+
+def policy_env_bindings(args: argparse.Namespace) -> dict[str, str]:
+    """``--policy-env SPEC NAME|PATH`` pairs: spec -> env file; ValueError on a spec
+    bound twice."""
+    out: dict[str, str] = {}
+    for spec, env in getattr(args, "policy_env", None) or ():
+        if spec in out:
+            raise ValueError(f"--policy-env {spec}: bound twice ({out[spec]}, {env})")
+        out[spec] = env
+    return out
 
 
 def add_env_args(p: argparse.ArgumentParser) -> None:
@@ -74,26 +82,26 @@ def add_env_args(p: argparse.ArgumentParser) -> None:
 
     ramp = SpinCycleConfig().profile
     p.add_argument("--env-config", default=None, metavar="NAME|PATH",
-                   help="a file of env keyword arguments: a name in configs/env/ (paper, "
-                        "rl) or a YAML path (default: the env's defaults, the paper's timing)")
+                   help="a file of the run's env keyword arguments, the same for every "
+                        "policy (the machine, profile and score; a policy's timing is its "
+                        "own: --policy-env): a name in configs/env/ or a YAML path")
     p.add_argument("--env", action="append", default=None, metavar="KEY=VALUE",
-                   help="repeatable: one env keyword argument, VALUE parsed as YAML, over "
-                        "--env-config (e.g. --env history=3 --env window_rms=true; "
-                        "--env overrides.cabinet.foot_mu=0.4)")
-    p.add_argument("--model-env", default="recorded", choices=("recorded", "given"),
-                   help="recorded (default): a ppo:DIR export observes and acts as its "
-                        "model.json records (control_period, imu_period, history, raw_imu, "
-                        "window_rms, per_side), the rest of the env as given; given: it "
-                        "runs in the env given here like every other policy")
+                   help="repeatable: one env keyword argument of the run, VALUE parsed as "
+                        "YAML, over --env-config (e.g. --env overrides.cabinet.foot_mu=0.4, "
+                        "--env profile.ramp.end_rpm=1000)")
+    p.add_argument("--policy-env", nargs=2, action="append", default=None,
+                   metavar=("SPEC", "NAME|PATH"),
+                   help="repeatable: bind an env file (configs/env/ name or YAML path: "
+                        "control_period, imu_period, history, raw_imu, window_rms, per_side) "
+                        "to one policy. Without it a baseline runs in the canonical env (the "
+                        "paper's timing), a ppo:DIR in its model.json's, a .zip in its "
+                        "sidecar's (NAME/args.yml)")
     p.add_argument("--preset", default=None,
                    help=f"plant preset (default: {SpinCycleConfig.preset})")
-    p.add_argument("--control-period", type=float, default=None,
-                   help="seconds per decision (default: --env-config's, else "
-                        f"{SpinCycleConfig.control_period:g})")
     p.add_argument("--profile-duration", type=float, default=None,
                    help=f"length of the {ramp.rpm_at(0.0):g} -> {ramp.rpm_at(ramp.duration):g} "
                         f"rpm ramp (s); default {ramp.duration:g}")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--trust-model", action="store_true",
-                   help="allow loading pickled SB3 model files (ppo:FILE.zip; they can run "
-                        "code); give such a model its env with --env-config / --env")
+                   help="allow loading pickled SB3 model files (ppo:FILE.zip and its sidecar's "
+                        "vecnormalize.pkl; they can run code)")

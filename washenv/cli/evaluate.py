@@ -9,7 +9,7 @@ import sys
 import time
 from typing import TYPE_CHECKING
 
-from washenv.cli.arguments import env_kwargs
+from washenv.cli.arguments import env_kwargs, policy_env_bindings
 from washenv.cli.policies import DEFAULT_POLICIES, expand_policies
 
 if TYPE_CHECKING:
@@ -33,8 +33,8 @@ def evaluate_command(args: argparse.Namespace) -> int:
                         episodes=args.episodes, seed=args.seed, env_kwargs=env_kwargs(args),
                         workers=args.workers, trust_model=args.trust_model,
                         backend=args.backend, ray_address=args.ray_address,
-                        model_env=args.model_env == "recorded",
-                        max_retries=args.max_retries)
+                        max_retries=args.max_retries,
+                        policy_env=policy_env_bindings(args))
     # The bar appears with the first finished episode (planning errors come before any),
     # and is cleared before an error is printed, so the message stands on its own line.
     bars: list = []

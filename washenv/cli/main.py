@@ -61,8 +61,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     ro = sub.add_parser("rollout", help="run one episode of one policy and show its trace")
     ro.add_argument("--policy", default="rule")
-    ro.add_argument("--loads", default="test")
-    ro.add_argument("--load", default=None, help="a load name of the set, or 'default'")
+    ro.add_argument("--loads", default=None,
+                    help="the load set to find --load in (default: every set; without "
+                         "--load, the first load of this set, default test)")
+    ro.add_argument("--load", default=None,
+                    help="a load name of any set (e.g. test-id-04), a draw <set>-s<seed>-<i>, "
+                         "or 'default'; run with the seed evaluate gives it for --seed")
     ro.add_argument("--plot", action="store_true")
     ro.add_argument("--video", action="store_true",
                     help="also write the episode as an animated GIF (one frame per step)")

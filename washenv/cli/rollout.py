@@ -4,8 +4,11 @@ and video."""
 from __future__ import annotations
 
 import argparse
+import difflib
+import re
+from typing import Any
 
-from washenv.cli.arguments import env_kwargs
+from washenv.cli.arguments import env_kwargs, policy_env_bindings
 
 #: What each termination reason of the env means (info["termination"]).
 END_REASONS = {
@@ -35,34 +38,75 @@ def episode_end(row: dict) -> str:
     return f"ran the whole profile ({steps}{at.replace(' at', ',')})"
 
 
+#: A draw from a distribution set is named ``<set>-s<seed>-<index>``.
+_DRAW = re.compile(r"^(?P<set>.+)-s(?P<seed>\d+)-(?P<index>\d+)$")
+
+
+def find_load(name: str | None, loads: str | None) -> tuple[str, str | None, int | None]:
+    """(load set, load name, episodes) of ``--load``: looked up in ``--loads`` when
+    given, else in every load set (a name in two sets must be given with ``--loads``);
+    a draw ``<set>-s<seed>-<index>`` of a distribution set names its own set. None
+    names the first load of ``--loads`` (default: test); "default" the default load."""
+    from washenv.loads import available_load_sets, load_set
+
+    if name is None:
+        return loads or "test", None, None
+    if (m := _DRAW.match(name)) is not None and m["set"] in available_load_sets() and \
+            (loads is None or loads == m["set"]) and load_set(m["set"]).kind != "fixed":
+        return m["set"], name, int(m["index"]) + 1
+    sets = [loads] if loads is not None else available_load_sets()
+    found, known = [], []
+    for set_name in sets:
+        ls = load_set(set_name)
+        if ls.kind == "fixed":
+            names = [spec.name for spec in ls.loads]
+            known += names
+            if name in names:
+                found.append(set_name)
+    if len(found) == 1:
+        return found[0], name, None
+    if len(found) > 1:
+        raise ValueError(f"--load {name!r} is in load sets {found}: say which with --loads")
+    close = difflib.get_close_matches(name, known + ["default"], n=1)
+    hint = f"; did you mean {close[0]!r}?" if close else ""
+    where = f"load set {loads!r}" if loads is not None else "any load set"
+    raise ValueError(f"--load {name!r}: no such load in {where}{hint} (washenv list loads; "
+                     "'default' is the default load)")
+
+
+def rollout_job(args: argparse.Namespace) -> Any:
+    """The job of this rollout: the evaluation's job of the same policy, load and base
+    seed (``evaluate --seed S`` gives load i of a set the seed S + i), so the episode is
+    the same, bit for bit."""
+    from washenv.evaluation.jobs import EvalConfig, Job, make_plan, policy_env
+    from washenv.loads import LoadSpec
+    from washenv.policy import make_policy
+
+    bindings = policy_env_bindings(args)
+    if args.load == "default":
+        policy = make_policy(args.policy, trust_model=args.trust_model)
+        env, _ = policy_env(args.policy, policy, env_kwargs(args), bindings.get(args.policy))
+        return Job(args.policy, LoadSpec().to_dict(), args.seed, True, env)
+    set_name, name, episodes = find_load(args.load, args.loads)
+    config = EvalConfig(policies=(args.policy,), loads=set_name, episodes=episodes,
+                        seed=args.seed, load_names=() if name is None else (name,),
+                        env_kwargs=env_kwargs(args), trust_model=args.trust_model,
+                        policy_env=bindings)
+    job = make_plan(config).jobs[0]
+    return Job(job.policy, job.load, job.seed, True, job.env)
+
+
 def rollout_command(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from washenv.evaluation.episode import run_episode
-    from washenv.evaluation.jobs import Job, policy_env
     from washenv.evaluation.schema import trace_stem
     from washenv.io import atomic_write_npz
-    from washenv.loads import LoadSpec, load_set
 
-    try:
-        loads = load_set(args.loads)
-        matches = [spec for spec in loads.loads_for(len(loads) if loads.kind == "fixed" else 1,
-                                                    args.seed)
-                   if args.load in (None, spec.name)]
-    except ValueError:
-        matches = []
-    if args.load == "default" or (args.load is None and not matches):
-        matches = [LoadSpec()]
-    if not matches:
-        try:
-            known = ", ".join(spec.name for spec in load_set(args.loads).loads)
-        except ValueError:
-            known = ""
-        raise ValueError(f"--load {args.load!r}: no such load in load set {args.loads!r}"
-                         + (f"; known: {known}, default" if known else ""))
-    env = policy_env(args.policy, env_kwargs(args), model_env=args.model_env == "recorded")
-    job = Job(args.policy, matches[0].to_dict(), args.seed, record_trace=True, env=env)
+    job = rollout_job(args)
+    env = job.env
     row, trace = run_episode(job, env, args.trust_model)
+    args.seed = job.seed  # the episode's own seed, for the messages and file names
     print(f"{args.policy} on load {row['load']}, seed {args.seed}: {episode_end(row)}")
     for k in ("headline", "J_omega_paper_rpm", "J_omega_measured_rpm", "slip_mm",
               "lift_off_s", "max_excursion_mm", "strikes",

@@ -37,7 +37,7 @@ from washenv.envs.spin_cycle.observation import (
 )
 from washenv.envs.spin_cycle.render import CAMERA, FRAME_SIZE, rgb_frame, wants_gui
 from washenv.envs.spin_cycle.reward import PAPER_UNITS, StepReward
-from washenv.envs.spin_cycle.simulation import StepSamples, simulate
+from washenv.envs.spin_cycle.simulation import simulate
 from washenv.envs.spin_cycle.walking import WalkingIndex
 from washenv.envs.spin_cycle.wrappers import (
     EpisodeLengthAware,
@@ -270,7 +270,7 @@ class SpinCycleEnv(gym.Env, EpisodeLengthAware):
             charged, charge = self._reward.charge_rest(self.episode_steps
                                                        - self._episode.control_steps)
             reward += charge
-        info = self._step_info(samples, terms, reasons)
+        info = self._step_info(terms, reasons)
         if terminated:
             info[SUMMARY_KEY] = self._episode.end(plant, self.score, unstable=False,
                                                   charged_steps=charged)
@@ -288,15 +288,18 @@ class SpinCycleEnv(gym.Env, EpisodeLengthAware):
         return self._last_obs.copy(), charge, True, False, unstable_info(self.plant, exc,
                                                                          summary)
 
-    def _step_info(self, samples: StepSamples, terms: dict[str, float],
+    def _step_info(self, terms: dict[str, float],
                    reasons: list[str]) -> dict[str, Any]:
         assert self.plant is not None
-        j, g = vibration_j_g(self._reference, self.plant.reference.period)
-        omegas_p, omegas_m = samples.omega_paper, samples.omega_measured
-        info = step_info(self.plant, self.profile, self.load, self._observation.samples[-1],
-                         self.plant.last_output, j=j, g=g,
-                         omega_paper=omegas_p[-1] if omegas_p else float("nan"),
-                         omega_measured=omegas_m[-1] if omegas_m else float("nan"))
+        assert self._walking is not None
+        plant = self.plant
+        j, g = vibration_j_g(self._reference, plant.reference.period)
+        # The walking indices now (the episode's J_omega averages them over the
+        # reference samples; a step of the rl timing may hold none).
+        out = plant.last_output
+        info = step_info(plant, self.profile, self.load, self._observation.samples[-1], out,
+                         j=j, g=g, omega_paper=self._walking.paper(plant.t),
+                         omega_measured=self._walking.measured(out))
         info["reward_terms"] = terms
         info["termination"] = reasons
         return info

@@ -36,7 +36,7 @@ import numpy as np
 
 from washenv.evaluation.episode import run_episode
 from washenv.evaluation.execution import EpisodeFn, run_jobs
-from washenv.evaluation.jobs import EvalConfig, Job, config_dict, plan_jobs
+from washenv.evaluation.jobs import EvalConfig, Job, Plan, config_dict, make_plan
 from washenv.evaluation.outdir import check_summary_file, output_lock, prepare_out_dir
 from washenv.evaluation.schema import EPISODE_COLUMNS, read_episodes, trace_stem
 from washenv.evaluation.summary import write_summary
@@ -54,18 +54,19 @@ def evaluate(config: EvalConfig, out: Path, *, overwrite: bool = False, resume: 
     arguments; picklable) for fault-injection tests.
     """
     out = Path(out)
-    jobs = plan_jobs(config)  # validates policies and loads before touching the disk
+    plan = make_plan(config)  # validates policies, envs and loads before touching the disk
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out}: exists and is not a directory")
     out.mkdir(parents=True, exist_ok=True)
     with output_lock(out):
-        return _evaluate_locked(config, out, jobs, overwrite, resume, progress,
+        return _evaluate_locked(config, out, plan, overwrite, resume, progress,
                                 episode_fn or run_episode)
 
 
-def _evaluate_locked(config: EvalConfig, out: Path, jobs: list[Job], overwrite: bool,
+def _evaluate_locked(config: EvalConfig, out: Path, plan: Plan, overwrite: bool,
                      resume: bool, progress: Callable[[int, int], Any] | None,
                      episode_fn: EpisodeFn) -> list[dict[str, Any]]:
+    jobs = plan.jobs
     prepare_out_dir(out, overwrite=overwrite, resume=resume)
     csv_path = out / "episodes.csv"
     rows = read_episodes(csv_path) if resume else []
@@ -74,7 +75,7 @@ def _evaluate_locked(config: EvalConfig, out: Path, jobs: list[Job], overwrite: 
     done = {(r["policy"], r["load"], r["seed"]) for r in rows}
     todo = [j for j in jobs if j.key not in done]
     env_kwargs = dict(config.env_kwargs)
-    config_text = json.dumps(config_dict(config), indent=2)
+    config_text = json.dumps(config_dict(config, plan), indent=2)
     config_path = out / "config.json"
     if not (config_path.is_file() and config_path.read_text() == config_text):
         atomic_write_text(config_path, config_text)
@@ -95,7 +96,7 @@ def _evaluate_locked(config: EvalConfig, out: Path, jobs: list[Job], overwrite: 
     for job, (row, trace) in run_jobs(todo, env_kwargs, config, retries=retries,
                                       episode_fn=episode_fn):
         finish(job, row, trace)
-    write_summary(out, rows, config_dict(config), retries=retry_record(retries, config))
+    write_summary(out, rows, config_dict(config, plan), retries=retry_record(retries, config))
     return rows
 
 

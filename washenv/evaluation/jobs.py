@@ -3,31 +3,44 @@ it runs.
 
 Episode i of the load set gets seed ``seed + i`` and load ``loads[i]`` (``load_names``
 keeps only the named loads, each with its own seed), and every policy runs exactly that
-list, so policies differ only in their actions. Each job carries the env arguments its
-policy runs in: the evaluation's, except that a ``ppo:DIR`` export takes the arguments
-that define what it observes and when it acts (:data:`POLICY_ENV_KEYS`) from its
-model.json, so models trained in other timings are evaluated as they were trained
-(:func:`policy_env`). Planning builds every policy and checks every model's input size
-before any episode runs (:func:`plan_jobs`).
+list, so policies differ only in their actions.
+
+**Every policy runs in its own env.** The evaluation's env arguments are its *protocol*
+(machine, profile, score): the same for every policy. What a policy observes and when it
+acts (:data:`POLICY_ENV_KEYS`) belongs to the policy, never to the run:
+
+- a baseline runs in the canonical env (the env's defaults: the paper's timing);
+- a ``ppo:DIR`` export runs in the env its model.json records, a ``ppo:FILE.zip`` in
+  the env of its rl-zoo3 style sidecar (``FILE/args.yml``), both read by the policy
+  itself (its ``env`` attribute, :mod:`washenv.policy`);
+- ``EvalConfig.policy_env`` binds an env file (``configs/env/`` name or YAML path) to one
+  policy explicitly, for a baseline in another timing or a bare .zip.
+
+The run's protocol may not hold a policy key: ``--env-config rl`` once changed the
+baselines' timing too, and the report stated one env for all. Planning builds every
+policy, checks every env and every model's input size before any episode runs
+(:func:`make_plan`), and the report prints each policy's env and where it came from.
 """
 
 from __future__ import annotations
 
+import difflib
 import json
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 BACKENDS = ("process", "ray")
 
-#: Env arguments that fix what a policy observes and when it acts. A ``ppo:DIR`` export
-#: takes these from the env recorded in its model.json (``EvalConfig.model_env``); every
-#: other env argument (machine, profile, score) is the evaluation's protocol, the same
-#: for every policy. Its training-only arguments (load, reward, terminate_on, ...) are
-#: never used: the harness sets the load per episode and runs the whole profile.
+#: Env arguments that fix what a policy observes and when it acts: the policy's, never the
+#: run's (see the module docstring). Every other env argument (machine, profile, score) is
+#: the evaluation's protocol, the same for every policy; a model's training-only
+#: arguments (load, reward, terminate_on, ...) are never used: the harness sets the load
+#: per episode and runs the whole profile.
 POLICY_ENV_KEYS = ("control_period", "imu_period", "history", "raw_imu", "window_rms",
                    "per_side")
+#: Where a policy's env came from (the report prints it).
+CANONICAL = "canonical (the env's defaults: the paper's timing)"
 
 
 @dataclass(frozen=True)
@@ -56,8 +69,9 @@ class EvalConfig:
     backend: str = "process"  # "process" (local worker processes) or "ray"
     ray_address: str | None = None  # None: $RAY_ADDRESS, else a local Ray instance
     load_names: tuple[str, ...] = ()  # run only these loads of the set (empty: all)
-    model_env: bool = True  # ppo:DIR exports observe and act as their model.json records
     max_retries: int = 2  # reruns of an episode whose worker process died
+    #: policy spec -> an env file (configs/env/ name or YAML path) bound to that policy
+    policy_env: Mapping[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if not self.policies:
@@ -70,6 +84,10 @@ class EvalConfig:
             raise ValueError(f"workers = {self.workers}: must be in [1, 256]")
         if not 0 <= self.max_retries <= 100:
             raise ValueError(f"max_retries = {self.max_retries}: must be in [0, 100]")
+        for spec in self.policy_env:
+            if spec not in self.policies:
+                raise ValueError(f"--policy-env {spec!r}: not one of the policies evaluated "
+                                 f"({', '.join(self.policies)})")
 
 
 def expand_env_config(kwargs: Mapping[str, Any]) -> dict[str, Any]:
@@ -84,37 +102,73 @@ def expand_env_config(kwargs: Mapping[str, Any]) -> dict[str, Any]:
     return {**load_env_config(str(name)), **out}
 
 
-def recorded_env(spec: str) -> dict[str, Any] | None:
-    """The env a ``ppo:DIR`` export was trained in (model.json ``env``), config expanded;
-    None for any other policy."""
-    if not spec.startswith("ppo:") or not Path(spec[4:]).is_dir():
-        return None
-    path = Path(spec[4:]) / "model.json"
-    try:
-        env = json.loads(path.read_text()).get("env") or {}
-    except (OSError, ValueError, AttributeError) as exc:
-        raise ValueError(f"policy {spec!r}: {path}: not readable ({exc})") from None
-    if not isinstance(env, Mapping):
-        raise ValueError(f"policy {spec!r}: {path}: 'env' must be a mapping")
-    return expand_env_config(env)
+ENV_FLAGS_HINT = "--policy-env SPEC NAME|PATH (configs/env/: paper, rl, or a YAML path)"
 
 
-def policy_env(spec: str, env_kwargs: Mapping[str, Any], *, model_env: bool = True
-               ) -> dict[str, Any]:
-    """The env kwargs policy ``spec`` is evaluated in: ``env_kwargs`` (its ``config``
-    expanded); for a ``ppo:DIR`` export (with ``model_env``), its :data:`POLICY_ENV_KEYS`
-    replaced by those recorded in its model.json."""
+def protocol_env(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
+    """The run's env arguments, config expanded; ValueError if they set a policy key."""
     env = expand_env_config(env_kwargs)
-    recorded = recorded_env(spec) if model_env else None
-    if recorded is None:
-        return env
-    env = {k: v for k, v in env.items() if k not in POLICY_ENV_KEYS}
-    env.update({k: v for k, v in recorded.items() if k in POLICY_ENV_KEYS})
+    own = [k for k in POLICY_ENV_KEYS if k in env]
+    if own:
+        raise ValueError(
+            f"the evaluation's env sets {', '.join(own)}: what a policy observes and when "
+            "it acts belongs to the policy, not to the run (baselines run in the canonical "
+            "env, a ppo:DIR in its model.json's, a .zip in its sidecar's); bind an env to "
+            "one policy with --policy-env SPEC NAME|PATH (e.g. --policy-env rule rl). The "
+            "run's --env / --env-config may set the machine, profile and score only")
     return env
 
 
-ENV_FLAGS_HINT = ("--env-config NAME|PATH (configs/env/: paper, rl) and/or --env KEY=VALUE "
-                  "(e.g. --env history=3 --env window_rms=true)")
+def timing_of(env: Mapping[str, Any] | None, source: str) -> dict[str, Any]:
+    """The policy keys of an env (config expanded); ValueError naming ``source`` when it
+    is not a mapping."""
+    if env is None:
+        return {}
+    if not isinstance(env, Mapping):
+        raise ValueError(f"{source}: the env must be a mapping of env arguments")
+    full = expand_env_config(env)
+    return {k: v for k, v in full.items() if k in POLICY_ENV_KEYS}
+
+
+def bound_env(spec: str, name_or_path: str) -> dict[str, Any]:
+    """The env file bound to ``spec`` (``--policy-env``): policy keys only."""
+    from washenv.envs.spin_cycle_v0 import env_config_path, load_env_config
+
+    path = env_config_path(name_or_path)
+    env = load_env_config(name_or_path)
+    other = sorted(set(env) - set(POLICY_ENV_KEYS) - {"config"})
+    if other:
+        raise ValueError(f"--policy-env {spec} {name_or_path}: {path} sets {other}: only "
+                         f"{list(POLICY_ENV_KEYS)} may be bound to one policy (the machine, "
+                         "profile and score are the evaluation's, the same for every policy)")
+    return timing_of(env, str(path))
+
+
+def policy_env(spec: str, policy: Any, env_kwargs: Mapping[str, Any],
+               bound: str | None = None) -> tuple[dict[str, Any], str]:
+    """The env kwargs policy ``spec`` runs in, and where its policy keys came from: the
+    run's protocol (:func:`protocol_env`) plus the env file ``bound`` to it, else the
+    env the policy records (its ``env`` attribute: a model.json's, a sidecar's), else
+    nothing (the canonical env)."""
+    env = protocol_env(env_kwargs)
+    # How a .zip's observations are normalised (its sidecar's VecNormalize, or none).
+    note = getattr(policy, "normalization", None)
+    if bound is not None:
+        source = f"--policy-env {bound}" + (f"; {note}" if note else "")
+        return {**env, **bound_env(spec, bound)}, source
+    recorded = getattr(policy, "env", None)
+    if recorded is None and getattr(policy, "requires_env", False):
+        raise ValueError(
+            f"policy {spec!r} records no env ({getattr(policy, 'env_source', '')} not "
+            "found): declare the env it was trained in with an rl-zoo3 style sidecar "
+            "beside the archive, NAME/args.yml (env: a washenv id, env_kwargs: a mapping) "
+            "and NAME/vecnormalize.pkl if it was trained with VecNormalize, or bind one "
+            f"with {ENV_FLAGS_HINT}")
+    if recorded is None:
+        return env, CANONICAL
+    source = str(getattr(policy, "env_source", None) or "the policy's record")
+    timing = timing_of(recorded, f"policy {spec!r}: {source}")
+    return {**env, **timing}, source + (f"; {note}" if note else "")
 
 
 def observation_size(env_kwargs: Mapping[str, Any]) -> int:
@@ -132,27 +186,25 @@ def observation_size(env_kwargs: Mapping[str, Any]) -> int:
         env.close()
 
 
-def check_observation_sizes(config: EvalConfig, policies: Mapping[str, Any],
-                            envs: Mapping[str, Mapping[str, Any]]) -> None:
-    """Refuse, before any episode runs, a policy whose input size differs from its env's
-    observation size (a model trained with another history, window_rms or raw_imu)."""
+def check_envs(policies: Mapping[str, Any], envs: Mapping[str, Mapping[str, Any]],
+               sources: Mapping[str, str]) -> None:
+    """Refuse, before any episode runs, an env argument the env does not take (a
+    one-line error naming it and the allowed ones), and a policy whose input size differs
+    from its env's observation size (a model trained with another history, window_rms or
+    raw_imu)."""
     sizes: dict[str, int] = {}
     for spec, policy in policies.items():
-        dim = getattr(policy, "obs_dim", None)
-        if dim is None:
-            continue
         env = envs[spec]
         key = json.dumps(env, sort_keys=True, default=str)
         if key not in sizes:
             sizes[key] = observation_size(env)
-        if sizes[key] != dim:
+        dim = getattr(policy, "obs_dim", None)
+        if dim is not None and sizes[key] != dim:
             shown = ", ".join(f"{k}={v}" for k, v in sorted(env.items())
                               if k in POLICY_ENV_KEYS) or "the env's defaults"
-            where = ("; its model.json 'env' records the env it was trained in"
-                     if recorded_env(spec) is not None and config.model_env else "")
             raise ValueError(f"policy {spec!r} expects observations of size {dim}, but its "
-                             f"env ({shown}) gives size {sizes[key]}{where}; give the env "
-                             f"it was trained in with {ENV_FLAGS_HINT}")
+                             f"env ({shown}; from {sources[spec]}) gives size {sizes[key]}; "
+                             f"give the env it was trained in with {ENV_FLAGS_HINT}")
 
 
 def select_loads(loads: list[Any], names: tuple[str, ...], set_name: str
@@ -165,24 +217,38 @@ def select_loads(loads: list[Any], names: tuple[str, ...], set_name: str
     known = list(dict.fromkeys(spec.name for spec in loads))
     for name in names:
         if name not in known:
-            raise ValueError(f"--load {name!r}: no such load in load set {set_name!r}; "
-                             f"known: {', '.join(known)}")
+            close = difflib.get_close_matches(name, known, n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise ValueError(f"--load {name!r}: no such load in load set {set_name!r}"
+                             f"{hint}; known: {', '.join(known)}")
     return [(i, spec) for i, spec in indexed if spec.name in names]
 
 
-def plan_jobs(config: EvalConfig) -> list[Job]:
+@dataclass(frozen=True)
+class Plan:
+    """An evaluation's jobs, and each policy's env and where it came from."""
+
+    jobs: list[Job]
+    envs: dict[str, dict[str, Any]]
+    sources: dict[str, str]
+
+
+def make_plan(config: EvalConfig) -> Plan:
+    """Build every policy and check every env before any episode runs."""
     from washenv.loads import load_set
     from washenv.policy import make_policy
 
-    # Fail fast, in the parent, on a bad policy spec or a model that does not fit its env.
     made = {spec: make_policy(spec, trust_model=config.trust_model)
             for spec in config.policies}
-    envs = {spec: policy_env(spec, config.env_kwargs, model_env=config.model_env)
-            for spec in config.policies}
+    envs: dict[str, dict[str, Any]] = {}
+    sources: dict[str, str] = {}
+    for spec in config.policies:
+        envs[spec], sources[spec] = policy_env(spec, made[spec], config.env_kwargs,
+                                               config.policy_env.get(spec))
     ls = load_set(config.loads)
     loads = select_loads(ls.evaluation_loads(config.episodes, config.seed),
                          tuple(config.load_names), ls.name)
-    check_observation_sizes(config, made, envs)
+    check_envs(made, envs, sources)
     jobs = []
     seen_first: set[str] = set()
     for i, spec in loads:
@@ -190,19 +256,22 @@ def plan_jobs(config: EvalConfig) -> list[Job]:
         seen_first.add(spec.name)
         for policy in config.policies:
             jobs.append(Job(policy, spec.to_dict(), config.seed + i, record, envs[policy]))
-    return jobs
+    return Plan(jobs, envs, sources)
 
 
-def config_dict(config: EvalConfig) -> dict[str, Any]:
-    """config.json (and summary.json's ``config``): what the run was asked to do."""
-    base = expand_env_config(config.env_kwargs)
-    own = {p: env for p in config.policies
-           if (env := policy_env(p, config.env_kwargs, model_env=config.model_env)) != base}
+def plan_jobs(config: EvalConfig) -> list[Job]:
+    return make_plan(config).jobs
+
+
+def config_dict(config: EvalConfig, plan: Plan) -> dict[str, Any]:
+    """config.json (and summary.json's ``config``): what the run was asked to do, and
+    every policy's env (``policy_env``: its env arguments and where they came from)."""
     out = {"policies": list(config.policies), "loads": config.loads,
-           "episodes": config.episodes, "seed": config.seed, "env": base,
+           "episodes": config.episodes, "seed": config.seed,
+           "env": protocol_env(config.env_kwargs),
            "workers": config.workers, "backend": config.backend}
     if config.load_names:
         out["load_names"] = list(config.load_names)
-    if own:
-        out["policy_env"] = own  # policies that run in an env of their own (model.json)
+    out["policy_env"] = {p: {"env": plan.envs[p], "source": plan.sources[p]}
+                         for p in config.policies}
     return out

@@ -4,7 +4,8 @@ existing summary.json may be rebuilt.
 - **Two runs into one directory**: ``OUT/.lock`` is held (``fcntl.flock``) for the whole
   run; a second run refuses at once, naming the holder's pid (:func:`output_lock`).
 - ``--overwrite`` empties the directory (the lock excepted), ``--resume`` keeps it, and
-  neither refuses a directory that is not empty (:func:`prepare_out_dir`).
+  without either a directory that holds results is refused (:func:`prepare_out_dir`);
+  one that a failed run left with only its config.json is not.
 - **A corrupt summary.json** (truncated, not JSON): ``resume`` and ``washenv report``
   refuse with a ValueError naming the file, and leave it as it is
   (:func:`check_summary_file`).
@@ -76,7 +77,11 @@ def prepare_out_dir(out: Path, *, overwrite: bool, resume: bool) -> None:
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out}: exists and is not a directory")
     contents = [p for p in out.iterdir() if p.name != LOCK_NAME] if out.is_dir() else []
-    if contents and not (overwrite or resume):
+    # A run that failed before its first episode left only its config.json (and perhaps
+    # an empty traces/): no result is lost by starting again, so its rerun is not refused.
+    holds_results = [p for p in contents if p.name != "config.json"
+                     and not (p.is_dir() and not any(p.iterdir()))]
+    if holds_results and not (overwrite or resume):
         raise ValueError(f"--out {out}: directory exists and is not empty; pass --overwrite to "
                          "replace it or --resume to continue an interrupted run")
     if overwrite:

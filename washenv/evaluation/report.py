@@ -86,14 +86,19 @@ def _config_lines(summary: Mapping[str, Any]) -> list[str]:
     if cfg.get("load_names"):
         lines.insert(1, f"- loads run: {show(cfg.get('load_names'))}")
     env = cfg.get("env")
-    if isinstance(env, Mapping) and env:
-        lines.append("- env: " + ", ".join(f"{k}={v}" for k, v in env.items()))
+    if isinstance(env, Mapping):
+        lines.append("- the run's env (every policy's machine, profile and score): "
+                     + (", ".join(f"{k}={v}" for k, v in env.items()) or "the defaults"))
     own = cfg.get("policy_env")
     if isinstance(own, Mapping):
-        for p, kw in own.items():  # exports that run in the env their model.json records
-            if isinstance(kw, Mapping):
-                lines.append(f"- env of {p} (from its model.json): "
-                             + ", ".join(f"{k}={v}" for k, v in kw.items()))
+        lines.append("- each policy's env (what it observes and when it acts):")
+        for p, entry in own.items():
+            if not isinstance(entry, Mapping) or not isinstance(entry.get("env"), Mapping):
+                continue
+            timing = {k: v for k, v in entry["env"].items()
+                      if not isinstance(env, Mapping) or k not in env}
+            shown = ", ".join(f"{k}={v}" for k, v in timing.items()) or "the defaults"
+            lines.append(f"  - {p}: {shown} ({entry.get('source', NA)})")
     return lines
 
 

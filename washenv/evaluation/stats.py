@@ -130,22 +130,24 @@ def bootstrap_ci(values_by_seed: ValuesBySeed,
 
 def summarize(values_by_seed: ValuesBySeed, rng: np.random.Generator | int | None = None,
               *, n_boot: int = 2000, confidence: float = 0.95,
-              iqm_ci: bool = False) -> dict[str, float | int]:
+              iqm_ci: bool = False) -> dict[str, float | int | None]:
     """Seed-level summary of one metric.
 
     ``mean``, ``iqm`` and ``std`` (ddof 1; 0 with a single seed) are over the per-seed
-    means; ``ci_low``/``ci_high`` are :func:`bootstrap_ci` of the mean over seeds
+    means; ``ci_low``/``ci_high`` are :func:`bootstrap_ci` of the mean over seeds (None
+    with a single seed)
     (and, with ``iqm_ci``, ``iqm_ci_low``/``iqm_ci_high`` the same for the IQM);
     ``n_episodes`` counts all episodes of all seeds.
     """
     means, n_episodes = per_seed_means(values_by_seed)
     g = as_rng(rng, default_seed=0)
     low, high = bootstrap_ci(values_by_seed, np.mean, n_boot, confidence, g)
-    out: dict[str, float | int] = {
+    one = means.size < 2  # one replication has no interval (drawn anyway: same stream)
+    out: dict[str, float | int | None] = {
         "mean": float(means.mean()),
         "iqm": iqm(means),
-        "ci_low": low,
-        "ci_high": high,
+        "ci_low": None if one else low,
+        "ci_high": None if one else high,
         "n_seeds": int(means.size),
         "n_episodes": int(n_episodes),
         "std": float(means.std(ddof=1)) if means.size > 1 else 0.0,
@@ -269,12 +271,17 @@ def performance_profiles(score_dict: Mapping[str, Any], taus: Any,
 
 
 def t_interval(values: list[float]) -> dict[str, Any]:
-    """Mean and Student-t 95 % interval of independent replications (here: seeds)."""
+    """Mean and Student-t 95 % interval of independent replications (here: seeds). One
+    replication has no interval: ``ci_low`` and ``ci_high`` are None (a zero-width
+    "[x, x]" would claim a certainty one seed cannot give)."""
     from scipy import stats as st  # scipy only where a t-quantile is needed
 
     x = np.asarray(values, dtype=float)
     n = len(x)
     mean = float(x.mean())
-    half = float(st.t.ppf(0.975, n - 1) * x.std(ddof=1) / math.sqrt(n)) if n > 1 else 0.0
+    if n < 2:
+        return {"mean": mean, "ci_low": None, "ci_high": None, "n_seeds": n,
+                "per_seed": x.tolist()}
+    half = float(st.t.ppf(0.975, n - 1) * x.std(ddof=1) / math.sqrt(n))
     return {"mean": mean, "ci_low": mean - half, "ci_high": mean + half, "n_seeds": n,
             "per_seed": x.tolist()}

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -133,29 +134,69 @@ def paired_difference(a: list[dict[str, Any]], b: list[dict[str, Any]], col: str
             "n": int(d.size), "lower_share": float(np.mean(d < 0))}
 
 
-def policy_group(spec: str) -> tuple[str, int] | None:
-    """(group label, training seed) of a ``ppo:DIR`` export; None for anything else."""
+@dataclass(frozen=True)
+class Membership:
+    """What groups a ``ppo:DIR`` export with others: its training config (hyperparameters,
+    env and budget, as model.json records them), and its training seed."""
+
+    key: str  # the config as canonical JSON: the same config, budget and env
+    name: str  # the config's name
+    budget: int  # the training budget in env steps (config.total_timesteps)
+    seed: int
+
+
+def policy_group(spec: str) -> Membership | None:
+    """The group of a ``ppo:DIR`` export; None for anything else. Models are grouped by
+    their whole config (its budget and env included), never by name alone: a 2k-step
+    trial and a shipped 153k-step model of one config name are two groups."""
     if not spec.startswith("ppo:"):
         return None
     try:
         meta = json.loads((Path(spec[4:]) / "model.json").read_text())
-        return f"PPO-{meta['config']['name']}", int(meta["seed"])
+        config = dict(meta["config"])
+        return Membership(json.dumps(config, sort_keys=True, default=str),
+                          str(config["name"]), int(config.get("total_timesteps", 0)),
+                          int(meta["seed"]))
     except (OSError, ValueError, KeyError, TypeError):
         return None
 
 
+def group_labels(memberships: list[Membership]) -> dict[str, str]:
+    """key -> label: ``PPO-NAME``, with the budget when two groups share a name, and a
+    digest of the config when those share the budget too."""
+    import hashlib
+
+    by_name: dict[str, set[str]] = {}
+    by_budget: dict[tuple[str, int], set[str]] = {}
+    for m in memberships:
+        by_name.setdefault(m.name, set()).add(m.key)
+        by_budget.setdefault((m.name, m.budget), set()).add(m.key)
+    labels = {}
+    for m in memberships:
+        label = f"PPO-{m.name}"
+        if len(by_name[m.name]) > 1:
+            label += f" ({m.budget:,} steps"
+            if len(by_budget[(m.name, m.budget)]) > 1:
+                label += f", config {hashlib.sha1(m.key.encode()).hexdigest()[:6]}"
+            label += ")"
+        labels[m.key] = label
+    return labels
+
+
 def build_groups(stable: dict[str, list[dict[str, Any]]]) -> dict[str, Any]:
+    found = {p: g for p in stable if stable[p] and (g := policy_group(p)) is not None}
+    labels = group_labels(list(found.values()))
     members: dict[str, dict[int, str]] = {}
-    for p in stable:
-        g = policy_group(p)
-        if g is not None and stable[p]:
-            members.setdefault(g[0], {})[g[1]] = p
+    budgets: dict[str, int] = {}
+    for p, g in found.items():
+        members.setdefault(labels[g.key], {})[g.seed] = p
+        budgets[labels[g.key]] = g.budget
     rule = {(r["load"], r["seed"]): r for r in stable.get("rule", [])}
     groups: dict[str, Any] = {}
     for label, by_seed in members.items():
         policies = [by_seed[s] for s in sorted(by_seed)]
         entry: dict[str, Any] = {"policies": policies, "training_seeds": sorted(by_seed),
-                                 "metrics": {}}
+                                 "budget_steps": budgets[label], "metrics": {}}
         for col in (*METRIC_COLUMNS, *DERIVED_COLUMNS):
             means = [float(np.mean([float(r[col]) for r in stable[p]])) for p in policies]
             entry["metrics"][col] = t_interval(means)

@@ -74,7 +74,8 @@ def entry_label(summary: Mapping[str, Any], label: str) -> str:
     g = policy_groups(summary).get(label)
     if g is None:
         return label
-    return f"{label} ({len(g.get('training_seeds') or g['policies'])} seeds)"
+    n = len(g.get("training_seeds") or g["policies"])
+    return f"{label} ({n} seed{'' if n == 1 else 's'})"
 
 
 def entry_stat(summary: Mapping[str, Any], label: str, metric: str

@@ -75,10 +75,31 @@ StrictYAMLLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG,
                                  _construct_strict_mapping)
 
 
-def load_yaml_text(text: str, source: str) -> Any:
+class ZooArgsLoader(StrictYAMLLoader):
+    """:class:`StrictYAMLLoader` that also reads rl-baselines3-zoo's ``args.yml``, which
+    PyYAML writes with the tag ``!!python/object/apply:collections.OrderedDict``: that
+    one tag is read as a plain mapping of its [key, value] pairs; any other python tag
+    is still refused (nothing is constructed from it)."""
+
+
+def _construct_ordered_dict(loader: ZooArgsLoader, node: yaml.Node) -> dict[Any, Any]:
+    value = loader.construct_sequence(node, deep=True)  # type: ignore[arg-type]
+    pairs = value[0] if len(value) == 1 and isinstance(value[0], list) else value
+    if not all(isinstance(p, list | tuple) and len(p) == 2 for p in pairs):
+        raise yaml.constructor.ConstructorError(None, None, "an OrderedDict must hold "
+                                                "[key, value] pairs", node.start_mark)
+    return {k: v for k, v in pairs}
+
+
+ZooArgsLoader.add_constructor(
+    "tag:yaml.org,2002:python/object/apply:collections.OrderedDict", _construct_ordered_dict)
+
+
+def load_yaml_text(text: str, source: str,
+                   loader_class: type[StrictYAMLLoader] = StrictYAMLLoader) -> Any:
     """One YAML document, parsed with :class:`StrictYAMLLoader` (safe: plain data only;
     duplicate keys refused); any error is a ValueError naming ``source``."""
-    loader = StrictYAMLLoader(text)
+    loader = loader_class(text)
     loader.source = source
     try:
         return loader.get_single_data()
@@ -88,7 +109,7 @@ def load_yaml_text(text: str, source: str) -> Any:
         loader.dispose()
 
 
-def read_yaml(path: Path) -> Any:
+def read_yaml(path: Path, loader_class: type[StrictYAMLLoader] = StrictYAMLLoader) -> Any:
     """The YAML document in ``path``: the project's one YAML file reader (every config,
     preset, load set and tuned-choice file is read through it). Unreadable files,
     invalid YAML and duplicate keys raise ValueError naming the file (and the key and
@@ -97,7 +118,7 @@ def read_yaml(path: Path) -> Any:
         text = Path(path).read_text()
     except (OSError, UnicodeDecodeError) as exc:
         raise ValueError(f"{path}: cannot be read ({exc})") from None
-    return load_yaml_text(text, str(path))
+    return load_yaml_text(text, str(path), loader_class)
 
 
 def read_yaml_mapping(path: Path, what: str) -> dict[str, Any]:
@@ -122,7 +143,11 @@ def config_file(name_or_path: str | Path, directory: Path, field: str) -> Path:
     else:
         raise ValueError(f"{field} = {name_or_path!r}: must be a name or a path")
     if not path.is_file():
+        import difflib
+
         known = sorted(p.stem for p in directory.glob("*.yaml"))
-        raise ValueError(f"{field} = {str(name_or_path)!r}: no such file; "
+        close = difflib.get_close_matches(str(name_or_path), known, n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise ValueError(f"{field} = {str(name_or_path)!r}: no such file{hint}; "
                          f"known {field}s: {known}")
     return path

@@ -23,8 +23,8 @@ from washenv.metrics import REFERENCE_IMU_PERIOD
 from washenv.params import MachineParams
 from washenv.plant import capi, kernel, stepper
 from washenv.plant.actuator import StepMotor
-from washenv.plant.contact import floor_contact
 from washenv.plant.dampers import RELEASED, DamperBank
+from washenv.plant.interpreted import advance_interpreted
 from washenv.plant.kinematics import Vec, cross, rot
 from washenv.plant.suspension import BodyState, Suspension, SuspensionOutput, output_from_array
 from washenv.plant.truth import GroundTruth
@@ -209,7 +209,14 @@ class Plant:
             raise RuntimeError("advance() on a closed plant")
         if self.step_loop == "compiled":
             return self._advance_compiled(n)
-        return self._advance_python(n)
+        samples: list[ImuSample] = []
+        reference: list[ImuSample] = []
+        speed2 = advance_interpreted(self, n, samples, reference)
+        if speed2 is not None:
+            raise PlantUnstable.too_fast(speed2, self.params.sim.max_body_speed, self.t)
+        self.imu_samples.extend(samples)
+        self.reference_samples.extend(reference)
+        return self.snapshot(samples, reference)
 
     def _init_compiled(self) -> None:
         # CompiledLoop.open keeps any client but a DIRECT one (the GUI) on processed reads.
@@ -290,65 +297,6 @@ class Plant:
         ref = smp if self.reference is imu.host else self.reference.push(codes)
         if ref is not None:
             reference.append(ref)
-
-    def _advance_python(self, n: int) -> PlantState:
-        new_samples: list[ImuSample] = []
-        new_reference: list[ImuSample] = []
-        client = self.client
-        ids = self.ids
-        cab_id, tub_id, joint, floor = ids.cabinet, ids.tub, ids.drum_joint, ids.floor
-        dt = self.dt
-        gravity = self.params.sim.gravity
-        torque = self.params.drum.motor_torque_limit
-        sim = self.params.sim
-        max_speed2 = sim.max_body_speed ** 2
-        constants, geometry, out, bump = (self.suspension.constants, self._geometry, self._out,
-                                          self._bump)
-        acc, gyro, accel = self.truth.acc, self._gyro_buf, self._accel_buf
-        block, row = len(gyro), self._buf_i
-        suspension_kernel, post_step_kernel = kernel.suspension_kernel, kernel.post_step_kernel
-        apply = self._apply
-        get_pose, get_velocity = pb.getBasePositionAndOrientation, pb.getBaseVelocity
-        get_contacts, motor_control, step = (pb.getContactPoints, pb.setJointMotorControl2,
-                                             pb.stepSimulation)
-        velocity_control = pb.VELOCITY_CONTROL
-        motor_update, force_limits = self.motor.update, self.dampers.applied
-        rad_s_at = self.profile.rad_s_at
-        cp, cq, cv, cw, tp, tq, tv, tw = self._raw
-        t = self.t
-        for _ in range(n):
-            self.levels = levels = motor_update(t)
-            f_left, f_right = force_limits(levels)
-            suspension_kernel(constants, cp, cq, cv, cw, tp, tq, tv, tw, f_left, f_right, bump,
-                              out)
-            apply(cp, tp, out)
-            motor_control(tub_id, joint, velocity_control, targetVelocity=rad_s_at(t + dt),
-                          force=torque, physicsClientId=client)
-            step(physicsClientId=client)
-            t += dt
-            cp, cq = get_pose(cab_id, physicsClientId=client)
-            cv, cw = get_velocity(cab_id, physicsClientId=client)
-            tp, tq = get_pose(tub_id, physicsClientId=client)
-            tv, tw = get_velocity(tub_id, physicsClientId=client)
-            contact = floor_contact(get_contacts(cab_id, floor, physicsClientId=client), cp, cq)
-            speed2 = post_step_kernel(geometry, cp, cq, cv, cw, tv, contact, out, acc, gyro,
-                                      accel, row, dt, gravity)
-            if not speed2 < max_speed2:  # also catches NaN
-                self.t = t
-                raise PlantUnstable.too_fast(speed2, sim.max_body_speed, t)
-            row += 1
-            if row == block:
-                self._read_imu(gyro, accel, new_samples, new_reference)
-                row = 0
-        self.t = t
-        self.step_count += n
-        # Nothing moves between a step's end and the next step's start: the bodies read
-        # after this step are the next call's starting state.
-        self._raw = (cp, cq, cv, cw, tp, tq, tv, tw)
-        self._buf_i = row
-        self.imu_samples.extend(new_samples)
-        self.reference_samples.extend(new_reference)
-        return self.snapshot(new_samples, new_reference)
 
     @property
     def last_output(self) -> SuspensionOutput:

@@ -1,7 +1,7 @@
 """The whole physics step, compiled: force laws, bump stop, motor, step, states, contacts,
 ground truth and the IMU buffer, in one numba loop over Bullet's C API (capi.py).
 
-:func:`run_steps` does for each physics step exactly what ``Plant._advance_python``
+:func:`run_steps` does for each physics step exactly what ``interpreted.advance_interpreted``
 does through pybullet's Python API: the same commands, in the same order, on the same
 doubles, so both paths give the same trajectory (a test compares them bit for bit).
 It returns to Python only when an IMU host sample is complete (the sensor model is

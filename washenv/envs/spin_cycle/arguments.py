@@ -8,6 +8,7 @@ value from an env config file is reported with the file's path.
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -34,6 +35,25 @@ ARGUMENTS = ("config", *CONFIG_FIELDS, *RUN_ARGUMENTS)
 # (name, upper bound): numbers in (0, bound].
 _BOUNDED = (("max_walk", 10.0), ("max_lift_off", 3600.0), ("max_tilt_deg", 90.0))
 _FLAGS = ("window_rms", "raw_imu", "per_side")
+
+
+class UnknownArgument(TypeError, ValueError):
+    """An env argument SpinCycleEnv does not take. A TypeError, as Python raises for an
+    unexpected keyword, and a ValueError, so that the command line reports it in one
+    line like any other bad input. (One message argument: gym.make re-raises a
+    TypeError as ``type(e)(message)``.)"""
+
+
+def unknown_argument(unknown: Sequence[str], allowed: Sequence[str]) -> UnknownArgument:
+    """The error for ``unknown`` arguments, with the closest allowed name of each."""
+    hints = []
+    for name in unknown:
+        close = difflib.get_close_matches(name, allowed, n=1)
+        if close:
+            hints.append(f"{name!r}: did you mean {close[0]!r}?")
+    hint = f" ({'; '.join(hints)})" if hints else ""
+    return UnknownArgument(f"unknown env argument(s) {list(unknown)}{hint}; allowed: "
+                           f"{', '.join(allowed)}")
 
 
 @dataclass(frozen=True)
@@ -69,10 +89,9 @@ def from_arguments(config: str | None, kwargs: Mapping[str, Any],
 def resolve(kwargs: Mapping[str, Any], render_modes: Sequence[str]) -> EnvSetup:
     """Check every argument (defaults: SpinCycleConfig's) and resolve them, in a fixed
     order, so that the first bad one is the one reported."""
-    unknown = set(kwargs) - set(ARGUMENTS[1:])
+    unknown = sorted(set(kwargs) - set(ARGUMENTS[1:]))
     if unknown:
-        raise TypeError(f"SpinCycleEnv got unknown argument(s) {sorted(unknown)}; allowed: "
-                        f"{', '.join(ARGUMENTS)}")
+        raise unknown_argument(unknown, ARGUMENTS)
     a = {**default_arguments(), **dict.fromkeys(RUN_ARGUMENTS), **kwargs}
     render_mode = a["render_mode"]
     if render_mode not in (None, *render_modes):
