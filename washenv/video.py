@@ -28,16 +28,20 @@ DEFAULT_FPS = 10
 
 
 def episode_frames(job: Any, env_kwargs: Mapping[str, Any] | None = None, *,
-                   trust_model: bool = False, every: int = 1
-                   ) -> tuple[list[np.ndarray], list[str]]:
+                   trust_model: bool = False, every: int = 1, scale: float = 10.0,
+                   exposure_s: float = 0.02) -> tuple[list[np.ndarray], list[str]]:
     """Frames (H x W x 3 uint8) and captions of the episode of ``job`` (a harness Job).
 
     ``env_kwargs`` are gym.make's (``job.env`` wins when set, as in the harness); the
     env is made with ``render_mode="rgb_array"`` and no TimeLimit (it ends at its
-    profile's end itself).
+    profile's end itself). Frames are drawn by
+    :class:`~washenv.envs.spin_cycle.render.MotionView`: the camera follows the cabinet,
+    displacements are drawn ``scale`` times larger (1: true size; the caption says it)
+    and the drum is exposed for ``exposure_s`` (0: a single instant, stroboscopic).
     """
     import gymnasium as gym
 
+    from washenv.envs.spin_cycle.render import MotionView
     from washenv.loads import LoadSpec
     from washenv.policy import make_policy
 
@@ -52,33 +56,36 @@ def episode_frames(job: Any, env_kwargs: Mapping[str, Any] | None = None, *,
     env = gym.make("washenv/SpinCycle-v0", **kwargs)
     frames: list[np.ndarray] = []
     captions: list[str] = []
+    views: list[MotionView] = []
     try:
         load = LoadSpec.from_dict(job.load)
 
         def grab(steps: int, info: Mapping[str, Any], done: bool) -> None:
+            if steps == 0:  # the plant of this episode exists from its reset on
+                plant: Any = env.unwrapped.plant  # type: ignore[attr-defined]
+                views.append(MotionView(plant, scale, exposure_s,
+                                        subframes=1 if exposure_s == 0 else 6))
             if steps == 0 or done or steps % every == 0:  # the reset, then every few steps
-                frames.append(_frame(env))
-                captions.append(_caption(job.policy, load.name, info))
+                frames.append(views[0].frame())
+                captions.append(_caption(job.policy, load.name, info, scale))
 
         run_policy_episode(env, policy, seed=job.seed, load=load, on_step=grab)
     finally:
+        for view in views:
+            view.close()
         env.close()
     return frames, captions
 
 
-def _frame(env: Any) -> np.ndarray:
-    frame = env.render()
-    assert isinstance(frame, np.ndarray)
-    return frame
-
-
-def _caption(policy: str, load: str, info: Mapping[str, Any]) -> str:
+def _caption(policy: str, load: str, info: Mapping[str, Any], scale: float) -> str:
+    motion = f"motion x{scale:g}"
     if info.get("unstable"):
-        return f"{policy}  {load}\nt = {info.get('t', float('nan')):5.1f} s  unstable"
+        return (f"{policy}  {load}  {motion}\nt = {info.get('t', float('nan')):5.1f} s  "
+                "unstable")
     level = info.get("level", (0, 0))
     lv = str(level[0]) if level[0] == level[1] else f"{level[0]}/{level[1]}"
-    return (f"{policy}  {load}\nt = {info['t']:5.1f} s  {info['drum_rpm']:4.0f} rpm  "
-            f"level {lv}  slip {info['slip_mm']:.1f} mm")
+    return (f"{policy}  {load}  {motion}\nt = {info['t']:5.1f} s  {info['drum_rpm']:4.0f} "
+            f"rpm  level {lv}  slip {info['slip_mm']:.1f} mm")
 
 
 def write_episode_gif(frames: Sequence[np.ndarray], path: str | Path,

@@ -63,3 +63,38 @@ def test_an_episode_becomes_a_gif(tmp_path: Path):
         assert gif.n_frames == 4 and gif.size == (400, 300)
     with pytest.raises(ValueError, match="every"):
         episode_frames(job, SHORT, every=0)
+
+
+def test_the_video_view_mirrors_follows_scales_and_exposes(env_factory):
+    """MotionView draws the plant's bodies in a second client: at true scale and one
+    instant it is the env's own frame; scaled, each body sits at rest + K x its
+    displacement; exposed, the drum is drawn over the angles it swept."""
+    from washenv.envs.spin_cycle.render import MotionView, rgb_frame
+
+    env = env_factory(max_episode_steps=-1, **SHORT)
+    env.reset(seed=2)
+    plant = env.unwrapped.plant
+    true_view = MotionView(plant, scale=1.0, exposure_s=0.0, subframes=1, grid=False)
+    np.testing.assert_array_equal(true_view.frame(), rgb_frame(plant.client))
+    env.step(0)
+    import pybullet as pb
+
+    scaled = MotionView(plant, scale=1.0, exposure_s=0.02)  # rest = the pose now
+    rest_tub = np.array(pb.getBasePositionAndOrientation(plant.ids.tub,
+                                                         physicsClientId=plant.client)[0])
+    scaled.scale = 10.0
+    env.step(0)
+    now = np.array(pb.getBasePositionAndOrientation(plant.ids.tub,
+                                                    physicsClientId=plant.client)[0])
+    drawn = np.array(scaled.poses()[1][0])
+    assert np.linalg.norm(now - rest_tub) > 1e-4  # it moved
+    np.testing.assert_allclose(drawn - rest_tub, 10.0 * (now - rest_tub), atol=1e-12)
+    angles = scaled.drum_angles()
+    omega = pb.getJointState(plant.ids.tub, plant.ids.drum_joint,
+                             physicsClientId=plant.client)[1]
+    assert len(angles) == 6 and angles[-1] - angles[0] == pytest.approx(omega * 0.02)
+    assert scaled.frame().shape == (300, 400, 3)
+    for view in (true_view, scaled):
+        view.close()
+    with pytest.raises(ValueError, match="scale"):
+        MotionView(plant, scale=0.5)

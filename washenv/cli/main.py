@@ -69,7 +69,14 @@ def build_parser() -> argparse.ArgumentParser:
                          "or 'default'; run with the seed evaluate gives it for --seed")
     ro.add_argument("--plot", action="store_true")
     ro.add_argument("--video", action="store_true",
-                    help="also write the episode as an animated GIF (one frame per step)")
+                    help="also write the episode as an animated GIF (one frame per step; "
+                         "the camera follows the cabinet)")
+    ro.add_argument("--video-scale", type=float, default=10.0, metavar="K",
+                    help="draw the bodies' displacements K times larger, so millimetres "
+                         "show (1: true size; the caption states K; default 10)")
+    ro.add_argument("--video-exposure", type=float, default=0.02, metavar="S",
+                    help="each frame is exposed for S seconds of drum rotation, so the drum "
+                         "is not stroboscopic (0: one instant; default 0.02)")
     ro.add_argument("--out", default="results/rollout")
     add_env_args(ro)
     ro.set_defaults(func=rollout_command)

@@ -124,7 +124,9 @@ def rollout_command(args: argparse.Namespace) -> int:
     if args.video:
         from washenv.video import episode_frames, write_episode_gif
 
-        frames, captions = episode_frames(job, env, trust_model=args.trust_model)
+        frames, captions = episode_frames(job, env, trust_model=args.trust_model,
+                                          scale=args.video_scale,
+                                          exposure_s=args.video_exposure)
         gif = Path(args.out) / f"{trace_stem(args.policy, row['load'], args.seed)}.gif"
         write_episode_gif(frames, gif, 10, captions=captions)
         print(f"  video: {gif} ({len(frames)} frames)")

@@ -45,7 +45,7 @@ from washenv.envs.spin_cycle.wrappers import (
     check_time_limit,
 )
 from washenv.loads import LoadSpec
-from washenv.plant import Plant, PlantUnstable
+from washenv.plant import Plant, PlantUnstable, kernel
 from washenv.sensors import ImuSample
 
 __all__ = [
@@ -203,6 +203,8 @@ class SpinCycleEnv(gym.Env, EpisodeLengthAware):
         self.load: LoadSpec | None = None
         self._walking: WalkingIndex | None = None
         self._last_obs = np.zeros(self.observation_space.shape, np.float32)
+        self._reference: list[ImuSample] = []  # the reference chain's last two samples
+        self._floor_sums = (0.0, 0.0)  # physics steps and squared floor force so far
 
     @property
     def episode_steps(self) -> int:
@@ -235,6 +237,7 @@ class SpinCycleEnv(gym.Env, EpisodeLengthAware):
         state = plant.reset(np.random.default_rng(self.np_random.integers(2**63)))
         self._observation.reset(state.imu_samples[-1])
         self._reference = [state.reference_samples[-1]] * 2  # for J and G in info
+        self._floor_sums = (0.0, 0.0)
         self._episode.start()
         self._reward.reset(plant.truth)
         self._walking = WalkingIndex(plant, self.load)
@@ -300,9 +303,20 @@ class SpinCycleEnv(gym.Env, EpisodeLengthAware):
         info = step_info(plant, self.profile, self.load, self._observation.samples[-1], out,
                          j=j, g=g, omega_paper=self._walking.paper(plant.t),
                          omega_measured=self._walking.measured(out))
+        info["floor_force_rms_step_n"] = self._floor_rms_of_step(plant)
         info["reward_terms"] = terms
         info["termination"] = reasons
         return info
+
+    def _floor_rms_of_step(self, plant: Plant) -> float:
+        """The RMS of the dynamic floor reaction over this control step's physics steps."""
+        a = plant.truth.acc
+        steps, square = float(a[kernel.STEPS]), float(a[kernel.SUM_FLOOR_V2]
+                                                     + a[kernel.SUM_FLOOR_H2])
+        prev_steps, prev_square = self._floor_sums
+        self._floor_sums = (steps, square)
+        n = steps - prev_steps
+        return math.sqrt(max(square - prev_square, 0.0) / n) if n > 0 else 0.0
 
     def render(self) -> np.ndarray | None:
         """rgb_array: the machine now, a (300, 400, 3) uint8 frame (None before reset)."""

@@ -35,7 +35,9 @@ from washenv.evaluation.tables import (
     format_headline_table,
     format_improvement_table,
     format_j_omega_table,
+    format_normalized_table,
     format_paired_table,
+    format_per_load_table,
     format_probability_table,
     format_results_table,
     format_table,
@@ -157,6 +159,24 @@ def render_report(out_dir: Path | str) -> str:
                "25 % trimmed mean with a stratified bootstrap CI over runs (a group: its "
                "seeds x loads).", ""]
         md += [poi, ""]
+    normalized = format_normalized_table(summary)
+    if normalized is not None:
+        ref = summary["normalized"]["reference"]
+        md += ["### Normalised score", ""]
+        md += [f"Per load, (uncontrolled - X) / (uncontrolled - {ref}): 0 is the "
+               f"uncontrolled machine, 1 the best baseline of this run ({ref}, the same on "
+               "every load), above 1 better than it. Mean and IQM over loads with 95 % "
+               "bootstrap intervals over loads (a group: its seeds' mean on each load)."
+               + (f" Undefined on {summary['normalized']['n_undefined']} load(s) where "
+                  f"{ref} does not improve on the uncontrolled machine: "
+                  f"{', '.join(summary['normalized']['undefined_loads'])}."
+                  if summary["normalized"]["n_undefined"] else ""), ""]
+        md += [normalized, ""]
+    per_load = format_per_load_table(summary)
+    if per_load is not None:
+        md += ["### Headline score per load", "", "Every policy on every load (a group: "
+               "the mean over its training seeds); columns sorted by the mean headline.",
+               "", per_load, ""]
     if policy_groups(summary):
         md += ["Learned policies of one training config are one row or column in every "
                "table of this report (mean over training seeds, Student-t 95 % CI over the "

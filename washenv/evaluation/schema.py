@@ -35,7 +35,9 @@ BASELINES = ("uncontrolled", "rule", "rule:calibrated", "fixed:best", "schedule:
 
 #: The per-step arrays of a trace file, in the order they are written (the env's info keys).
 TRACE_KEYS = ("t", "level", "drum_rpm", "theta_deg", "alpha_dps2",
-              "omega_walk_paper_rpm", "omega_walk_measured_rpm", "slip_mm")
+              "omega_walk_paper_rpm", "omega_walk_measured_rpm", "slip_mm", "drift_mm",
+              "floor_force_rms_step_n", "excursion_mm", "max_excursion_mm", "strikes",
+              "strike_impulse_ns")
 
 _HINT = "fix or remove it, or rerun with --overwrite"
 

@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from washenv import metrics
+from washenv.evaluation.normalized import normalized_scores, per_load_scores
 from washenv.evaluation.schema import BASELINES, METRIC_COLUMNS
 from washenv.evaluation.stats import (
     iqm_interval,
@@ -270,6 +271,9 @@ def build_summary(rows: list[dict[str, Any]], config: dict[str, Any]) -> dict[st
     if groups:
         summary["groups"] = groups
     add_rliable_aggregates(summary, stable, groups, rng)
+    summary["per_load"] = per_load_scores(stable, groups)
+    if (normalized := normalized_scores(summary["per_load"], summary["policies"])):
+        summary["normalized"] = normalized
     return summary
 
 

@@ -323,3 +323,42 @@ def format_unstable_table(summary: Mapping[str, Any],
         why = ", ".join(f"{k} x{v}" for k, v in sorted(why_count.items()))
         rows.append([entry_label(summary, label), n_unst_txt, n_ep, n_seeds, why or "-"])
     return md_table(headers, rows)
+
+
+def format_per_load_table(summary: Mapping[str, Any]) -> str | None:
+    """The headline score of every policy (a group: its seeds' mean) on every load,
+    the entries sorted by their mean headline, best first."""
+    per_load = summary.get("per_load")
+    if not isinstance(per_load, Mapping) or not per_load:
+        return None
+    entries = by_headline(summary, list(dict.fromkeys(
+        e for scores in per_load.values() for e in scores)))
+    rows = [[load, *(_number(scores.get(e)) for e in entries)]
+            for load, scores in per_load.items()]
+    return md_table(["load", *entries], rows)
+
+
+def format_normalized_table(summary: Mapping[str, Any]) -> str | None:
+    """Each entry's normalised score, (uncontrolled - X) / (uncontrolled - reference):
+    mean and IQM over loads with their bootstrap CIs, and the worst load's."""
+    norm = summary.get("normalized")
+    if not isinstance(norm, Mapping) or not norm.get("entries"):
+        return None
+    entries = norm["entries"]
+    order = sorted(entries, key=lambda e: -float(entries[e]["iqm"]))
+    rows = []
+    for e in order:
+        d = entries[e]
+        worst = min(d["per_load"], key=d["per_load"].__getitem__)
+        rows.append([e, format_ci(d), format_ci({"mean": d["iqm"], "ci_low": d["iqm_ci_low"],
+                                                 "ci_high": d["iqm_ci_high"]}),
+                     f"{worst} ({_number(d['per_load'][worst])})", str(d["n_loads"])])
+    return md_table(["policy", "normalised mean [95 % CI]", "IQM [95 % CI]", "worst load",
+                     "loads"], rows)
+
+
+def _number(v: Any) -> str:
+    x = finite_number(v)
+    if x is None:
+        return NA
+    return f"{x:.{3 if abs(x) < 10 else 2 if abs(x) < 100 else 1}f}"

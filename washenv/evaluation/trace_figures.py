@@ -1,6 +1,6 @@
 """Figures drawn from traces: each signal over time against ``uncontrolled`` (the paper's
 Figures 7-18), omega_walk (Figure 19), the damper levels, and :func:`plot_trace`'s
-4-panel figure of one or more traces (``washenv rollout --plot``).
+figure of what the score measures in one or more traces (``washenv rollout --plot``).
 
 A group of learned policies (the seeds of one training config) is drawn in one colour
 with one legend entry.
@@ -157,12 +157,16 @@ def levels_figure(sel: Sequence[dict[str, Any]], load: str, path: Path,
 
 def plot_trace(trace_npz_paths: Path | str | Sequence[Path | str],
                out_png: Path | str) -> Path:
-    """Draw one or more traces in a 4-panel figure (theta, alpha, level, omega_walk over
-    time) and save it to ``out_png`` (its folder is created). Returns ``out_png``.
+    """Draw one or more traces in a 5-panel figure of what the headline score measures,
+    beside what the policy did, over time: the damper levels and the drum speed; the
+    dynamic floor force (RMS over each control step); the feet's slip and the cabinet's
+    drift; the tub's excursion against the bump stop's clearance, with each strike
+    marked; omega_walk (paper-style and measured). Saves it to ``out_png`` (its folder
+    is created) and returns it.
 
-    Each trace has its own colour; the axes x, y, z are solid, dashed and dotted; in the
-    omega_walk panel paper-style is solid and measured dashed. Raises ValueError when
-    no path is given and FileNotFoundError for a missing file.
+    Each trace has its own colour. Raises ValueError when no path is given and
+    FileNotFoundError for a missing file; a trace written before a key existed simply
+    lacks that curve.
     """
     if isinstance(trace_npz_paths, str | Path):
         paths = [Path(trace_npz_paths)]
@@ -172,47 +176,57 @@ def plot_trace(trace_npz_paths: Path | str | Sequence[Path | str],
         raise ValueError("plot_trace: no trace file given")
     traces = [load_trace(p) for p in paths]
     out_png = Path(out_png)
-    fig, axes = new_figure((9.0, 10.0), 4, 1, sharex=True)
-    ax_th, ax_al, ax_lv, ax_om = axes[:, 0]
-    axis_ls = ("-", "--", ":")
+    fig, axes = new_figure((9.0, 12.0), 5, 1, sharex=True)
+    ax_lv, ax_fl, ax_sl, ax_ex, ax_om = axes[:, 0]
+    ax_rpm = ax_lv.twinx()
     multi = len(traces) > 1
     for i, tr in enumerate(traces):
         color = f"C{i % 10}"
         name = f"{tr['policy']} / {tr['load']} / seed {tr['seed']}" if multi else ""
         t = tr["t"]
-        for ax, key in ((ax_th, "theta_deg"), (ax_al, "alpha_dps2")):
-            if key not in tr:
-                continue
-            for c in range(min(3, tr[key].shape[1])):
-                label = f"{name} {AXES[c]}".strip()
-                ax.plot(t[: len(tr[key])], tr[key][:, c], color=color, ls=axis_ls[c],
-                        lw=0.9, label=label)
+
+        def curve(ax: Any, key: str, label: str, ls: str = "-", tr: dict = tr,
+                  color: str = color, name: str = name) -> None:
+            if key in tr:
+                ax.plot(tr["t"][: len(tr[key])], tr[key], color=color, lw=1.0, ls=ls,
+                        label=f"{name} {label}".strip())
+
         if "level" in tr:
             lv = tr["level"]
             ax_lv.step(t[: len(lv)], lv[:, 0], where="post", color=color, lw=1.0,
-                       label=f"{name} left".strip())
+                       label=f"{name} level".strip())
             if lv.shape[1] > 1 and not np.array_equal(lv[:, 0], lv[:, 1]):
                 ax_lv.step(t[: len(lv)], lv[:, 1], where="post", color=color, ls="--",
                            lw=1.0, label=f"{name} right".strip())
-        for key, ls, what in (("omega_walk_paper_rpm", "-", "paper-style"),
-                              ("omega_walk_measured_rpm", "--", "measured")):
-            if key in tr:
-                ax_om.plot(t[: len(tr[key])], tr[key], color=color, ls=ls, lw=1.0,
-                           label=f"{name} {what}".strip())
-        if "drum_rpm" in tr and not multi:
-            ax_om.plot(t[: len(tr["drum_rpm"])], tr["drum_rpm"], color="0.4", ls=":",
-                       lw=1.0, label="drum speed")
+        curve(ax_rpm, "drum_rpm", "drum speed", ls=":")
+        curve(ax_fl, "floor_force_rms_step_n", "floor force RMS")
+        curve(ax_sl, "slip_mm", "slip")
+        curve(ax_sl, "drift_mm", "drift", ls="--")
+        curve(ax_ex, "excursion_mm", "excursion")
+        curve(ax_ex, "max_excursion_mm", "max so far", ls="--")
+        if "strikes" in tr:
+            hits = np.flatnonzero(np.diff(np.concatenate([[0.0], tr["strikes"]])) > 0)
+            for k, j in enumerate(hits):
+                ax_ex.axvline(t[j], color=color, lw=0.6, alpha=0.6,
+                              label=(f"{name} strike ({len(hits)})".strip() if k == 0
+                                     else None))
+        curve(ax_om, "omega_walk_paper_rpm", "paper-style")
+        curve(ax_om, "omega_walk_measured_rpm", "measured", ls="--")
     if not multi:
         tr = traces[0]
         fig.suptitle(f"{tr['policy']}, load {tr['load']}, seed {tr['seed']}")
-    ax_th.set_ylabel("theta (deg)")
-    ax_al.set_ylabel("alpha (deg/s$^2$)")
     ax_lv.set_ylabel("damper level")
     ax_lv.set_ylim(-0.5, 11.5)
+    ax_rpm.set_ylabel("drum speed (rpm)")
+    ax_fl.set_ylabel("floor force (N)")
+    ax_sl.set_ylabel("slip, drift (mm)")
+    ax_ex.set_ylabel("tub excursion (mm)")
     ax_om.set_ylabel("omega_walk (rpm)")
     ax_om.set_xlabel("time (s)")
     for ax in axes[:, 0]:
         ax.grid(True, alpha=0.3)
+    for ax in (*axes[:, 0], ax_rpm):
         if ax.lines:
-            ax.legend(loc="upper right", fontsize="x-small", ncol=2 if multi else 1)
+            ax.legend(loc="upper left" if ax is ax_rpm else "upper right",
+                      fontsize="x-small", ncol=2 if multi else 1)
     return canvas.save_figure(fig, out_png)

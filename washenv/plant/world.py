@@ -124,7 +124,7 @@ def build_world(client: int, params: MachineParams, load: LoadSpec,
     feet_shape = pb.createCollisionShapeArray(
         [pb.GEOM_SPHERE] * 4, radii=[fr] * 4, collisionFramePositions=feet_centres, **kw)
     tub_com = (tub_p.center_x, 0.0, tub_p.center_height)
-    cab_visual = _create_visuals(client, cabinet_visuals(params, cab_com, tub_com))
+    cab_visual = create_visuals(client, cabinet_visuals(params, cab_com, tub_com))
     cab_mass = 0.0 if sim.cabinet_fixed else cab.mass
     cabinet = pb.createMultiBody(cab_mass, feet_shape, cab_visual, basePosition=cab_com, **kw)
     pb.changeDynamics(cabinet, -1, localInertiaDiagonal=cab.principal_inertia(),
@@ -134,17 +134,17 @@ def build_world(client: int, params: MachineParams, load: LoadSpec,
                       **kw)
 
     drum = drum_mass_properties(params, load)
-    tub_visual = _create_visuals(client, [Visual(
+    tub_visual = create_visuals(client, [Visual(
         pb.GEOM_CYLINDER, TUB_RGBA, orientation=ALONG_X, radius=tub_p.outer_radius,
         length=tub_p.length)])
     face_x = tub_p.length / 2 + 0.002  # the drum's face, just proud of the tub's front
-    drum_visual = _create_visuals(client, [
+    drum_visual = create_visuals(client, [
         Visual(pb.GEOM_CYLINDER, DRUM_RGBA, (face_x, 0, 0), ALONG_X,
                radius=params.drum.radius, length=0.004),
         Visual(pb.GEOM_BOX, STRIPE_RGBA, (face_x + 0.003, 0, params.drum.radius / 2),
                half_extents=(0.001, 0.012, params.drum.radius / 2))])
     lump_visuals = [
-        _create_visuals(client, [Visual(
+        create_visuals(client, [Visual(
             pb.GEOM_SPHERE, LUMP_RGBA, (face_x + 0.004 - pos[0], 0, 0),
             radius=0.02 * (m / 0.5) ** (1 / 3) + 0.01)])
         for m, pos in zip(drum.lump_masses, drum.lump_positions, strict=True)]
@@ -223,7 +223,7 @@ class Visual:
     length: float = 0.0
 
 
-def _create_visuals(client: int, visuals: list[Visual]) -> int:
+def create_visuals(client: int, visuals: list[Visual]) -> int:
     if not 1 <= len(visuals) <= MAX_VISUALS:  # PyBullet 3.2.7 segfaults beyond 16
         raise ValueError(f"{len(visuals)} visual shapes: PyBullet takes 1 to {MAX_VISUALS}")
     return pb.createVisualShapeArray(

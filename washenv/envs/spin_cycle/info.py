@@ -43,6 +43,8 @@ def step_info(plant: Plant, profile: SpinProfile, load: LoadSpec | None, smp: Im
         "damper_force_n": out.damper_force, "damper_stroke_m": out.damper_stroke,
         "slip_mm": 1e3 * truth.slip, "drift_mm": 1e3 * truth.drift,
         "lift_off_s": truth.lift_off_time, "excursion_mm": 1e3 * truth.excursion,
+        "max_excursion_mm": 1e3 * truth.max_excursion, "strikes": truth.strikes,
+        "strike_impulse_ns": truth.strike_impulse,
         "foot_normal_n": tuple(truth.foot_normal), "unstable": False,
         "load": load.name if load is not None else None,
     }
