@@ -66,6 +66,16 @@ def _ship(args: argparse.Namespace) -> int:
 
 
 def _tune(args: argparse.Namespace) -> int:
+    if args.task == "spin":
+        from agents.spin_tune import calibrate_spin, tune_spin
+
+        split = args.split if args.split != "validation" else "spin-validation"
+        ref = calibrate_spin(split, args.seed, args.workers)
+        print(f"spin-v1 calibrated on {split}: floor_force_ref_n = {ref:.3f} N"
+              if ref is not None else "spin-v1 already calibrated (frozen); not changed")
+        for alias, value in tune_spin(split, args.seed, args.workers).items():
+            print(f"  {alias:16s} {value}")
+        return 0
     from agents.tune import calibrate_headline, tune_baselines
 
     ref = calibrate_headline(args.split, args.seed, args.workers)
@@ -112,8 +122,12 @@ def register_commands(sub: Any) -> None:
 
     tu = sub.add_parser("tune", help="calibrate the headline score and select the tuned "
                                      "baselines on the validation split (writes configs/)")
+    tu.add_argument("--task", default="cycle", choices=("cycle", "spin"),
+                    help="cycle: SpinCycle's baselines; spin: SpinControl's (cap:best, "
+                         "firmware) and its score's floor reference")
     tu.add_argument("--split", default="validation",
-                    help="a fixed load set; never a test split")
+                    help="a fixed load set; never a test split (--task spin: default "
+                         "spin-validation)")
     tu.add_argument("--seed", type=int, default=0)
     tu.add_argument("--workers", type=int, default=2)
     tu.add_argument("--results", default=None,

@@ -39,11 +39,22 @@ SPECS: dict[str, str] = {
     "resonance:margin=M": "the same with a band margin M",
     "schedule:L0@R1,L1@R2,L2": "level L0 below R1 rpm, L1 from R1 to R2, L2 above",
     "schedule:tuned": "the speed schedule chosen on validation",
+    "full": "SpinControl: straight to 1,400 rpm, schedule:tuned's dampers",
+    "cap:R": "SpinControl: straight to R rpm and hold it",
+    "cap:best": "SpinControl: the single top speed chosen on spin-validation",
+    "plan:K@R": "SpinControl: redistribute K times, then straight to R rpm",
+    "firmware": "SpinControl: the industry's logic (measure the torque ripple, redistribute, "
+                "cap by a threshold table), tuned on spin-validation",
+    "firmware:manual": "SpinControl: the same with a shipped manual's numbers (480 g, 1,030 g)",
+    "firmware:KEY=V,...": "SpinControl: the firmware logic with these FirmwareParams",
+    "oracle": "SpinControl, privileged: per load, the best of the plan grid over the load's "
+              "evaluation seeds (expands to the plans; never ranked)",
     "ppo:DIR": "an exported PPO model (policy.pt + model.json; weights only, safe)",
     "ppo:FILE.zip": "a plain SB3 PPO archive (unpickles code: needs --trust-model, and its "
                     "env via --env-config / --env)",
 }
-FAMILIES = ("uncontrolled", "fixed", "random", "rule", "resonance", "schedule", "ppo")
+FAMILIES = ("uncontrolled", "fixed", "random", "rule", "resonance", "schedule", "full", "cap",
+            "plan", "firmware", "ppo")
 
 
 def register_policies(registry: Any) -> None:
@@ -83,6 +94,49 @@ def _schedule(value: Any) -> ScheduleLevel:
     return ScheduleLevel.from_spec(value)
 
 
+def _spin_baseline(spec: str, kind: str, arg: str) -> Policy:
+    from agents.spin import Firmware, FirmwareParams, SpinPlan
+
+    if spec == "full":
+        return _named(SpinPlan(0, 1400.0), spec)
+    if spec == "cap:best":
+        return _tuned(spec, lambda v: SpinPlan(0, float(v)))
+    if spec == "firmware":
+        return _tuned(spec, lambda v: Firmware(FirmwareParams.from_mapping(dict(v))))
+    if spec == "firmware:manual":
+        return _named(Firmware(), spec)
+    if kind == "firmware":  # firmware:key=value,... (a tuning candidate)
+        try:
+            pairs = dict(item.split("=", 1) for item in arg.split(","))
+            values = {k: (int(v) if k in ("measure_steps", "settle_steps", "attempts")
+                          else float(v)) for k, v in pairs.items()}
+            return _named(Firmware(FirmwareParams.from_mapping(values)), spec)
+        except ValueError as exc:
+            raise ValueError(f"policy {spec!r}: firmware:KEY=VALUE,... needs keys of "
+                             f"FirmwareParams ({exc})") from None
+    if kind == "cap":
+        try:
+            return _named(SpinPlan(0, float(arg)), spec)
+        except ValueError:
+            raise ValueError(f"policy {spec!r}: cap:R needs R, a top speed in (0, 1400] "
+                             "rpm (or cap:best)") from None
+    k, at, cap = arg.partition("@")
+    try:
+        return _named(SpinPlan(int(k), float(cap)), spec) if at else _bad_plan(spec)
+    except ValueError as exc:
+        raise ValueError(f"policy {spec!r}: plan:K@R needs K redistributions (0-10) and R "
+                         f"a top speed in (0, 1400] rpm ({exc})") from None
+
+
+def _bad_plan(spec: str) -> Policy:
+    raise ValueError("no '@'")
+
+
+def _named(policy: Any, name: str) -> Policy:
+    policy.name = name
+    return policy
+
+
 def _option(spec: str, arg: str, key: str) -> float:
     if not arg.startswith(f"{key}="):
         raise ValueError(f"policy {spec!r}: expected '{spec.split(':')[0]}:{key}=<number>'")
@@ -119,6 +173,8 @@ def make_policy(spec: str, *, trust_model: bool = False) -> Policy:
         return _tuned(spec, _schedule)
     if kind == "schedule":
         return ScheduleLevel.from_spec(spec)
+    if spec == "full" or kind in ("cap", "plan", "firmware"):
+        return _spin_baseline(spec, kind, arg)
     if kind == "ppo":
         path = Path(arg)
         if not arg or not (path.exists() or path.with_suffix(".zip").exists()):

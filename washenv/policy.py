@@ -53,8 +53,11 @@ class PolicyContext:
         from washenv.envs.spin_cycle_v0 import SIGNAL_SCALES
 
         u = env.unwrapped
+        c = u.config
+        # SpinControl reads its IMU at its control period, one level for both sides.
         return cls(tuple(u.observation_names), dict(SIGNAL_SCALES), u.params,
-                   u.config.imu_period, u.config.control_period, u.config.per_side)
+                   getattr(c, "imu_period", c.control_period), c.control_period,
+                   getattr(c, "per_side", False))
 
 
 class Policy(Protocol):

@@ -111,3 +111,93 @@ def write_calibration(path: Path, floor_force_ref_n: float, provenance: Mapping[
                         f"floor_force_ref_n: {floor_force_ref_n:.3f}")
     text = text.rstrip("\n") + "\nprovenance:\n" + "\n".join(lines) + "\n"
     atomic_write_text(path, text)
+
+
+SPIN_SCORE = "spin-v1"
+SPIN_TERMS = ("extraction", "floor", "walk", "strike")
+#: The summary keys the SpinControl score reads.
+SPIN_INPUTS = ("rmc_end", "floor_force_rms_n", "slip_mm", "strike_impulse_ns")
+
+
+@dataclass(frozen=True)
+class SpinScore:
+    """SpinControl's task score (``configs/score/spin-v1.yaml``), lower is better:
+
+        spin = w_extraction * (rmc_end - rmc_ref) / rmc_scale
+             + w_floor * floor_force_rms_n / floor_force_ref_n
+             + w_walk * slip_mm / walk_tolerance_mm
+             + w_strike * strike_impulse_ns / strike_impulse_ref_ns
+
+    ``rmc_ref`` is the mechanical limit no spin goes below, so every term is >= 0. A
+    catastrophe (the cabinet tipped, the simulation unstable) ends the spin with the
+    laundry as wet as it came (``rmc_end`` = its initial RMC) and adds
+    ``catastrophe_charge``: failing early never pays.
+    """
+
+    name: str
+    rmc_ref: float
+    rmc_scale: float
+    floor_force_ref_n: float
+    walk_tolerance_mm: float
+    strike_impulse_ref_ns: float
+    catastrophe_charge: float
+    weights: Mapping[str, float]
+
+    def __post_init__(self) -> None:
+        check_range(f"{self.name}.rmc_ref", self.rmc_ref, 0.0, 1.0, lo_open=True, unit="kg/kg")
+        check_range(f"{self.name}.rmc_scale", self.rmc_scale, 0.0, 1.0, lo_open=True,
+                    unit="kg/kg")
+        check_range(f"{self.name}.floor_force_ref_n", self.floor_force_ref_n, 0.0, 1e6,
+                    lo_open=True, unit="N")
+        check_range(f"{self.name}.walk_tolerance_mm", self.walk_tolerance_mm, 0.0, 1e4,
+                    lo_open=True, unit="mm")
+        check_range(f"{self.name}.strike_impulse_ref_ns", self.strike_impulse_ref_ns, 0.0,
+                    1e6, lo_open=True, unit="N s")
+        check_range(f"{self.name}.catastrophe_charge", self.catastrophe_charge, 0.0, 1e6,
+                    lo_open=True)
+        if set(self.weights) != set(SPIN_TERMS):
+            raise ValueError(f"{self.name}.weights = {dict(self.weights)!r}: must give "
+                             f"exactly {list(SPIN_TERMS)}")
+        for k, w in self.weights.items():
+            check_range(f"{self.name}.weights.{k}", w, 0.0, 1e3)
+
+    @classmethod
+    def load(cls, name_or_path: str | Path = SPIN_SCORE) -> SpinScore:
+        """``configs/score/<name>.yaml`` or a YAML path; ValueError naming the field."""
+        path = config_file(name_or_path, SCORE_DIR, "score")
+        data = read_yaml_mapping(path, "score constants")
+        fields = ("name", "rmc_ref", "rmc_scale", "floor_force_ref_n", "walk_tolerance_mm",
+                  "strike_impulse_ref_ns", "catastrophe_charge", "weights")
+        unknown = sorted(set(data) - {*fields, "provenance"})
+        if unknown:
+            raise ValueError(f"{path}: unknown key(s) {unknown}; allowed: "
+                             f"{sorted({*fields, 'provenance'})}")
+        if data.get("floor_force_ref_n") is None:
+            raise ValueError(f"{path}: floor_force_ref_n is not calibrated yet; run "
+                             "`washenv tune --task spin --split spin-validation` first")
+        missing = [k for k in fields[1:] if k not in data]
+        if missing:
+            raise ValueError(f"{path}: missing key(s) {missing}")
+        try:
+            return cls(str(data.get("name", path.stem)),
+                       **{k: data[k] for k in fields[1:-1]},
+                       weights=dict(data["weights"]))
+        except (TypeError, KeyError) as exc:
+            raise ValueError(f"{path}: {exc}") from None
+
+    def terms(self, rmc_end: float, floor_force_rms_n: float, slip_mm: float,
+              strike_impulse_ns: float) -> dict[str, float]:
+        w = self.weights
+        return {"extraction": w["extraction"] * (rmc_end - self.rmc_ref) / self.rmc_scale,
+                "floor": w["floor"] * floor_force_rms_n / self.floor_force_ref_n,
+                "walk": w["walk"] * slip_mm / self.walk_tolerance_mm,
+                "strike": w["strike"] * strike_impulse_ns / self.strike_impulse_ref_ns}
+
+    def score(self, episode: Mapping[str, Any]) -> float:
+        """The score of an episode summary (its ``catastrophe`` flag adds the charge)."""
+        vals = [float(episode[c]) for c in SPIN_INPUTS]
+        if not all(math.isfinite(v) and v >= 0 for v in vals):
+            raise ValueError(f"spin score: inputs {dict(zip(SPIN_INPUTS, vals, strict=True))}"
+                             " must be finite and >= 0")
+        charge = self.catastrophe_charge if episode.get("catastrophe") else 0.0
+        return sum(self.terms(*vals).values()) + charge

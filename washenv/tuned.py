@@ -20,7 +20,10 @@ TUNE_COMMAND = "washenv tune --split validation --seed 0"
 #: alias -> (file stem in BASELINES_DIR, key holding the choice)
 TUNED = {"rule:calibrated": ("rule-calibrated", "bin_width"),
          "fixed:best": ("fixed-best", "level"),
-         "schedule:tuned": ("schedule-tuned", "schedule")}
+         "schedule:tuned": ("schedule-tuned", "schedule"),
+         # SpinControl's, written by `washenv tune --task spin` (agents.spin_tune)
+         "cap:best": ("spin-cap-best", "cap_rpm"),
+         "firmware": ("spin-firmware", "params")}
 
 
 def tuned_path(alias: str) -> Path:

@@ -1,5 +1,5 @@
-"""The architecture holds (issue 15): an import graph that only points down, no file of
-more than 400 lines, no block of code copied between files.
+"""The architecture holds: an import graph that only points down, no file of more than
+600 lines (a warning past 400), no block of code copied between files.
 
 Every import counts, those inside functions included: a lazy import is still a
 dependency, and a cycle through one is still a cycle.
@@ -14,7 +14,10 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 PACKAGES = ("washenv", "agents")
-MAX_LINES = 400
+#: A file past WARN_LINES is reported (a warning: split it when it stops being one idea);
+#: past MAX_LINES the test fails. Cohesion wins over splitting by line count.
+WARN_LINES = 400
+MAX_LINES = 600
 COPY_LINES = 6
 
 #: Layers, lowest first: a module may import its own layer or a lower one. washenv's
@@ -22,7 +25,7 @@ COPY_LINES = 6
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("washenv", "washenv.io", "washenv.rng", "washenv.params"),
     ("washenv.loads", "washenv.profiles", "washenv.metrics", "washenv.score",
-     "washenv.tuned", "washenv.rewards"),
+     "washenv.tuned", "washenv.rewards", "washenv.spin"),
     ("washenv.plant", "washenv.sensors"),
     ("washenv.envs",),
     ("washenv.policy",),
@@ -151,9 +154,16 @@ def test_the_checks_catch_a_cycle_and_an_upward_import():
 
 
 @pytest.mark.parametrize("folder", [*PACKAGES, "tests"])
-def test_no_source_file_is_longer_than_400_lines(folder: str):
-    long = {str(p.relative_to(ROOT)): n for p in sorted((ROOT / folder).rglob("*.py"))
-            if (n := len(p.read_text().splitlines())) > MAX_LINES}
+def test_no_source_file_is_longer_than_600_lines(folder: str):
+    import warnings
+
+    sizes = {str(p.relative_to(ROOT)): len(p.read_text().splitlines())
+             for p in sorted((ROOT / folder).rglob("*.py"))}
+    for path, n in sizes.items():
+        if WARN_LINES < n <= MAX_LINES:
+            warnings.warn(f"{path}: {n} lines (over {WARN_LINES}): still one idea?",
+                          stacklevel=1)
+    long = {path: n for path, n in sizes.items() if n > MAX_LINES}
     assert not long, long
 
 

@@ -30,7 +30,11 @@ def expand_policies(specs: Sequence[str], models: str | Path = MODELS_DIR) -> tu
 
     out: list[str] = []
     for spec in specs:
-        if spec == "shipped":
+        if spec == "oracle":  # SpinControl's: the plans it picks from
+            from washenv.evaluation.oracle import oracle_plans
+
+            out += oracle_plans()
+        elif spec == "shipped":
             found = [d for d in sorted(Path(models).glob("*")) if (d / "model.json").is_file()]
             if not found:
                 warnings.warn(f"policy 'shipped': no exported model (DIR/model.json) in "

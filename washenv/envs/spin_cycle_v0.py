@@ -11,9 +11,9 @@ import math
 from dataclasses import asdict
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 
+from washenv.envs.base import PlantEnv
 from washenv.envs.spin_cycle.action import action_space, validate_action
 from washenv.envs.spin_cycle.arguments import from_arguments
 from washenv.envs.spin_cycle.config import (
@@ -24,7 +24,13 @@ from washenv.envs.spin_cycle.config import (
     load_env_config,
 )
 from washenv.envs.spin_cycle.episode import SUMMARY_KEY, TIPPED, Episode, termination_reasons
-from washenv.envs.spin_cycle.info import reset_info, step_info, unstable_info, vibration_j_g
+from washenv.envs.spin_cycle.info import (
+    StepFloorForce,
+    reset_info,
+    step_info,
+    unstable_info,
+    vibration_j_g,
+)
 from washenv.envs.spin_cycle.load_source import draw_load
 from washenv.envs.spin_cycle.observation import (
     ACCEL_RMS_SCALE,
@@ -35,17 +41,16 @@ from washenv.envs.spin_cycle.observation import (
     SIGNAL_SCALES,
     Observation,
 )
-from washenv.envs.spin_cycle.render import CAMERA, FRAME_SIZE, rgb_frame, wants_gui
+from washenv.envs.spin_cycle.render import CAMERA, FRAME_SIZE, wants_gui
 from washenv.envs.spin_cycle.reward import PAPER_UNITS, StepReward
 from washenv.envs.spin_cycle.simulation import simulate
 from washenv.envs.spin_cycle.walking import WalkingIndex
 from washenv.envs.spin_cycle.wrappers import (
-    EpisodeLengthAware,
     EpisodeLengthCheck,
     check_time_limit,
 )
 from washenv.loads import LoadSpec
-from washenv.plant import Plant, PlantUnstable, kernel
+from washenv.plant import Plant, PlantUnstable
 from washenv.sensors import ImuSample
 
 __all__ = [
@@ -56,7 +61,7 @@ __all__ = [
 ]
 
 
-class SpinCycleEnv(gym.Env, EpisodeLengthAware):
+class SpinCycleEnv(PlantEnv):
     """
     ## Description
     A front-loading washing machine runs its spin cycle: the drum follows a speed profile
@@ -204,7 +209,7 @@ class SpinCycleEnv(gym.Env, EpisodeLengthAware):
         self._walking: WalkingIndex | None = None
         self._last_obs = np.zeros(self.observation_space.shape, np.float32)
         self._reference: list[ImuSample] = []  # the reference chain's last two samples
-        self._floor_sums = (0.0, 0.0)  # physics steps and squared floor force so far
+        self._floor = StepFloorForce()
 
     @property
     def episode_steps(self) -> int:
@@ -237,7 +242,7 @@ class SpinCycleEnv(gym.Env, EpisodeLengthAware):
         state = plant.reset(np.random.default_rng(self.np_random.integers(2**63)))
         self._observation.reset(state.imu_samples[-1])
         self._reference = [state.reference_samples[-1]] * 2  # for J and G in info
-        self._floor_sums = (0.0, 0.0)
+        self._floor.reset()
         self._episode.start()
         self._reward.reset(plant.truth)
         self._walking = WalkingIndex(plant, self.load)
@@ -303,32 +308,11 @@ class SpinCycleEnv(gym.Env, EpisodeLengthAware):
         info = step_info(plant, self.profile, self.load, self._observation.samples[-1], out,
                          j=j, g=g, omega_paper=self._walking.paper(plant.t),
                          omega_measured=self._walking.measured(out))
-        info["floor_force_rms_step_n"] = self._floor_rms_of_step(plant)
+        info["floor_force_rms_step_n"] = self._floor.step(plant)
         info["reward_terms"] = terms
         info["termination"] = reasons
         return info
 
-    def _floor_rms_of_step(self, plant: Plant) -> float:
-        """The RMS of the dynamic floor reaction over this control step's physics steps."""
-        a = plant.truth.acc
-        steps, square = float(a[kernel.STEPS]), float(a[kernel.SUM_FLOOR_V2]
-                                                     + a[kernel.SUM_FLOOR_H2])
-        prev_steps, prev_square = self._floor_sums
-        self._floor_sums = (steps, square)
-        n = steps - prev_steps
-        return math.sqrt(max(square - prev_square, 0.0) / n) if n > 0 else 0.0
-
-    def render(self) -> np.ndarray | None:
-        """rgb_array: the machine now, a (300, 400, 3) uint8 frame (None before reset)."""
-        if self.render_mode != "rgb_array" or self.plant is None:
-            return None
-        return rgb_frame(self.plant.client)
-
-    def close(self) -> None:
-        if self.plant is not None:
-            self.plant.close()
-            self.plant = None
-        self._episode.running = False
 
     def resolved_config(self) -> dict[str, Any]:
         """Every resolved parameter of the machine and the env, as plain data."""

@@ -24,7 +24,10 @@ SCHEDULE = "schedule:tuned"
 
 
 def unbalance_kgm(load: Any) -> float:
-    """The load's static unbalance, |sum of m r e^(i angle)| over its lumps (kg m)."""
+    """The load's static unbalance, |sum of m r e^(i angle)| over its lumps (kg m); a wet
+    load's at the start (its own ``unbalance_moment``)."""
+    if hasattr(load, "unbalance_moment"):
+        return float(load.unbalance_moment())
     z = sum(lp.mass * lp.radius * np.exp(1j * np.deg2rad(lp.angle_deg)) for lp in load.lumps)
     return float(abs(z))
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from washenv.evaluation.jobs import Job
 from washenv.evaluation.rollout import run_policy_episode
-from washenv.evaluation.schema import METRIC_COLUMNS, TRACE_KEYS
+from washenv.evaluation.schema import TRACE_KEYS, metric_columns
 
 
 def run_episode(job: Job, env_kwargs: Mapping[str, Any], trust_model: bool = False
@@ -24,16 +24,16 @@ def run_episode(job: Job, env_kwargs: Mapping[str, Any], trust_model: bool = Fal
     import gymnasium as gym
 
     from washenv.loads import LoadSpec
+    from washenv.loads.wet import WetLoad, is_wet
     from washenv.policy import make_policy
 
     t0 = time.perf_counter()
     policy = make_policy(job.policy, trust_model=trust_model)
     # No TimeLimit: the env ends every episode at its profile's end itself, and other
     # profiles or control periods than the registered default have other lengths.
-    env = gym.make("washenv/SpinCycle-v0", **{"max_episode_steps": -1,
-                                              **(job.env if job.env is not None
-                                                 else env_kwargs)})
-    load = LoadSpec.from_dict(job.load)
+    env = gym.make(job.env_id, **{"max_episode_steps": -1,
+                                  **(job.env if job.env is not None else env_kwargs)})
+    load = WetLoad.from_dict(job.load) if is_wet(job.load) else LoadSpec.from_dict(job.load)
     trace: dict[str, list] = {k: [] for k in TRACE_KEYS}
 
     def record(steps: int, info: Mapping[str, Any], done: bool) -> None:
@@ -46,7 +46,7 @@ def run_episode(job: Job, env_kwargs: Mapping[str, Any], trust_model: bool = Fal
     env.close()
     ep = info["episode_summary"]
     row: dict[str, Any] = {"policy": job.policy, "load": load.name, "seed": job.seed}
-    for col in METRIC_COLUMNS:  # no headline in an env built with score=None
+    for col in metric_columns(ep if "rmc_end" in ep else ()):  # no headline if score=None
         row[col] = "" if ep["unstable"] else ep.get(col, float("nan"))
     row.update(unstable=bool(ep["unstable"]), termination=";".join(info.get("termination", [])),
                steps=steps, wall_s=round(time.perf_counter() - t0, 3))

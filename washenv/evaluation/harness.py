@@ -38,7 +38,7 @@ from washenv.evaluation.episode import run_episode
 from washenv.evaluation.execution import EpisodeFn, run_jobs
 from washenv.evaluation.jobs import EvalConfig, Job, Plan, config_dict, make_plan
 from washenv.evaluation.outdir import check_summary_file, output_lock, prepare_out_dir
-from washenv.evaluation.schema import EPISODE_COLUMNS, read_episodes, trace_stem
+from washenv.evaluation.schema import episode_columns, read_episodes, trace_stem
 from washenv.evaluation.summary import write_summary
 from washenv.io import atomic_write_npz, atomic_write_text, rows_to_csv
 
@@ -88,7 +88,7 @@ def _evaluate_locked(config: EvalConfig, out: Path, plan: Plan, overwrite: bool,
             atomic_write_npz(out / "traces" / name, trace)
         rows.append(row)
         rows.sort(key=lambda r: order.get((r["policy"], r["load"], r["seed"]), len(order)))
-        atomic_write_text(csv_path, rows_to_csv(rows, EPISODE_COLUMNS))
+        atomic_write_text(csv_path, rows_to_csv(rows, episode_columns(plan.env_id)))
         if progress is not None:
             progress(len(rows), len(jobs))
 

@@ -31,6 +31,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 BACKENDS = ("process", "ray")
+SPIN_CYCLE_ID = "washenv/SpinCycle-v0"
+SPIN_CONTROL_ID = "washenv/SpinControl-v0"
+ENV_IDS = (SPIN_CYCLE_ID, SPIN_CONTROL_ID)
 
 #: Env arguments that fix what a policy observes and when it acts: the policy's, never the
 #: run's (see the module docstring). Every other env argument (machine, profile, score) is
@@ -50,6 +53,7 @@ class Job:
     seed: int
     record_trace: bool = False
     env: Mapping[str, Any] | None = None  # this job's env kwargs (None: the run's)
+    env_id: str = "washenv/SpinCycle-v0"
 
     @property
     def key(self) -> tuple[str, str, int]:
@@ -72,6 +76,8 @@ class EvalConfig:
     max_retries: int = 2  # reruns of an episode whose worker process died
     #: policy spec -> an env file (configs/env/ name or YAML path) bound to that policy
     policy_env: Mapping[str, str] = field(default_factory=dict)
+    #: the task's env id; None: from the load set (a wet set is SpinControl's)
+    env_id: str | None = None
 
     def __post_init__(self) -> None:
         if not self.policies:
@@ -171,13 +177,13 @@ def policy_env(spec: str, policy: Any, env_kwargs: Mapping[str, Any],
     return {**env, **timing}, source + (f"; {note}" if note else "")
 
 
-def observation_size(env_kwargs: Mapping[str, Any]) -> int:
+def observation_size(env_kwargs: Mapping[str, Any], env_id: str = SPIN_CYCLE_ID) -> int:
     """The observation length of an env made with ``env_kwargs`` (builds one, briefly)."""
     import gymnasium as gym
 
     import washenv  # noqa: F401  (registers the env id)
 
-    env = gym.make("washenv/SpinCycle-v0", **{"max_episode_steps": -1, **env_kwargs})
+    env = gym.make(env_id, **{"max_episode_steps": -1, **env_kwargs})
     try:
         shape = env.observation_space.shape
         assert shape is not None
@@ -187,7 +193,7 @@ def observation_size(env_kwargs: Mapping[str, Any]) -> int:
 
 
 def check_envs(policies: Mapping[str, Any], envs: Mapping[str, Mapping[str, Any]],
-               sources: Mapping[str, str]) -> None:
+               sources: Mapping[str, str], env_id: str = SPIN_CYCLE_ID) -> None:
     """Refuse, before any episode runs, an env argument the env does not take (a
     one-line error naming it and the allowed ones), and a policy whose input size differs
     from its env's observation size (a model trained with another history, window_rms or
@@ -197,7 +203,7 @@ def check_envs(policies: Mapping[str, Any], envs: Mapping[str, Mapping[str, Any]
         env = envs[spec]
         key = json.dumps(env, sort_keys=True, default=str)
         if key not in sizes:
-            sizes[key] = observation_size(env)
+            sizes[key] = observation_size(env, env_id)
         dim = getattr(policy, "obs_dim", None)
         if dim is not None and sizes[key] != dim:
             shown = ", ".join(f"{k}={v}" for k, v in sorted(env.items())
@@ -231,6 +237,7 @@ class Plan:
     jobs: list[Job]
     envs: dict[str, dict[str, Any]]
     sources: dict[str, str]
+    env_id: str = SPIN_CYCLE_ID
 
 
 def make_plan(config: EvalConfig) -> Plan:
@@ -246,17 +253,32 @@ def make_plan(config: EvalConfig) -> Plan:
         envs[spec], sources[spec] = policy_env(spec, made[spec], config.env_kwargs,
                                                config.policy_env.get(spec))
     ls = load_set(config.loads)
+    env_id = task_env_id(config, ls.wet)
     loads = select_loads(ls.evaluation_loads(config.episodes, config.seed),
                          tuple(config.load_names), ls.name)
-    check_envs(made, envs, sources)
+    check_envs(made, envs, sources, env_id)
     jobs = []
     seen_first: set[str] = set()
     for i, spec in loads:
         record = spec.name not in seen_first
         seen_first.add(spec.name)
         for policy in config.policies:
-            jobs.append(Job(policy, spec.to_dict(), config.seed + i, record, envs[policy]))
-    return Plan(jobs, envs, sources)
+            jobs.append(Job(policy, spec.to_dict(), config.seed + i, record, envs[policy],
+                            env_id))
+    return Plan(jobs, envs, sources, env_id)
+
+
+def task_env_id(config: EvalConfig, wet: bool) -> str:
+    """The env id of an evaluation: ``config.env_id``, else the load set's task (a wet
+    set is SpinControl's); ValueError when the two disagree."""
+    from_loads = SPIN_CONTROL_ID if wet else SPIN_CYCLE_ID
+    env_id = config.env_id or from_loads
+    if env_id not in ENV_IDS:
+        raise ValueError(f"env_id = {env_id!r}: must be one of {list(ENV_IDS)}")
+    if env_id != from_loads:
+        raise ValueError(f"load set {config.loads!r} holds {'wet ' if wet else ''}loads of "
+                         f"{from_loads}, not of {env_id}")
+    return env_id
 
 
 def plan_jobs(config: EvalConfig) -> list[Job]:
@@ -274,4 +296,6 @@ def config_dict(config: EvalConfig, plan: Plan) -> dict[str, Any]:
         out["load_names"] = list(config.load_names)
     out["policy_env"] = {p: {"env": plan.envs[p], "source": plan.sources[p]}
                          for p in config.policies}
+    if plan.env_id != SPIN_CYCLE_ID:  # SpinCycle's config.json stays as it was
+        out["env_id"] = plan.env_id
     return out

@@ -3,10 +3,11 @@ benchmarks' way: every controller against the uncontrolled response and a refere
 
 - ``per_load[load][entry]``: the headline score of every policy on every load (a group
   of learned policies: the mean over its training seeds).
-- ``normalized``: per entry and load, ``(uncontrolled - entry) / (uncontrolled -
-  reference)``, 0 for the uncontrolled machine and 1 for the reference, higher is better.
-  The reference is the best baseline of the run (the lowest mean headline, the
-  uncontrolled machine excluded), the same on every load; above 1, an entry beats it.
+- ``normalized``: per entry and load, ``(zero - entry) / (zero - reference)``, 0 for the
+  zero baseline (SpinCycle's uncontrolled machine, SpinControl's ``full``) and 1 for the
+  reference, higher is better. The reference is the best baseline of the run (the
+  lowest mean headline, the zero excluded), the same on every load; above 1, an entry
+  beats it.
   A load where the reference does not improve on the uncontrolled machine (by more than
   1e-9 of its score) has no normalised score and is counted in ``n_undefined``. Per
   entry: the mean and the IQM over loads, each with a 95 % percentile bootstrap over
@@ -21,11 +22,10 @@ from typing import Any
 
 import numpy as np
 
-from washenv.evaluation.schema import BASELINES
+from washenv.evaluation.schema import BASELINES, ZERO_BASELINES
 from washenv.evaluation.stats import iqm
 
 HEADLINE = "headline"
-UNCONTROLLED = "uncontrolled"
 N_BOOT = 2000
 BOOT_SEED = 54321  # its own stream: adding these leaves every other interval as it was
 
@@ -75,17 +75,19 @@ def normalized_scores(per_load: Mapping[str, Mapping[str, float]],
         v = (policies.get(b) or {}).get(HEADLINE, {}).get("mean")
         return float(v) if isinstance(v, int | float) and math.isfinite(v) else math.inf
 
-    candidates = [b for b in BASELINES if b != UNCONTROLLED and mean_headline(b) < math.inf]
-    if not candidates or not any(UNCONTROLLED in s for s in per_load.values()):
+    zero = next((b for b in ZERO_BASELINES if any(b in s for s in per_load.values())), None)
+    candidates = [b for b in BASELINES if b not in ZERO_BASELINES
+                  and mean_headline(b) < math.inf]
+    if zero is None or not candidates:
         return None
     reference = min(candidates, key=mean_headline)
     rng = np.random.default_rng(BOOT_SEED)
     by_entry: dict[str, dict[str, float]] = {}
     undefined: list[str] = []
     for load, scores in per_load.items():
-        if UNCONTROLLED not in scores or reference not in scores:
+        if zero not in scores or reference not in scores:
             continue
-        u, ref = scores[UNCONTROLLED], scores[reference]
+        u, ref = scores[zero], scores[reference]
         if not u - ref > 1e-9 * max(1.0, abs(u)):
             undefined.append(load)
             continue
@@ -99,5 +101,5 @@ def normalized_scores(per_load: Mapping[str, Mapping[str, float]],
         entries[entry] = {"per_load": by_load, "mean": float(x.mean()), "ci_low": mean_lo,
                           "ci_high": mean_hi, "iqm": iqm(x), "iqm_ci_low": iqm_lo,
                           "iqm_ci_high": iqm_hi, "n_loads": int(x.size)}
-    return {"reference": reference, "zero": UNCONTROLLED, "entries": entries,
+    return {"reference": reference, "zero": zero, "entries": entries,
             "n_undefined": len(undefined), "undefined_loads": undefined}

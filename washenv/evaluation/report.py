@@ -163,8 +163,9 @@ def render_report(out_dir: Path | str) -> str:
     if normalized is not None:
         ref = summary["normalized"]["reference"]
         md += ["### Normalised score", ""]
-        md += [f"Per load, (uncontrolled - X) / (uncontrolled - {ref}): 0 is the "
-               f"uncontrolled machine, 1 the best baseline of this run ({ref}, the same on "
+        zero = summary["normalized"]["zero"]
+        md += [f"Per load, ({zero} - X) / ({zero} - {ref}): 0 is {zero}, "
+               f"1 the best baseline of this run ({ref}, the same on "
                "every load), above 1 better than it. Mean and IQM over loads with 95 % "
                "bootstrap intervals over loads (a group: its seeds' mean on each load)."
                + (f" Undefined on {summary['normalized']['n_undefined']} load(s) where "

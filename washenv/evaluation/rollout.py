@@ -17,6 +17,7 @@ from washenv.policy import Policy, PolicyContext
 
 if TYPE_CHECKING:
     from washenv.loads import LoadSpec
+    from washenv.loads.wet import WetLoad
 
 #: ``on_step(steps, info, done)``: 0 and the reset's info first, then after every step.
 OnStep = Callable[[int, Mapping[str, Any], bool], None]
@@ -29,7 +30,7 @@ class EpisodeOutcome:
     total_reward: float  # sum of the env's rewards
 
 
-def run_policy_episode(env: Any, policy: Policy, *, seed: int, load: LoadSpec,
+def run_policy_episode(env: Any, policy: Policy, *, seed: int, load: LoadSpec | WetLoad,
                        on_step: OnStep | None = None) -> EpisodeOutcome:
     """reset(seed=seed, options={"load": load}); policy.reset(seed, PolicyContext.from_env(env));
     on_step(0, reset_info, False) if given; then step until terminated or truncated,

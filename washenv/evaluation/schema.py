@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import csv
 import math
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -27,11 +27,34 @@ EPISODE_COLUMNS = (
     *(f"J_v_{s}" for s in metrics.SIGNALS), *GROUND_TRUTH_COLUMNS,
     "unstable", "termination", "steps", "wall_s")
 METRIC_COLUMNS = EPISODE_COLUMNS[3:-4]
+#: SpinControl's episodes add what the spin did to the laundry (its ``headline`` column
+#: is the task's own score, spin-v1): moisture before and after, water removed, the top
+#: speed, redistributions, the unbalance at the start and at the end.
+SPIN_COLUMNS = ("rmc0", "rmc_end", "water_removed_kg", "top_rpm", "redistributions",
+                "unbalance0_kgm", "unbalance_end_kgm")
+SPIN_EPISODE_COLUMNS = (*EPISODE_COLUMNS[:-4], *SPIN_COLUMNS, *EPISODE_COLUMNS[-4:])
+SPIN_METRIC_COLUMNS = SPIN_EPISODE_COLUMNS[3:-4]
+SPIN_CONTROL_ID = "washenv/SpinControl-v0"
+
+
+def episode_columns(env_id: str) -> tuple[str, ...]:
+    """The columns of an episodes.csv of env ``env_id``."""
+    return SPIN_EPISODE_COLUMNS if env_id == SPIN_CONTROL_ID else EPISODE_COLUMNS
+
+
+def metric_columns(keys: Collection[str]) -> tuple[str, ...]:
+    """The metric columns of a header or a row (its keys): SpinControl's when it has
+    them."""
+    return SPIN_METRIC_COLUMNS if "rmc_end" in keys else METRIC_COLUMNS
+
 
 #: The baselines every policy is compared with in summary.json, paired on the same
-#: episodes (``paired_headline``, ``probability_of_improvement``), and the report's rows.
+#: episodes (``paired_headline``, ``probability_of_improvement``), and the report's rows:
+#: SpinCycle's, then SpinControl's (a run holds one task's; the others are absent).
 BASELINES = ("uncontrolled", "rule", "rule:calibrated", "fixed:best", "schedule:tuned",
-             "resonance")
+             "resonance", "full", "cap:best", "firmware", "firmware:manual")
+#: The zero of the normalised score: the uncontrolled machine, or SpinControl's `full`.
+ZERO_BASELINES = ("uncontrolled", "full")
 
 #: The per-step arrays of a trace file, in the order they are written (the env's info keys).
 TRACE_KEYS = ("t", "level", "drum_rpm", "theta_deg", "alpha_dps2",
@@ -99,15 +122,16 @@ def read_episodes(path: Path, *, parse: bool = True) -> list[dict[str, Any]]:
         return []
     with path.open(encoding="utf-8", newline="") as f:
         reader = csv.DictReader(f)
-        if parse and tuple(reader.fieldnames or ()) != EPISODE_COLUMNS:
+        header = tuple(reader.fieldnames or ())
+        if parse and header not in (EPISODE_COLUMNS, SPIN_EPISODE_COLUMNS):
             raise ValueError(f"{path}: not an episodes.csv of this harness (columns differ: "
-                             f"{len(reader.fieldnames or ())} columns, expected "
+                             f"{len(header)} columns, expected "
                              f"{len(EPISODE_COLUMNS)} starting {','.join(EPISODE_COLUMNS[:3])})"
                              f"; {_HINT}")
         rows: list[dict[str, Any]] = []
         for r in reader:
             if parse:
-                rows.append(_parsed(r, f"{path}: line {reader.line_num}"))
+                rows.append(_parsed(r, f"{path}: line {reader.line_num}", header))
             elif None in r or any(v is None for v in r.values()):
                 raise ValueError(f"{path}: line {reader.line_num}: the number of fields "
                                  f"differs from the header's {len(reader.fieldnames or ())} "
@@ -117,17 +141,17 @@ def read_episodes(path: Path, *, parse: bool = True) -> list[dict[str, Any]]:
         return rows
 
 
-def _parsed(r: dict[Any, Any], where: str) -> dict[str, Any]:
+def _parsed(r: dict[Any, Any], where: str, header: tuple[str, ...]) -> dict[str, Any]:
     extra, missing = r.get(None), [k for k, v in r.items() if v is None]
     if extra or missing:
-        n = len(EPISODE_COLUMNS) + len(extra or ()) - len(missing)
-        raise ValueError(f"{where}: {n} fields, expected {len(EPISODE_COLUMNS)} "
+        n = len(header) + len(extra or ()) - len(missing)
+        raise ValueError(f"{where}: {n} fields, expected {len(header)} "
                          f"(a truncated or damaged row); {_HINT}")
     r = dict(r)
     try:
         r["seed"] = int(r["seed"])
         r["unstable"] = {"True": True, "False": False}[r["unstable"]]
-        for c in METRIC_COLUMNS:
+        for c in metric_columns(header):
             r[c] = float(r[c]) if r[c] != "" else float("nan")
     except (ValueError, KeyError) as exc:
         raise ValueError(f"{where}: not a row of numbers ({exc}); {_HINT}") from None

@@ -38,7 +38,7 @@ import numpy as np
 
 from washenv import metrics
 from washenv.evaluation.normalized import normalized_scores, per_load_scores
-from washenv.evaluation.schema import BASELINES, METRIC_COLUMNS
+from washenv.evaluation.schema import BASELINES, METRIC_COLUMNS, metric_columns
 from washenv.evaluation.stats import (
     iqm_interval,
     performance_profiles,
@@ -184,7 +184,8 @@ def group_labels(memberships: list[Membership]) -> dict[str, str]:
     return labels
 
 
-def build_groups(stable: dict[str, list[dict[str, Any]]]) -> dict[str, Any]:
+def build_groups(stable: dict[str, list[dict[str, Any]]],
+                 columns: tuple[str, ...] = METRIC_COLUMNS) -> dict[str, Any]:
     found = {p: g for p in stable if stable[p] and (g := policy_group(p)) is not None}
     labels = group_labels(list(found.values()))
     members: dict[str, dict[int, str]] = {}
@@ -198,7 +199,7 @@ def build_groups(stable: dict[str, list[dict[str, Any]]]) -> dict[str, Any]:
         policies = [by_seed[s] for s in sorted(by_seed)]
         entry: dict[str, Any] = {"policies": policies, "training_seeds": sorted(by_seed),
                                  "budget_steps": budgets[label], "metrics": {}}
-        for col in (*METRIC_COLUMNS, *DERIVED_COLUMNS):
+        for col in (*columns, *DERIVED_COLUMNS):
             means = [float(np.mean([float(r[col]) for r in stable[p]])) for p in policies]
             entry["metrics"][col] = t_interval(means)
         if unc := {(r["load"], r["seed"]): r for r in stable.get("uncontrolled", [])}:
@@ -245,12 +246,13 @@ def build_summary(rows: list[dict[str, Any]], config: dict[str, Any]) -> dict[st
     rows = charge_catastrophes([_with_derived(r) for r in rows])
     policies = list(dict.fromkeys(r["policy"] for r in rows))
     stable = {p: [r for r in rows if r["policy"] == p and not r["unstable"]] for p in policies}
-    summary: dict[str, Any] = {"metrics": [*METRIC_COLUMNS, *DERIVED_COLUMNS], "policies": {},
+    columns = metric_columns(rows[0]) if rows else METRIC_COLUMNS
+    summary: dict[str, Any] = {"metrics": [*columns, *DERIVED_COLUMNS], "policies": {},
                                "unstable": {}, "config": config}
     for p in policies:
         summary["unstable"][p] = sum(1 for r in rows if r["policy"] == p and r["unstable"])
         summary["policies"][p] = {}
-        for col in (*METRIC_COLUMNS, *DERIVED_COLUMNS):
+        for col in (*columns, *DERIVED_COLUMNS):
             vals = [r for r in stable[p] if not math.isnan(float(r[col]))]
             if vals:
                 summary["policies"][p][col] = summarize(_by_seed(vals, col), rng, n_boot=N_BOOT,
@@ -267,7 +269,7 @@ def build_summary(rows: list[dict[str, Any]], config: dict[str, Any]) -> dict[st
             p: {s: improvement(stable[p], stable["uncontrolled"], s, rng)
                 for s in metrics.SIGNALS}
             for p in policies if p != "uncontrolled"}
-    groups = build_groups(stable)
+    groups = build_groups(stable, columns)
     if groups:
         summary["groups"] = groups
     add_rliable_aggregates(summary, stable, groups, rng)

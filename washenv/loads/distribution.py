@@ -250,48 +250,59 @@ class LoadDistribution:
         A uniform feature's default is the midpoint when omitted; a choice feature's the
         first choice. Errors name ``source`` and the key.
         """
-        if not isinstance(data, Mapping):
-            raise ValueError(f"{source}: must be a mapping of features, "
-                             f"got {type(data).__name__}")
-        unknown = set(data) - set(DISTRIBUTION_FEATURES)
-        if unknown:
-            raise ValueError(f"{source}: unknown feature(s) {sorted(map(str, unknown))}; "
-                             f"allowed: {list(DISTRIBUTION_FEATURES)}")
-        missing = [k for k in DISTRIBUTION_FEATURES if k not in data]
-        if missing:
-            raise ValueError(f"{source}: missing feature(s) {missing}")
-        feats: dict[str, Feature] = {}
-        for key in DISTRIBUTION_FEATURES:
-            raw = data[key]
-            where = f"{source}.{key}"
-            if not isinstance(raw, Mapping):
-                raise ValueError(f"{where}: must be a mapping, got {raw!r}")
-            if key == "n_lumps":
-                allowed, required = {"choices", "default"}, {"choices"}
-            else:
-                allowed, required = {"lower", "upper", "default", "period"}, {"lower", "upper"}
-            bad = set(raw) - allowed
-            if bad:
-                raise ValueError(f"{where}: unknown key(s) {sorted(map(str, bad))}; "
-                                 f"allowed: {sorted(allowed)}")
-            lacking = sorted(required - set(raw))
-            if lacking:
-                raise ValueError(f"{where}: missing key(s) {lacking}")
-            try:
-                if key == "n_lumps":
-                    choices = raw["choices"]
-                    if not isinstance(choices, list) or not choices:
-                        raise ValueError(f"feature {key}.choices = {choices!r}: must be a "
-                                         "non-empty list")
-                    feats[key] = ChoiceFeature(key, tuple(choices),
-                                               raw.get("default", choices[0]))
-                else:
-                    lo, hi = raw["lower"], raw["upper"]
-                    default = raw.get("default")
-                    if default is None:  # the midpoint (a bad bound is named below)
-                        both = is_finite_number(lo) and is_finite_number(hi)
-                        default = (float(lo) + float(hi)) / 2 if both else lo
-                    feats[key] = UniformFeature(key, lo, hi, default, raw.get("period"))
-            except (ValueError, TypeError) as exc:
-                raise ValueError(f"{where}: {exc}") from None
+        feats = parse_features(data, DISTRIBUTION_FEATURES, ("n_lumps",), source)
         return cls(name, **feats)  # type: ignore[arg-type]
+
+
+def parse_features(data: Mapping[str, Any], names: tuple[str, ...],
+                   choice_names: tuple[str, ...], source: str) -> dict[str, Feature]:
+    """Features ``names`` (each required) from ``{feature: {lower, upper[, default][,
+    period]} | {choices[, default]}}``; ``choice_names`` are the choice features.
+
+    A uniform feature's default is the midpoint when omitted; a choice feature's the
+    first choice. Errors name ``source`` and the key.
+    """
+    if not isinstance(data, Mapping):
+        raise ValueError(f"{source}: must be a mapping of features, "
+                         f"got {type(data).__name__}")
+    unknown = set(data) - set(names)
+    if unknown:
+        raise ValueError(f"{source}: unknown feature(s) {sorted(map(str, unknown))}; "
+                         f"allowed: {list(names)}")
+    missing = [k for k in names if k not in data]
+    if missing:
+        raise ValueError(f"{source}: missing feature(s) {missing}")
+    feats: dict[str, Feature] = {}
+    for key in names:
+        raw = data[key]
+        where = f"{source}.{key}"
+        if not isinstance(raw, Mapping):
+            raise ValueError(f"{where}: must be a mapping, got {raw!r}")
+        if key in choice_names:
+            allowed, required = {"choices", "default"}, {"choices"}
+        else:
+            allowed, required = {"lower", "upper", "default", "period"}, {"lower", "upper"}
+        bad = set(raw) - allowed
+        if bad:
+            raise ValueError(f"{where}: unknown key(s) {sorted(map(str, bad))}; "
+                             f"allowed: {sorted(allowed)}")
+        lacking = sorted(required - set(raw))
+        if lacking:
+            raise ValueError(f"{where}: missing key(s) {lacking}")
+        try:
+            if key in choice_names:
+                choices = raw["choices"]
+                if not isinstance(choices, list) or not choices:
+                    raise ValueError(f"feature {key}.choices = {choices!r}: must be a "
+                                     "non-empty list")
+                feats[key] = ChoiceFeature(key, tuple(choices), raw.get("default", choices[0]))
+            else:
+                lo, hi = raw["lower"], raw["upper"]
+                default = raw.get("default")
+                if default is None:  # the midpoint (a bad bound is named below)
+                    both = is_finite_number(lo) and is_finite_number(hi)
+                    default = (float(lo) + float(hi)) / 2 if both else lo
+                feats[key] = UniformFeature(key, lo, hi, default, raw.get("period"))
+        except (ValueError, TypeError) as exc:
+            raise ValueError(f"{where}: {exc}") from None
+    return feats

@@ -11,11 +11,13 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from washenv.loads.distribution import LoadDistribution
 from washenv.loads.spec import LoadSpec
+from washenv.loads.wet import WetLoad, WetLoadDistribution
 from washenv.params import CONFIG_DIR, config_file, read_yaml
 
 LOAD_DIR: Path = CONFIG_DIR / "loads"
@@ -36,8 +38,8 @@ class LoadSet:
 
     name: str
     kind: str
-    distribution: LoadDistribution | None = None
-    loads: tuple[LoadSpec, ...] = ()
+    distribution: LoadDistribution | WetLoadDistribution | None = None
+    loads: tuple[LoadSpec | WetLoad, ...] = ()
     description: str = ""
     source: str = ""
 
@@ -49,27 +51,38 @@ class LoadSet:
                              f"{list(LOAD_SET_KINDS)}")
         object.__setattr__(self, "loads", tuple(self.loads))
         if self.kind == "distribution":
-            if not isinstance(self.distribution, LoadDistribution) or self.loads:
+            if not isinstance(self.distribution, LoadDistribution | WetLoadDistribution) \
+                    or self.loads:
                 raise ValueError(f"load set {self.name}: a distribution set needs a "
                                  "LoadDistribution and no fixed loads")
         else:
             if self.distribution is not None or not self.loads:
                 raise ValueError(f"load set {self.name}: a fixed set needs a non-empty list "
                                  "of loads and no distribution")
-            if not all(isinstance(ld, LoadSpec) for ld in self.loads):
-                raise ValueError(f"load set {self.name}: every load must be a LoadSpec")
+            if not (all(isinstance(ld, LoadSpec) for ld in self.loads)
+                    or all(isinstance(ld, WetLoad) for ld in self.loads)):
+                raise ValueError(f"load set {self.name}: every load must be a LoadSpec, or "
+                                 "every load a WetLoad")
             names = [ld.name for ld in self.loads]
             dupes = sorted({n for n in names if names.count(n) > 1})
             if dupes:
                 raise ValueError(f"load set {self.name}: load names must be unique, "
                                  f"repeated: {dupes}")
 
+    @property
+    def wet(self) -> bool:
+        """A set of SpinControl's wet loads (``load: wet`` in its file)."""
+        return isinstance(self.distribution, WetLoadDistribution) or bool(
+            self.loads and isinstance(self.loads[0], WetLoad))
+
     @classmethod
-    def from_distribution(cls, dist: LoadDistribution, description: str = "") -> LoadSet:
+    def from_distribution(cls, dist: LoadDistribution | WetLoadDistribution,
+                          description: str = "") -> LoadSet:
         return cls(dist.name, "distribution", distribution=dist, description=description)
 
     @classmethod
-    def fixed(cls, name: str, loads: Sequence[LoadSpec], description: str = "") -> LoadSet:
+    def fixed(cls, name: str, loads: Sequence[LoadSpec | WetLoad],
+              description: str = "") -> LoadSet:
         return cls(name, "fixed", loads=tuple(loads), description=description)
 
     def __len__(self) -> int:
@@ -77,14 +90,14 @@ class LoadSet:
             raise TypeError(f"load set {self.name} is a distribution and has no length")
         return len(self.loads)
 
-    def evaluation_loads(self, episodes: int | None, seed: int) -> list[LoadSpec]:
+    def evaluation_loads(self, episodes: int | None, seed: int) -> list[Any]:
         """The loads of an evaluation of ``episodes`` episodes; None: one per load of a
         fixed set, 10 draws of a distribution (what the harness plans and its figures
         read back)."""
         n = episodes if episodes is not None else (len(self) if self.kind == "fixed" else 10)
         return self.loads_for(n, seed)
 
-    def loads_for(self, n_episodes: int, seed: int) -> list[LoadSpec]:
+    def loads_for(self, n_episodes: int, seed: int) -> list[Any]:
         """The loads of ``n_episodes`` episodes: same seed, same list (any process)."""
         if not isinstance(n_episodes, int | np.integer) or isinstance(n_episodes, bool) \
                 or n_episodes < 0:
@@ -98,20 +111,25 @@ class LoadSet:
         return [self.distribution.sample(rng, index=i, seed=int(seed))
                 for i in range(int(n_episodes))]
 
-    def contains(self, spec: LoadSpec) -> bool:
+    def contains(self, spec: Any) -> bool:
         """Distribution: is ``spec`` in its support. Fixed: is it one of the loads (any name)."""
         if self.kind == "distribution":
             assert self.distribution is not None
-            return self.distribution.contains(spec)
+            return bool(self.distribution.contains(spec))
         return any(replace(spec, name=ld.name) == ld for ld in self.loads)
 
 
 def is_test_split(name_or_path: str | Path) -> bool:
     """Whether a load-set name or YAML path names a held-out test split (``test``,
-    ``test-id``: any name or file stem starting with 'test'). Nothing is trained, tuned or
-    selected on one; only the harness scores it."""
+    ``test-id``, SpinControl's ``spin-test``, ``spin-test-id``: any name or file stem
+    starting with 'test', or with 'spin-test'). Nothing is trained, tuned or selected on
+    one; only the harness scores it."""
+    def held_out(text: str) -> bool:
+        text = text.lower()
+        return text.startswith("test") or text.removeprefix("spin-").startswith("test")
+
     name = str(name_or_path)
-    return name.lower().startswith("test") or Path(name).stem.lower().startswith("test")
+    return held_out(name) or held_out(Path(name).stem)
 
 
 def available_load_sets() -> list[str]:
@@ -157,7 +175,12 @@ def load_set(name_or_path: str | Path) -> LoadSet:
     if kind not in LOAD_SET_KINDS:
         raise ValueError(f"{src}: kind = {kind!r}: must be one of {list(LOAD_SET_KINDS)}")
     body = "features" if kind == "distribution" else "loads"
-    allowed = {"kind", "name", "description", body}
+    allowed = {"kind", "name", "description", "load", body}
+    load_kind = data.get("load", "dry")
+    if load_kind not in ("dry", "wet"):
+        raise ValueError(f"{src}: load = {load_kind!r}: must be 'dry' (SpinCycle's loads, "
+                         "the default) or 'wet' (SpinControl's)")
+    wet = load_kind == "wet"
     unknown = set(data) - allowed
     if unknown:
         raise ValueError(f"{src}: unknown key(s) {sorted(map(str, unknown))}; allowed for "
@@ -171,7 +194,9 @@ def load_set(name_or_path: str | Path) -> LoadSet:
     if not isinstance(description, str):
         raise ValueError(f"{src}: description: must be a string")
     if kind == "distribution":
-        dist = LoadDistribution.from_dict(name, data["features"], source=f"{src}: features")
+        dist: LoadDistribution | WetLoadDistribution = (
+            WetLoadDistribution if wet else LoadDistribution).from_dict(
+                name, data["features"], source=f"{src}: features")
         return replace(LoadSet.from_distribution(dist, description), source=src)
     raw = data["loads"]
     if not isinstance(raw, list) or not raw:
@@ -181,18 +206,22 @@ def load_set(name_or_path: str | Path) -> LoadSet:
         where = f"{src}: loads[{i}]"
         if not isinstance(item, Mapping):
             raise ValueError(f"{where}: must be a mapping, got {item!r}")
-        lacking = [k for k in ("name", "laundry_mass", "lumps") if k not in item]
+        needed = ("name", "dry_mass", "rmc0", "lumps") if wet else ("name", "laundry_mass",
+                                                                    "lumps")
+        lacking = [k for k in needed if k not in item]
         if lacking:
             raise ValueError(f"{where}: missing key(s) {lacking}")
         lumps = item["lumps"]
+        lump_keys = (("dry_mass", "radius", "axial", "angle_deg", "release") if wet
+                     else ("mass", "radius", "axial", "angle_deg"))
         if isinstance(lumps, list):
             for j, lp in enumerate(lumps):
                 if isinstance(lp, Mapping):
-                    short = [k for k in ("mass", "radius", "axial", "angle_deg") if k not in lp]
+                    short = [k for k in lump_keys if k not in lp]
                     if short:
                         raise ValueError(f"{where}.lumps[{j}]: missing key(s) {short}")
         try:
-            loads.append(LoadSpec.from_dict(item))
+            loads.append(WetLoad.from_dict(item) if wet else LoadSpec.from_dict(item))
         except (ValueError, TypeError) as exc:
             raise ValueError(f"{where} ({item.get('name')!r}): {exc}") from None
     try:

@@ -9,12 +9,18 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 from typing import Any
 
 from washenv.params import CabinetParams, check_range
 
+#: A SpinCycle load (a file's, a distribution's) has 1-4 lumps and up to 10 kg of
+#: laundry; the plant takes up to 8 lumps and 20 kg, for SpinControl's wet laundry in its
+#: eight slots (washenv.spin.laundry).
 MAX_LUMPS = 4
+MAX_LAUNDRY_KG = 10.0
+PLANT_MAX_LUMPS = 8
+PLANT_MAX_LAUNDRY_KG = 20.0
 
 
 @dataclass(frozen=True)
@@ -49,9 +55,10 @@ class LoadSpec:
     name: str = "default"
 
     def __post_init__(self) -> None:
-        check_range("load.laundry_mass", self.laundry_mass, 0.0, 10.0, unit="kg")
-        if not isinstance(self.lumps, tuple | list) or not 1 <= len(self.lumps) <= MAX_LUMPS:
-            raise ValueError(f"load.lumps: must be a list of 1 to {MAX_LUMPS} lumps")
+        check_range("load.laundry_mass", self.laundry_mass, 0.0, PLANT_MAX_LAUNDRY_KG, unit="kg")
+        if not isinstance(self.lumps, tuple | list) or \
+                not 1 <= len(self.lumps) <= PLANT_MAX_LUMPS:
+            raise ValueError(f"load.lumps: must be a list of 1 to {PLANT_MAX_LUMPS} lumps")
         if not all(isinstance(lp, UnbalanceLump) for lp in self.lumps):
             raise ValueError("load.lumps: every entry must be an UnbalanceLump")
         object.__setattr__(self, "lumps", tuple(self.lumps))
@@ -75,6 +82,14 @@ class LoadSpec:
         d["lumps"] = [asdict(lp) for lp in self.lumps]
         return d
 
+    def check_spin_cycle(self) -> LoadSpec:
+        """Itself, if it is a SpinCycle load (1-4 lumps, at most 10 kg of laundry);
+        ValueError naming the field otherwise."""
+        check_range("load.laundry_mass", self.laundry_mass, 0.0, MAX_LAUNDRY_KG, unit="kg")
+        if len(self.lumps) > MAX_LUMPS:
+            raise ValueError(f"load.lumps: must be a list of 1 to {MAX_LUMPS} lumps")
+        return self
+
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> LoadSpec:
         if not isinstance(data, Mapping):
@@ -84,23 +99,29 @@ class LoadSpec:
         if unknown:
             raise ValueError(f"load spec: unknown key(s) {sorted(unknown)}; allowed: "
                              f"{sorted(allowed)}")
-        kwargs = dict(data)
-        if "lumps" in kwargs:
-            raw = kwargs["lumps"]
-            if not isinstance(raw, list | tuple):
-                raise ValueError("load.lumps: must be a list of mappings")
-            lumps = []
-            lump_keys = {"mass", "radius", "axial", "angle_deg"}
-            for i, lp in enumerate(raw):
-                if not isinstance(lp, Mapping) or set(lp) - lump_keys:
-                    raise ValueError(f"load.lumps[{i}] = {lp!r}: must be a mapping with keys "
-                                     f"from {sorted(lump_keys)}")
-                try:
-                    lumps.append(UnbalanceLump(**lp))
-                except ValueError as exc:
-                    raise ValueError(f"load.lumps[{i}]: {exc}") from None
-            kwargs["lumps"] = tuple(lumps)
-        return cls(**kwargs)
+        return cls(**parse_lumps(data, UnbalanceLump)).check_spin_cycle()
+
+
+def parse_lumps(data: Mapping[str, Any], lump_class: type) -> dict[str, Any]:
+    """A load mapping's keyword arguments with its ``lumps`` built as ``lump_class``
+    (a frozen dataclass); ValueError naming the lump and the keys allowed."""
+    kwargs = dict(data)
+    if "lumps" in kwargs:
+        raw = kwargs["lumps"]
+        if not isinstance(raw, list | tuple):
+            raise ValueError("load.lumps: must be a list of mappings")
+        keys = {f.name for f in fields(lump_class)}
+        lumps = []
+        for i, lp in enumerate(raw):
+            if not isinstance(lp, Mapping) or set(lp) - keys:
+                raise ValueError(f"load.lumps[{i}] = {lp!r}: must be a mapping with keys "
+                                 f"from {sorted(keys)}")
+            try:
+                lumps.append(lump_class(**lp))
+            except (ValueError, TypeError) as exc:
+                raise ValueError(f"load.lumps[{i}]: {exc}") from None
+        kwargs["lumps"] = tuple(lumps)
+    return kwargs
 
 
 DEFAULT_LOAD = LoadSpec()

@@ -31,6 +31,7 @@ class MachineParams:
     gasket: parts.GasketParams = field(default_factory=parts.GasketParams)
     actuator: parts.ActuatorParams = field(default_factory=parts.ActuatorParams)
     imu: parts.ImuParams = field(default_factory=parts.ImuParams)
+    drive_sensor: parts.DriveSensorParams = field(default_factory=parts.DriveSensorParams)
     sim: parts.SimParams = field(default_factory=parts.SimParams)
     paper_index: PaperIndexParams = field(default_factory=PaperIndexParams)
 

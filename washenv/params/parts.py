@@ -287,6 +287,26 @@ class ImuParams:
 
 
 @dataclass(frozen=True)
+class DriveSensorParams:
+    """The drive's torque estimate (from the motor current), as firmware reads it: white
+    noise per physics step and an ADC over +- the motor's torque limit. Orders of
+    magnitude assumed, not from a datasheet: a 12-bit current ADC, 0.05 % of full scale
+    of noise."""
+
+    adc_bits: int = 12
+    noise_std_nm: float = 0.02  # N m per physics step, before the ADC
+    max_window_s: float = 2.0  # the longest revolution it averages over (below 30 rpm)
+
+    def __post_init__(self) -> None:
+        if isinstance(self.adc_bits, bool) or not isinstance(self.adc_bits, int) or \
+                not 8 <= self.adc_bits <= 24:
+            raise ValueError(f"drive_sensor.adc_bits = {self.adc_bits!r}: must be an integer "
+                             "in [8, 24]")
+        check_range("drive_sensor.noise_std_nm", self.noise_std_nm, 0, 10, unit="N m")
+        check_range("drive_sensor.max_window_s", self.max_window_s, 0.1, 60, unit="s")
+
+
+@dataclass(frozen=True)
 class SimParams:
     dt: float = 1e-3
     gravity: float = 9.81

@@ -34,11 +34,13 @@ def advance_interpreted(plant: Any, n: int, new_samples: list[ImuSample],
     max_speed2 = sim.max_body_speed ** 2
     constants, geometry, out, bump = (plant.suspension.constants, plant._geometry, plant._out,
                                       plant._bump)
-    acc, gyro, accel = plant.truth.acc, plant._gyro_buf, plant._accel_buf
+    acc, gyro, accel, drive = (plant.truth.acc, plant._gyro_buf, plant._accel_buf,
+                               plant._drive_buf)
     block, row = len(gyro), plant._buf_i
     suspension_kernel, post_step_kernel = kernel.suspension_kernel, kernel.post_step_kernel
     apply = plant._apply
     get_pose, get_velocity = pb.getBasePositionAndOrientation, pb.getBaseVelocity
+    get_joint = pb.getJointState
     get_contacts, motor_control, step = (pb.getContactPoints, pb.setJointMotorControl2,
                                          pb.stepSimulation)
     velocity_control = pb.VELOCITY_CONTROL
@@ -60,6 +62,8 @@ def advance_interpreted(plant: Any, n: int, new_samples: list[ImuSample],
         cv, cw = get_velocity(cab_id, physicsClientId=client)
         tp, tq = get_pose(tub_id, physicsClientId=client)
         tv, tw = get_velocity(tub_id, physicsClientId=client)
+        angle, _, _, motor_torque = get_joint(tub_id, joint, physicsClientId=client)
+        drive[row, 0], drive[row, 1] = motor_torque, angle
         contact = floor_contact(get_contacts(cab_id, floor, physicsClientId=client), cp, cq)
         speed2 = post_step_kernel(geometry, cp, cq, cv, cw, tv, contact, out, acc, gyro,
                                   accel, row, dt, gravity)

@@ -30,7 +30,7 @@ from washenv.plant.suspension import BodyState, Suspension, SuspensionOutput, ou
 from washenv.plant.truth import GroundTruth
 from washenv.plant.world import WorldIds, build_world
 from washenv.profiles import SpinProfile
-from washenv.sensors import HostReader, Imu, ImuSample
+from washenv.sensors import DriveSample, DriveSensor, HostReader, Imu, ImuSample
 
 #: The inner step loop: "compiled" (numba over Bullet's C API, stepper.py) or "python"
 #: (pybullet's Python API, for debugging); the environment variable sets the default.
@@ -111,6 +111,13 @@ class Plant:
                                        self.total_mass * params.sim.gravity])
             self._out = kernel.new_output()
             self._bump = kernel.new_bump_state()
+            # The drive's torque sensor, read at the policy's period (attach_drive_sensor).
+            self.drive: DriveSensor | None = None
+            self.drive_samples: list[DriveSample] = []
+            self._built_profile = profile
+            drum = self.ids.drum
+            self._built_masses = (drum.mass, drum.inertia, drum.lump_masses)
+            self._masses = self._built_masses
             self._settle()
             self._saved_state = pb.saveState(physicsClientId=self.client)
             self.loop: stepper.CompiledLoop | None = None
@@ -161,6 +168,12 @@ class Plant:
     def reset(self, rng: np.random.Generator, initial_level: int = 0) -> PlantState:
         kw = {"physicsClientId": self.client}
         pb.restoreState(self._saved_state, **kw)
+        # restoreState restores positions and velocities only: the episode's own changes
+        # to the drum's command and the link masses are undone here.
+        if self.profile is not self._built_profile:
+            self.set_profile(self._built_profile)
+        if self._masses != self._built_masses:
+            self.set_masses(*self._built_masses)
         ids = self.ids
         self.drum_angle0 = float(rng.uniform(0.0, 2 * math.pi))
         omega0 = self.profile.rad_s_at(0.0)
@@ -175,10 +188,15 @@ class Plant:
         self.truth = GroundTruth(cab)
         self.truth.acc[kernel.IMU_PREV_VEL:kernel.IMU_PREV_VEL + 3] = \
             self._imu_point_velocity(cab)
+        if self.drive is not None:
+            # A child stream: the episode's own draws (drum angle, IMU) stay as they were.
+            self.drive.reset(rng.spawn(1)[0])
+            self.drive_samples = []
         first = self.imu.reset(rng)
         n = self._stop_rows
         self._gyro_buf = np.zeros((n, 3))
         self._accel_buf = np.zeros((n, 3))
+        self._drive_buf = np.zeros((n, 2))  # per row: drum motor torque (N m), angle (rad)
         self._buf_i = 0
         self.imu_samples: list[ImuSample] = [first]
         self.reference_samples: list[ImuSample] = [first]
@@ -261,8 +279,9 @@ class Plant:
                 sim.max_body_speed ** 2, self.params.drum.motor_torque_limit,
                 sim.suspension_locked, sim.cabinet_fixed, f_left[done:], f_right[done:],
                 lp.times, lp.rpms, self.suspension.constants, self._geometry, self._out,
-                self._bump, self.truth.acc, gyro, accel, row, raw, lp.scratch, lp.pointers,
-                lp.contact, lp.link, lp.engine_clock, lp.engine_time_ns)
+                self._bump, self.truth.acc, gyro, accel, self._drive_buf, row, raw,
+                lp.scratch, lp.pointers, lp.contact, lp.link, lp.engine_clock,
+                lp.engine_time_ns)
             done += k
             self.levels = levels[min(done, len(levels)) - 1]
             if code == stepper.UNSTABLE:
@@ -289,6 +308,8 @@ class Plant:
     def _read_imu(self, gyro: np.ndarray, accel: np.ndarray, samples: list[ImuSample],
                   reference: list[ImuSample]) -> None:
         """A full buffer of physics rows: the sensor's codes to both hosts."""
+        if self.drive is not None and (drv := self.drive.push(self._drive_buf)) is not None:
+            self.drive_samples.append(drv)
         imu = self.imu
         codes = imu.codes(gyro, accel)
         smp = imu.host.push(codes)
@@ -354,6 +375,59 @@ class Plant:
         r = rot(cab.mat, self.ids.imu_local)
         w = cross(cab.omega, r)
         return (cab.vel[0] + w[0], cab.vel[1] + w[1], cab.vel[2] + w[2])
+
+    def attach_drive_sensor(self) -> DriveSensor:
+        """Read the drive's torque (sensors.drive) at the policy's period from the next
+        reset on; SpinCycle does without it, and its episodes are the same either way."""
+        if self.drive is None:
+            self.drive = DriveSensor(self.params.drive_sensor,
+                                     self.params.drum.motor_torque_limit, self.dt,
+                                     self.imu.block_length)
+        return self.drive
+
+    # ------------------------------------------------------------------ episode changes
+    def set_profile(self, profile: SpinProfile) -> None:
+        """The drum's speed command from now on (SpinControl commands it step by step;
+        ``reset`` restores the plant's own profile)."""
+        self.profile = profile
+        if self.loop is not None:
+            bps = profile.breakpoints
+            self.loop.times = np.array([b[0] for b in bps])
+            self.loop.rpms = np.array([b[1] for b in bps])
+
+    def set_masses(self, drum_mass: float, drum_inertia: tuple[float, float, float],
+                   lump_masses: Sequence[float]) -> None:
+        """The rotating load changed (water leaving, laundry redistributed): the drum
+        link's mass and inertia and each lump link's mass. The whole machine's static
+        weight, which the dynamic floor force is measured against, follows. ``reset``
+        restores the masses the plant was built with."""
+        lumps = tuple(float(m) for m in lump_masses)
+        if len(lumps) != len(self.ids.drum.lump_masses) or not all(m > 0 for m in lumps) \
+                or not drum_mass > 0 or not all(i > 0 for i in drum_inertia):
+            raise ValueError(f"set_masses: drum mass {drum_mass}, inertia {drum_inertia} and "
+                             f"{len(self.ids.drum.lump_masses)} lump masses must be positive "
+                             f"(got {len(lumps)} lumps: {lumps})")
+        kw = {"physicsClientId": self.client}
+        tub = self.ids.tub
+        # Mass and inertia in calls of their own (world.py: PyBullet 3.2.7 may write a
+        # link's inertia onto the base otherwise); these links have no collision shape,
+        # so a new mass leaves their inertia as set.
+        pb.changeDynamics(tub, 0, mass=float(drum_mass), **kw)
+        pb.changeDynamics(tub, 0, localInertiaDiagonal=tuple(drum_inertia), **kw)
+        for link, m in enumerate(lumps, start=1):
+            pb.changeDynamics(tub, link, mass=m, **kw)
+        before = self._masses
+        ix, iy, iz = (float(v) for v in drum_inertia)
+        self._masses = (float(drum_mass), (ix, iy, iz), lumps)
+        change = (drum_mass + sum(lumps)) - (before[0] + sum(before[2]))
+        self.suspended_mass += change
+        self.total_mass += change
+        self._geometry[kernel.STATIC_WEIGHT] = self.total_mass * self.params.sim.gravity
+
+    @property
+    def masses(self) -> tuple[float, tuple[float, float, float], tuple[float, ...]]:
+        """The drum link's mass and inertia and the lump links' masses now."""
+        return self._masses
 
     # ------------------------------------------------------------------ analysis helpers
     def displace_tub(self, q: Sequence[float], velocity: Vec = (0.0, 0.0, 0.0)) -> None:

@@ -127,6 +127,21 @@ def _read_body(fn, h, body, raw, at, pointers, link):  # pragma: no cover - comp
 
 
 @njit(cache=True)
+def _read_drive(link, pointers, drive, row):  # pragma: no cover - compiled
+    """Right after the tub's state read: the drum joint's angle (q[7], after the base's
+    pose) and the torque its velocity motor applied in the step, into ``drive[row]``.
+    The motor torques follow q, qdot and the joint reaction forces in Bullet's state
+    record (SendActualStateSharedMemoryStorage: 1 + 1 + 6 arrays of MAX_DEGREE_OF_FREEDOM
+    doubles), so they sit 8 x (qdot's offset from q) bytes past q."""
+    if link[LINK_STREAM] != 0:
+        q_addr, qd_offset = link[LINK_STREAM], link[LINK_QDOT]
+    else:
+        q_addr, qd_offset = pointers[0], pointers[1] - pointers[0]
+    drive[row, 0] = carray(double_pointer(q_addr + 8 * qd_offset), 1)[0]
+    drive[row, 1] = carray(double_pointer(q_addr), 8)[7]
+
+
+@njit(cache=True)
 def _floor_contact(fn, h, cab, floor, raw, pointers, contact, link):  # pragma: no cover
     """contact.floor_contact from the C API's contact points: each foot's normal force,
     then the floor's total reaction on the cabinet (world frame)."""
@@ -177,10 +192,11 @@ def _now(clock, timespec):  # pragma: no cover - compiled
 @njit(cache=True)
 def run_steps(fn, h, ids, n, t, dt, gravity, max_speed2, torque, locked, cabinet_fixed,
               f_left, f_right, times, rpms, constants, geometry, out, bump, acc, gyro,
-              accel, row, raw, scratch, pointers, contact, link, clock,
+              accel, drive, row, raw, scratch, pointers, contact, link, clock,
               timing):  # pragma: no cover - compiled
     """Up to ``n`` physics steps from time ``t``; returns (steps done, code, t, row,
     squared body speed). Step k takes the damper force limits f_left[k], f_right[k].
+    Row ``row`` of ``drive`` gets the step's drum motor torque and drum angle.
 
     With ``clock`` the address of libc's clock_gettime (0: off), ``timing[0]``
     accumulates the nanoseconds spent in Bullet's step command alone (for the bench).
@@ -212,8 +228,10 @@ def run_steps(fn, h, ids, n, t, dt, gravity, max_speed2, torque, locked, cabinet
             _submit(fn, h, call_i64(fn[capi.FN_STEP_INIT], (h,)), link)
         t += dt
         if not (_read_body(fn, h, cab, raw, RAW_CAB, pointers, link)
-                and _read_body(fn, h, tub, raw, RAW_TUB, pointers, link)
-                and _floor_contact(fn, h, cab, floor, raw, pointers, contact, link)):
+                and _read_body(fn, h, tub, raw, RAW_TUB, pointers, link)):
+            return k + 1, API_ERROR, t, row, speed2
+        _read_drive(link, pointers, drive, row)
+        if not _floor_contact(fn, h, cab, floor, raw, pointers, contact, link):
             return k + 1, API_ERROR, t, row, speed2
         speed2 = post_step_kernel(geometry, raw[0:3], raw[3:7], raw[7:10], raw[10:13],
                                   raw[20:23], contact, out, acc, gyro, accel, row, dt, gravity)

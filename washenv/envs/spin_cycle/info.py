@@ -4,6 +4,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -11,7 +12,7 @@ import numpy as np
 from washenv import metrics
 from washenv.envs.spin_cycle.episode import SUMMARY_KEY
 from washenv.loads import LoadSpec
-from washenv.plant import Plant, PlantUnstable
+from washenv.plant import Plant, PlantUnstable, kernel
 from washenv.plant.suspension import SuspensionOutput
 from washenv.profiles import SpinProfile
 from washenv.sensors import ImuSample
@@ -64,3 +65,23 @@ def reset_info(plant: Plant, profile: SpinProfile, load: LoadSpec | None, smp: I
 def unstable_info(plant: Plant, exc: PlantUnstable, summary: dict[str, Any]) -> dict[str, Any]:
     """The info of the step a blow-up ended."""
     return {"unstable": True, "unstable_reason": str(exc), "t": plant.t, SUMMARY_KEY: summary}
+
+
+class StepFloorForce:
+    """The RMS of the dynamic floor reaction over each control step's physics steps
+    (``info["floor_force_rms_step_n"]``), from the ground truth's running sums."""
+
+    def __init__(self) -> None:
+        self._sums = (0.0, 0.0)
+
+    def reset(self) -> None:
+        self._sums = (0.0, 0.0)
+
+    def step(self, plant: Plant) -> float:
+        a = plant.truth.acc
+        steps = float(a[kernel.STEPS])
+        square = float(a[kernel.SUM_FLOOR_V2] + a[kernel.SUM_FLOOR_H2])
+        prev_steps, prev_square = self._sums
+        self._sums = (steps, square)
+        n = steps - prev_steps
+        return math.sqrt(max(square - prev_square, 0.0) / n) if n > 0 else 0.0

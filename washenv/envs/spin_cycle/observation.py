@@ -30,18 +30,47 @@ ACCEL_RMS_SCALE = 0.02  # g
 OBS_CLIP = 10.0
 
 
+def sample_names(history: int, raw_imu: bool, window_rms: bool) -> list[str]:
+    """The names of the IMU part: each kept sample's signals, ``[t-k]`` marking the
+    older ones."""
+    names = []
+    per_sample = list(SIGNAL_SCALES)
+    if raw_imu:
+        per_sample += ["rate_x", "rate_y", "rate_z", "accel_x", "accel_y", "accel_z"]
+    if window_rms:
+        per_sample += [f"{s}_rms_{a}" for s in ("gyro", "accel") for a in "xyz"]
+    for k in range(history):
+        lag = history - 1 - k
+        names += [f"{s}[t-{lag}]" if lag else s for s in per_sample]
+    return names
+
+
+def sample_values(samples: list[ImuSample], raw_imu: bool, window_rms: bool) -> list[float]:
+    """The IMU part of an observation, scaled, oldest sample first."""
+    vals: list[float] = []
+    for smp in samples:
+        vals += [v / SIGNAL_SCALES["theta_x"] for v in smp.theta_deg]
+        vals += [v / SIGNAL_SCALES["alpha_x"] for v in smp.alpha_dps2]
+        if raw_imu:
+            vals += [v / RATE_SCALE for v in smp.rate_dps]
+            a = smp.accel_g
+            vals += [a[0] / ACCEL_SCALE, a[1] / ACCEL_SCALE, (a[2] - 1.0) / ACCEL_SCALE]
+        if window_rms:
+            vals += [v / RATE_RMS_SCALE for v in smp.gyro_rms_dps]
+            vals += [v / ACCEL_RMS_SCALE for v in smp.accel_rms_g]
+    return vals
+
+
+def finish(vals: list[float]) -> np.ndarray:
+    """The observation array: float32, clipped to +-OBS_CLIP, never NaN."""
+    obs = np.clip(np.asarray(vals, dtype=np.float32), -OBS_CLIP, OBS_CLIP)
+    return np.nan_to_num(obs, nan=0.0, posinf=OBS_CLIP, neginf=-OBS_CLIP)
+
+
 def observation_names(config: SpinCycleConfig) -> list[str]:
     """One name per observation entry: each kept sample's signals (``[t-k]`` marks the
     older ones), then the drum speed, both levels and the profile's phase."""
-    names = []
-    per_sample = list(SIGNAL_SCALES)
-    if config.raw_imu:
-        per_sample += ["rate_x", "rate_y", "rate_z", "accel_x", "accel_y", "accel_z"]
-    if config.window_rms:
-        per_sample += [f"{s}_rms_{a}" for s in ("gyro", "accel") for a in "xyz"]
-    for k in range(config.history):
-        lag = config.history - 1 - k
-        names += [f"{s}[t-{lag}]" if lag else s for s in per_sample]
+    names = sample_names(config.history, config.raw_imu, config.window_rms)
     return names + ["drum_rpm", "level_left", "level_right", "phase"]
 
 
@@ -67,19 +96,8 @@ class Observation:
         self.samples = (self.samples + [sample])[-self._kept:]
 
     def build(self, plant: Plant) -> np.ndarray:
-        vals: list[float] = []
-        for smp in self.samples[-self._history:]:
-            vals += [v / SIGNAL_SCALES["theta_x"] for v in smp.theta_deg]
-            vals += [v / SIGNAL_SCALES["alpha_x"] for v in smp.alpha_dps2]
-            if self._raw_imu:
-                vals += [v / RATE_SCALE for v in smp.rate_dps]
-                a = smp.accel_g
-                vals += [a[0] / ACCEL_SCALE, a[1] / ACCEL_SCALE, (a[2] - 1.0) / ACCEL_SCALE]
-            if self._window_rms:
-                vals += [v / RATE_RMS_SCALE for v in smp.gyro_rms_dps]
-                vals += [v / ACCEL_RMS_SCALE for v in smp.accel_rms_g]
+        vals = sample_values(self.samples[-self._history:], self._raw_imu, self._window_rms)
         lvl = plant.levels
         vals += [plant.drum_rpm() / 1000.0, lvl[0] / (N_LEVELS - 1), lvl[1] / (N_LEVELS - 1),
                  self._profile.phase(plant.t)]
-        obs = np.clip(np.asarray(vals, dtype=np.float32), -OBS_CLIP, OBS_CLIP)
-        return np.nan_to_num(obs, nan=0.0, posinf=OBS_CLIP, neginf=-OBS_CLIP)
+        return finish(vals)

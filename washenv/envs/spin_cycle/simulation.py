@@ -6,14 +6,19 @@ adds to the reward and the episode.
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import NamedTuple, Protocol
 
 import numpy as np
 
-from washenv.envs.spin_cycle.observation import Observation
 from washenv.envs.spin_cycle.walking import WalkingIndex
 from washenv.plant import Plant
 from washenv.sensors import ImuSample
+
+
+class SampleWindow(Protocol):
+    """Where the policy's IMU samples go (an env's observation)."""
+
+    def push(self, sample: ImuSample) -> None: ...
 
 
 class StepSamples(NamedTuple):
@@ -27,7 +32,7 @@ class StepSamples(NamedTuple):
     reference: list[ImuSample]
 
 
-def simulate(plant: Plant, physics_steps: int, observation: Observation,
+def simulate(plant: Plant, physics_steps: int, observation: SampleWindow,
              walking: WalkingIndex) -> StepSamples:
     """Run ``physics_steps`` steps, stopping at each IMU sample to hand the policy's to the
     observation's window and to record the reference chain's; PlantUnstable propagates

@@ -1,0 +1,29 @@
+# SpinControl's training distribution of wet loads (washenv.loads.wet): what an agent
+# may see while it learns. `load: wet` makes it a SpinControl set.
+#
+# A load is its dry laundry (kg, the lumps included; the machine's capacity is 7 kg),
+# its remaining moisture at the distribution plateau (rmc0, kg water per kg dry: about
+# 1 after a wash's last drain), and 1 or 2 lumps: items bunched in one place, each with
+# its dry mass (wet: times 1 + rmc0), radius, axial position (-1 back .. +1 front),
+# angle and `release` (how fast its fabric gives its water relative to the rest), and
+# the floor's friction under the feet. The ranges are wide on purpose: small lumps spin
+# best at full speed, large or front lumps on a slippery floor walk the machine unless
+# they are redistributed or the speed is capped, so the best plan depends on the load.
+# spin-test.yaml stays outside this support in at least one feature per load
+# (tests/unit/test_load_split.py checks it).
+kind: distribution
+load: wet
+name: spin-train
+description: >-
+  2-7 kg of laundry at RMC 0.9-1.3 with 1-2 lumps of 0.1-0.6 kg dry (0.2-1.4 kg wet) at
+  0.18-0.24 m, anywhere along the drum; foot friction 0.35-0.8.
+features:
+  dry_mass:       {lower: 2.0, upper: 7.0, default: 4.5}
+  rmc0:           {lower: 0.9, upper: 1.3, default: 1.1}
+  n_lumps:        {choices: [1, 2], default: 1}
+  lump_dry_mass:  {lower: 0.1, upper: 0.6, default: 0.3}
+  lump_radius:    {lower: 0.18, upper: 0.24, default: 0.22}
+  lump_axial:     {lower: -0.8, upper: 0.8, default: 0.0}
+  lump_angle_deg: {lower: 0.0, upper: 360.0, default: 0.0, period: 360.0}
+  lump_release:   {lower: 0.5, upper: 1.5, default: 1.0}
+  foot_mu:        {lower: 0.35, upper: 0.8, default: 0.55}
