@@ -49,6 +49,9 @@ class BenchConfig:
             raise ValueError(f"workers = {self.workers}: allowed 1 to 64")
 
 
+SPIN_CONTROL_ID = "washenv/SpinControl-v0"
+
+
 def rss_mb() -> float:
     """Resident set size of this process (MB), from /proc (Linux)."""
     with open("/proc/self/statm") as f:
@@ -56,12 +59,12 @@ def rss_mb() -> float:
     return pages * os.sysconf("SC_PAGE_SIZE") / 2**20
 
 
-def _make_env(**kwargs: Any):
+def _make_env(env_id: str = "washenv/SpinCycle-v0", **kwargs: Any):
     import gymnasium as gym
 
     import washenv  # noqa: F401  (registers the env)
 
-    return gym.make("washenv/SpinCycle-v0", **{"max_episode_steps": -1, **kwargs})
+    return gym.make(env_id, **{"max_episode_steps": -1, **kwargs})
 
 
 @contextmanager
@@ -98,13 +101,15 @@ def _start_engine_clock(plant: Any) -> None:
 
 
 def run_env(sim_seconds: float, *, time_steps: bool = False, step_loop: str = "compiled",
-            state_stream: bool = True, **env_kwargs: Any) -> dict:
+            state_stream: bool = True, env_id: str = "washenv/SpinCycle-v0",
+            **env_kwargs: Any) -> dict:
     """Run the env for ``sim_seconds`` simulated seconds (episodes back to back).
 
     ``time_steps``: also time the engine's step command alone (in the compiled loop
     with a C clock around the call; in the interpreted loop by wrapping
     ``pybullet.stepSimulation``). ``state_stream=False``: the compiled loop takes the
     C API's processed answers (capi.stream_layout), for the bench's comparison.
+    ``env_id`` SpinControl-v0 runs its ``full`` baseline's action (softest level, faster).
     """
     from unittest.mock import patch
 
@@ -113,11 +118,15 @@ def run_env(sim_seconds: float, *, time_steps: bool = False, step_loop: str = "c
     # For the whole run: the env builds its plant in reset, and again for each new load.
     with patch.dict(os.environ, {STEP_LOOP_ENV: step_loop,
                                  STREAM_ENV: "1" if state_stream else "0"}):
-        return _run_env(sim_seconds, time_steps, env_kwargs)
+        return _run_env(sim_seconds, time_steps, env_id, env_kwargs)
 
 
-def _run_env(sim_seconds: float, time_steps: bool, env_kwargs: dict[str, Any]) -> dict:
-    env = _make_env(**env_kwargs)
+def _run_env(sim_seconds: float, time_steps: bool, env_id: str,
+             env_kwargs: dict[str, Any]) -> dict:
+    import numpy as np
+
+    env = _make_env(env_id, **env_kwargs)
+    action = np.array([11, 1]) if env_id == SPIN_CONTROL_ID else 0
     try:
         env.reset(seed=0)
         plant = env.unwrapped.plant
@@ -133,7 +142,7 @@ def _run_env(sim_seconds: float, time_steps: bool, env_kwargs: dict[str, Any]) -
             t0 = time.perf_counter()
             with _timed_step_simulation(step_time) if python_timer else nullcontext():
                 steps0 = plant.step_count
-                _, _, terminated, truncated, _ = env.step(0)
+                _, _, terminated, truncated, _ = env.step(action)
                 physics_steps += plant.step_count - steps0
             agent_steps += 1
             wall += time.perf_counter() - t0
@@ -261,6 +270,15 @@ def run_benchmark(config: BenchConfig, log: Callable[[str], None] = print) -> di
     figures["agent_steps_per_s_paper_0.6s"] = full["agent_steps"] / full["wall_s"]
     rl = run_env(config.sim_seconds, config="rl")
     figures["agent_steps_per_s_rl_0.1s"] = rl["agent_steps"] / rl["wall_s"]
+    log("SpinControl-v0 (full: straight up, softest dampers) ...")
+    spin = run_env(config.sim_seconds, time_steps=True, env_id=SPIN_CONTROL_ID)
+    figures["spin_step_us"] = spin["wall_s"] / spin["physics_steps"] * 1e6
+    figures["spin_engine_step_us"] = spin["step_simulation_s"] / spin["physics_steps"] * 1e6
+    figures["spin_full_over_engine"] = spin["wall_s"] / spin["step_simulation_s"]
+    # An episode of each, in this run: SpinControl's 90 s budget against SpinCycle's 60 s
+    # ramp, each at its own cost per physics step.
+    figures["spin_episode_over_cycle"] = (90.0 * spin["wall_s"] / spin["physics_steps"]) / (
+        60.0 * timed["wall_s"] / timed["physics_steps"])
     log(f"{config.resets} resets ...")
     figures.update(reset_figures(config.resets))
     log(f"1 and {config.workers} worker processes ...")

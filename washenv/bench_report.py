@@ -15,11 +15,18 @@ TARGETS = {  # the performance issues' targets: (figure, comparison, bound)
     "rss_env_mb": ("<=", 300.0),
     "rss_growth_mb": ("<", 10.0),
     "import_s": ("<=", 0.5),
+    # SpinControl: a physics step within 1.4x its engine step, an episode within 2x
+    # SpinCycle's (both measured in the same run).
+    "spin_full_over_engine": ("<=", 1.4),
+    "spin_episode_over_cycle": ("<=", 2.0),
 }
 
 
 def target_met(f: dict, key: str) -> bool:
-    """Whether figure ``key`` of ``f`` meets its :data:`TARGETS` bound."""
+    """Whether figure ``key`` of ``f`` meets its :data:`TARGETS` bound (a figure the
+    bench did not measure, in JSON from before it did, is not met)."""
+    if key not in f:
+        return False
     op, bound = TARGETS[key]
     value = f[key]
     return value <= bound if op == "<=" else value >= bound if op == ">=" else value < bound
@@ -40,6 +47,16 @@ def _stream_row(f: dict) -> list[tuple[str, str]]:
              f"{f.get('state_reads', '?')!r} above: {f['stream_speedup']:.2f}x faster)")]
 
 
+def _spin_rows(f: dict) -> list[tuple[str, str]]:
+    if "spin_step_us" not in f:
+        return []
+    return [("SpinControl-v0, cost per physics step",
+             f"{f['spin_step_us']:.1f} us; {f['spin_full_over_engine']:.2f}x its engine step "
+             f"({f['spin_engine_step_us']:.1f} us: eight lump links)"),
+            ("SpinControl episode (90 s) / SpinCycle episode (60 s)",
+             f"{f['spin_episode_over_cycle']:.2f}x")]
+
+
 def format_figures(f: dict) -> str:
     w = f["config"]["workers"]
     rows = [
@@ -53,6 +70,7 @@ def format_figures(f: dict) -> str:
         ("interpreted loop, same env", f"{f['python_loop_step_us']:.1f} us/physics step "
                                        f"(compiled is {f['compiled_speedup']:.2f}x faster)"),
         *_stream_row(f),
+        *_spin_rows(f),
         ("real-time factor", f"{f['real_time_factor']:.1f}x "
                              f"({f['physics_steps_per_s']:,.0f} physics steps/s)"),
         ("agent steps/s", f"{f['agent_steps_per_s_paper_0.6s']:.1f} (paper, 0.6 s), "
@@ -70,8 +88,10 @@ def format_figures(f: dict) -> str:
     lines.append("")
     lines.append("targets:")
     for key, (op, bound) in TARGETS.items():
+        if key not in f:
+            continue
         ok = target_met(f, key)
-        lines.append(f"  {key:<20} {f[key]:10.3f} {op} {bound:<6g} {'met' if ok else 'NOT met'}")
+        lines.append(f"  {key:<24} {f[key]:10.3f} {op} {bound:<6g} {'met' if ok else 'NOT met'}")
     return "\n".join(lines)
 
 
@@ -105,6 +125,9 @@ def format_markdown(f: dict) -> str:
          f"{f['python_loop_step_us']:.1f} us (compiled: {f['compiled_speedup']:.2f}x faster)",
          ""),
         *[(name, value, "") for name, value in _stream_row(f)],
+        *[(name, value, target(key)) for (name, value), key in
+          zip(_spin_rows(f), ("spin_full_over_engine", "spin_episode_over_cycle"),
+              strict=False)],
         ("real-time factor, one core",
          f"{f['real_time_factor']:.1f}x ({f['physics_steps_per_s']:,.0f} physics steps/s)",
          target("real_time_factor")),

@@ -341,6 +341,89 @@ def test_random_actions_over_whole_episodes_on_random_machines(
         env.close()
 
 
+# --------------------------------------------------------------------------- SpinControl
+
+SPIN_LOAD = {"dry_mass": 4.0, "rmc0": 1.1, "foot_mu": 0.55, "name": "fuzz",
+             "lumps": [{"dry_mass": 0.4, "radius": 0.22, "axial": 0.5, "angle_deg": 0.0,
+                        "release": 1.0}]}
+
+
+@pytest.fixture(scope="module")
+def spin_env():
+    from washenv.envs.spin_control_v0 import SpinControlEnv
+
+    e = SpinControlEnv(budget_s=6.0)
+    yield e
+    e.close()
+
+
+@FAST
+@given(action=st.one_of(ANY_VALUE, st.integers(-5, 20),
+                        st.lists(st.integers(-2, 14), max_size=3)))
+def test_any_spin_control_action_is_valid_or_refused_by_name(action: Any, spin_env) -> None:
+    CASES["spin actions"] += 1
+    spin_env.reset(seed=0, options={"load": SPIN_LOAD})
+    try:
+        obs, r, *_ = spin_env.step(np.asarray(action) if isinstance(action, list) else action)
+    except ValueError as exc:
+        assert "action" in str(exc), (action, str(exc))
+    else:
+        assert np.all(np.isfinite(obs)) and math.isfinite(r)
+
+
+SPIN_FIELDS = {"drive": ("accel_rpm_s", "decel_rpm_s", "max_rpm", "plateau_rpm", "tumble_rpm",
+                         "tumble_s"),
+               "water": ("rmc_limit", "span", "g_half", "tau_s", "drum_radius"),
+               "redistribution": ("median_ratio", "sigma", "min_ratio", "max_ratio",
+                                  "axial_span")}
+
+
+@FAST
+@given(group=st.sampled_from(sorted(SPIN_FIELDS)), data=st.data(),
+       value=st.one_of(st.floats(-1e4, 1e4), st.floats(allow_nan=True), ANY_VALUE))
+def test_any_spin_control_parameter_is_valid_or_names_the_field(group, data, value) -> None:
+    from washenv.envs.spin_control.config import resolve_config
+
+    CASES["spin parameters"] += 1
+    key = data.draw(st.sampled_from(SPIN_FIELDS[group]))
+    try:
+        resolve_config({group: {key: value}, "budget_s": 6.0})
+    except ValueError as exc:
+        assert key in str(exc) or group in str(exc), (group, key, value, str(exc))
+
+
+@sized(8, episodes=True)
+@given(actions=st.lists(st.tuples(st.integers(0, 11), st.integers(0, 3)), min_size=1,
+                        max_size=12),
+       accel=st.floats(5.0, 200.0), tau=st.floats(1.0, 100.0), sigma=st.floats(0.0, 1.5),
+       lump=st.floats(0.05, 1.5), mu=st.floats(0.3, 0.9))
+def test_random_spin_control_episodes_run_finite_with_the_return_identity(
+        actions, accel, tau, sigma, lump, mu) -> None:
+    from washenv.envs.spin_control_v0 import SpinControlEnv
+
+    CASES["spin episodes"] += 1
+    load = {**SPIN_LOAD, "foot_mu": mu,
+            "lumps": [{**SPIN_LOAD["lumps"][0], "dry_mass": lump}]}
+    env = SpinControlEnv(budget_s=6.0, drive={"accel_rpm_s": accel}, water={"tau_s": tau},
+                         redistribution={"sigma": sigma})
+    try:
+        obs, info = env.reset(seed=len(actions), options={"load": load})
+        total, k = 0.0, 0
+        while True:
+            obs, r, term, trunc, info = env.step(np.array(actions[k % len(actions)]))
+            assert np.all(np.isfinite(obs)) and math.isfinite(r)
+            total += r
+            k += 1
+            if term or trunc:
+                break
+        summary = info["episode_summary"]
+        assert total == pytest.approx(-summary["headline"], rel=1e-9, abs=1e-9)
+        assert 0.35 <= summary["rmc_end"] <= summary["rmc0"]
+        SEEN["spin redistributions"] += int(summary["redistributions"])
+    finally:
+        env.close()
+
+
 def test_fuzz_examples_variable_scales_every_target() -> None:
     assert sized(300, n=None).max_examples in (300, fuzz_examples())
     assert sized(300, n=2000).max_examples == 2000

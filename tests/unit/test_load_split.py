@@ -240,3 +240,44 @@ def test_contains_is_tight_at_each_bound():
     assert not dist.contains(with_lump(radius=0.15))
     assert not dist.contains(LoadSpec(5.01, base.lumps, 0.5, "c"))
     assert not dist.contains(LoadSpec(4.0, (lump, lump), 0.5, "d"))
+
+
+# ---- SpinControl's wet split ----------------------------------------------------------
+
+SPIN_TRAIN = load_set("spin-train")
+SPIN_SETS = {name: load_set(name) for name in ("spin-validation", "spin-test-id", "spin-test")}
+
+
+def _wet_features(ld):
+    return {**ld.to_dict(), "name": None}
+
+
+def test_spin_sets_are_wet_and_the_test_one_lies_outside_the_support():
+    assert SPIN_TRAIN.wet and all(s.wet for s in SPIN_SETS.values())
+    dist = SPIN_TRAIN.distribution
+    for ld in SPIN_SETS["spin-test"].loads:
+        assert dist.outside_features(ld), ld.name
+    for name in ("spin-validation", "spin-test-id"):
+        for ld in SPIN_SETS[name].loads:
+            assert dist.contains(ld), (name, ld.name)
+
+
+@pytest.mark.parametrize("name, seed, n", [("spin-validation", 2026, 8),
+                                           ("spin-test-id", 20261216, 12)])
+def test_spin_fixed_sets_are_the_documented_draws(name, seed, n):
+    """Each is spin-train's draw with its header's seed, rounded to 3 decimals."""
+    drawn = SPIN_TRAIN.loads_for(n, seed)
+    for got, want in zip(SPIN_SETS[name].loads, drawn, strict=True):
+        assert got.dry_mass == pytest.approx(want.dry_mass, abs=5e-4)
+        assert got.rmc0 == pytest.approx(want.rmc0, abs=5e-4)
+        assert [lp.dry_mass for lp in got.lumps] == pytest.approx(
+            [lp.dry_mass for lp in want.lumps], abs=5e-4)
+
+
+def test_spin_splits_share_no_load():
+    seen: dict[str, str] = {}
+    for name, s in SPIN_SETS.items():
+        for ld in s.loads:
+            key = repr(sorted(_wet_features(ld).items(), key=lambda kv: kv[0]))
+            assert key not in seen, (name, ld.name, seen.get(key))
+            seen[key] = name

@@ -10,7 +10,7 @@ import time
 from typing import TYPE_CHECKING
 
 from washenv.cli.arguments import env_kwargs, policy_env_bindings
-from washenv.cli.policies import DEFAULT_POLICIES, expand_policies
+from washenv.cli.policies import DEFAULT_POLICIES, SPIN_DEFAULT_POLICIES, expand_policies
 
 if TYPE_CHECKING:
     from washenv.evaluation.pipeline import Outputs
@@ -26,9 +26,14 @@ def evaluate_command(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from washenv.evaluation.jobs import EvalConfig
+    from washenv.evaluation.oracle import oracle_grid
     from washenv.evaluation.pipeline import run_evaluation
+    from washenv.loads import load_set
 
-    config = EvalConfig(policies=expand_policies(args.policy or DEFAULT_POLICIES),
+    wet = load_set(args.loads).wet
+    requested = args.policy or (SPIN_DEFAULT_POLICIES if wet else DEFAULT_POLICIES)
+    config = EvalConfig(policies=expand_policies(requested, wet=wet),
+                        oracle_grid=tuple(oracle_grid(wet)) if "oracle" in requested else (),
                         loads=args.loads, load_names=tuple(args.load or ()),
                         episodes=args.episodes, seed=args.seed, env_kwargs=env_kwargs(args),
                         workers=args.workers, trust_model=args.trust_model,

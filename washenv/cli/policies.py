@@ -8,6 +8,9 @@ from pathlib import Path
 
 DEFAULT_POLICIES = ("uncontrolled", "rule", "rule:calibrated", "fixed:best", "schedule:tuned",
                     "resonance", "shipped")
+#: On SpinControl's wet loads: its baselines, the oracle's plans and the shipped models
+#: trained on it (a model of the other task does not fit the env and is refused).
+SPIN_DEFAULT_POLICIES = ("full", "cap:best", "firmware", "firmware:manual", "oracle")
 
 
 def _shipped_models_dir() -> Path:
@@ -20,7 +23,8 @@ def _shipped_models_dir() -> Path:
 MODELS_DIR = _shipped_models_dir()
 
 
-def expand_policies(specs: Sequence[str], models: str | Path = MODELS_DIR) -> tuple[str, ...]:
+def expand_policies(specs: Sequence[str], models: str | Path = MODELS_DIR,
+                    wet: bool = False) -> tuple[str, ...]:
     """``shipped`` stands for every exported model in ``models`` (default: the shipped
     ones), as ``ppo:DIR``: DIR relative to the working directory when it lies under it
     (``ppo:models/NAME`` run in a checkout), else absolute (an installed wheel's
@@ -30,10 +34,10 @@ def expand_policies(specs: Sequence[str], models: str | Path = MODELS_DIR) -> tu
 
     out: list[str] = []
     for spec in specs:
-        if spec == "oracle":  # SpinControl's: the plans it picks from
-            from washenv.evaluation.oracle import oracle_plans
+        if spec == "oracle":  # the plans it picks from (SpinControl's on wet loads)
+            from washenv.evaluation.oracle import oracle_grid
 
-            out += oracle_plans()
+            out += oracle_grid(wet)
         elif spec == "shipped":
             found = [d for d in sorted(Path(models).glob("*")) if (d / "model.json").is_file()]
             if not found:

@@ -14,6 +14,8 @@ PNGs to ``DIR/figures/``:
   policy group (a learned config's seeds pooled), with short labels;
 * ``adaptation.png``: each learned group's level against drum speed on four loads spread
   over the set's unbalance, beside the tuned schedule (does the policy adapt?);
+* ``spin_decisions.png`` (SpinControl): each policy's top speed and redistributions
+  against the load's true unbalance, the oracle's beside them;
 * ``iqm.png``, ``probability_of_improvement.png``, ``performance_profile.png``: the
   headline score's rliable aggregates from summary.json (IQM with stratified bootstrap
   CIs, P(X < Y) of each policy or group against each baseline, performance profiles),
@@ -36,6 +38,7 @@ from washenv.evaluation.aggregate_figures import read_summary, write_aggregate_f
 from washenv.evaluation.canvas import groups_by_policy
 from washenv.evaluation.episode_figures import boxplots_figure
 from washenv.evaluation.schema import read_episodes
+from washenv.evaluation.spin_figure import spin_decisions_figure
 from washenv.evaluation.trace_figures import AXES, levels_figure, omega_figure, signal_figure
 from washenv.evaluation.traces import load_trace, select_traces
 
@@ -67,5 +70,7 @@ def write_figures(out_dir: Path | str) -> list[Path]:
     written.append(boxplots_figure(episodes, fig_dir / "boxplots.png", group_of))
     written.append(adaptation_figure(traces, load_unbalance(out_dir), group_of,
                                      fig_dir / "adaptation.png", title=out_dir.name))
+    written.append(spin_decisions_figure(episodes, fig_dir / "spin_decisions.png", group_of,
+                                         (summary.get("oracle") or {}).get("choices")))
     written += write_aggregate_figures(out_dir, summary)
     return [p for p in written if p is not None]

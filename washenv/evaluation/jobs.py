@@ -78,6 +78,9 @@ class EvalConfig:
     policy_env: Mapping[str, str] = field(default_factory=dict)
     #: the task's env id; None: from the load set (a wet set is SpinControl's)
     env_id: str | None = None
+    #: the oracle's grid among the policies (washenv.evaluation.oracle): the summary
+    #: derives the oracle from their episodes
+    oracle_grid: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if not self.policies:
@@ -298,4 +301,6 @@ def config_dict(config: EvalConfig, plan: Plan) -> dict[str, Any]:
                          for p in config.policies}
     if plan.env_id != SPIN_CYCLE_ID:  # SpinCycle's config.json stays as it was
         out["env_id"] = plan.env_id
+    if config.oracle_grid:
+        out["oracle_grid"] = list(config.oracle_grid)
     return out

@@ -12,6 +12,11 @@ benchmarks' way: every controller against the uncontrolled response and a refere
   1e-9 of its score) has no normalised score and is counted in ``n_undefined``. Per
   entry: the mean and the IQM over loads, each with a 95 % percentile bootstrap over
   loads (the loads are the tasks; a group's value on a load is its seeds' mean).
+- ``gap_closed`` (when the run holds the privileged ``oracle``, SpinControl's): per entry,
+  ``(B - X) / (B - oracle)`` of the means over the loads, B the best baseline of the run
+  (the structural-control benchmarks' normalised criterion): 0 ties the best baseline,
+  1 closes the whole gap to the oracle. A group's is each training seed's, with the
+  mean and a Student-t 95 % interval over the seeds.
 """
 
 from __future__ import annotations
@@ -103,3 +108,48 @@ def normalized_scores(per_load: Mapping[str, Mapping[str, float]],
                           "iqm_ci_high": iqm_hi, "n_loads": int(x.size)}
     return {"reference": reference, "zero": zero, "entries": entries,
             "n_undefined": len(undefined), "undefined_loads": undefined}
+
+
+def best_baseline(policies: Mapping[str, Any]) -> str | None:
+    """The baseline with the lowest mean headline (the zero baselines excluded)."""
+    def mean(b: str) -> float:
+        v = (policies.get(b) or {}).get(HEADLINE, {}).get("mean")
+        return float(v) if isinstance(v, int | float) and math.isfinite(v) else math.inf
+
+    found = [b for b in BASELINES if b not in ZERO_BASELINES and mean(b) < math.inf]
+    return min(found, key=mean) if found else None
+
+
+def gap_closed(per_load: Mapping[str, Mapping[str, float]], policies: Mapping[str, Any],
+               groups: Mapping[str, Any], stable: Mapping[str, list[dict[str, Any]]],
+               oracle: str = "oracle") -> dict[str, Any] | None:
+    """The gap closed (module docstring), or None without an oracle and a baseline."""
+    from washenv.evaluation.stats import t_interval
+
+    base = best_baseline(policies)
+    loads = [ld for ld, s in per_load.items() if oracle in s and base in s]
+    if base is None or not loads:
+        return None
+    b = float(np.mean([per_load[ld][base] for ld in loads]))
+    o = float(np.mean([per_load[ld][oracle] for ld in loads]))
+    if not b - o > 1e-12:
+        return {"baseline": base, "oracle": oracle, "gap": b - o, "entries": {},
+                "note": "the oracle does not beat the best baseline: no gap to close"}
+
+    def closed(by_load: Mapping[str, float]) -> float | None:
+        if not all(ld in by_load for ld in loads):
+            return None
+        return (b - float(np.mean([by_load[ld] for ld in loads]))) / (b - o)
+
+    entries: dict[str, Any] = {}
+    for entry in dict.fromkeys(e for s in per_load.values() for e in s):
+        v = closed({ld: s[entry] for ld, s in per_load.items() if entry in s})
+        if v is not None:
+            entries[entry] = {"gap_closed": v}
+    for label, g in groups.items():
+        seeds = [closed(_per_load(stable[p])) for p in g["policies"]]
+        values = [float(v) for v in seeds if v is not None]
+        if values and len(values) == len(seeds):
+            entries[label] = {"gap_closed": float(np.mean(values)), **t_interval(values)}
+    return {"baseline": base, "oracle": oracle, "baseline_mean": b, "oracle_mean": o,
+            "gap": b - o, "loads": loads, "entries": entries}

@@ -1,4 +1,4 @@
-"""SpinControl's privileged oracle: per load, the best fixed plan of a grid.
+"""The privileged oracle of each task: per load, the best fixed plan of a grid.
 
 It knows the true load but not the outcome of future random draws (the redistributions'
 new lumps, the sensors' noise): per load it takes the plan, from the grid of
@@ -10,6 +10,11 @@ reference, marked privileged and never ranked. A plan is ``plan:K@R``: redistrib
 times, then straight up to R rpm (agents.spin.SpinPlan); R = 93 never leaves the
 distribution plateau. Selecting on the same episodes it is scored on makes the oracle
 optimistic by the noise of a best-of-15 choice; the README reports its seeds.
+
+SpinCycle's oracle is the same over a band-profile grid (:func:`spin_cycle_plans`): a
+stiff level below a breakpoint and the softest above, 5 levels x 5 breakpoints around
+``schedule:tuned``, the per-load best of which is the headroom a load-aware damper policy
+could win on the paper's task.
 """
 
 from __future__ import annotations
@@ -25,24 +30,41 @@ ORACLE_REDISTRIBUTIONS = (0, 1, 2)
 PLAN_PREFIX = "plan:"
 
 
+SPIN_CYCLE_LEVELS = (0, 1, 2, 3, 4)
+SPIN_CYCLE_BREAKPOINTS = (230, 250, 270, 290, 310)
+
+
 def oracle_plans() -> list[str]:
-    """The oracle's grid: redistribute K times, then straight to a cap."""
+    """SpinControl's grid: redistribute K times, then straight to a cap."""
     return [f"{PLAN_PREFIX}{k}@{cap:g}" for k in ORACLE_REDISTRIBUTIONS for cap in ORACLE_CAPS]
 
 
-def is_plan(policy: str) -> bool:
-    return policy.startswith(PLAN_PREFIX)
+def spin_cycle_plans() -> list[str]:
+    """SpinCycle's grid: level L below B rpm, the softest (11) above."""
+    return [f"schedule:{lv}@{b},11" for lv in SPIN_CYCLE_LEVELS for b in SPIN_CYCLE_BREAKPOINTS]
 
 
-def oracle_rows(rows: Iterable[Mapping[str, Any]], score: str = "headline"
-                ) -> tuple[list[dict[str, Any]], dict[str, Any]]:
+def oracle_grid(wet: bool) -> list[str]:
+    """The oracle's grid for a run on wet loads (SpinControl) or dry ones (SpinCycle)."""
+    return oracle_plans() if wet else spin_cycle_plans()
+
+
+def is_plan(policy: str, grid: Iterable[str] = ()) -> bool:
+    """Whether ``policy`` is a grid member: SpinControl's ``plan:`` specs, or one of
+    ``grid`` (the run's config records it)."""
+    return policy.startswith(PLAN_PREFIX) or policy in set(grid)
+
+
+def oracle_rows(rows: Iterable[Mapping[str, Any]], score: str = "headline",
+                grid: Iterable[str] = ()) -> tuple[list[dict[str, Any]], dict[str, Any]]:
     """The oracle's episodes (per load, the rows of its best plan, relabelled "oracle")
     and its choices: load -> {"plan", "mean", "plans": every plan's mean}. Empty unless
     the rows hold at least two plans; a plan with an unstable episode on a load is not
     chosen there."""
+    grid = list(grid)
     by_load: dict[str, dict[str, list[Mapping[str, Any]]]] = {}
     for r in rows:
-        if is_plan(str(r["policy"])):
+        if is_plan(str(r["policy"]), grid):
             by_load.setdefault(str(r["load"]), {}).setdefault(str(r["policy"]), []).append(r)
     out: list[dict[str, Any]] = []
     choices: dict[str, Any] = {}

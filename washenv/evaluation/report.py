@@ -31,6 +31,7 @@ from washenv.evaluation.markdown import NA
 from washenv.evaluation.schema import read_episodes
 from washenv.evaluation.summary_view import load_summary, policy_groups, policy_names
 from washenv.evaluation.tables import (
+    format_gap_table,
     format_ground_truth_table,
     format_headline_table,
     format_improvement_table,
@@ -141,8 +142,14 @@ def render_report(out_dir: Path | str) -> str:
     headline = format_headline_table(summary)
     if headline is not None:
         md += ["## The verdict: headline score (lower is better)", ""]
-        md += ["headline = floor force RMS / reference + slip / 5 mm + strike impulse / "
-               "20 N s over the whole spin profile (`configs/score/`, frozen). A policy's "
+        spin = (summary.get("config") or {}).get("env_id") == "washenv/SpinControl-v0"
+        formula = ("headline = the spin-v1 score: (RMC at the end - 0.35) / 0.05 + floor "
+                   "force RMS / reference + slip / 5 mm + strike impulse / 20 N s over the "
+                   "whole time budget, plus 1000 for a catastrophe (`configs/score/"
+                   "spin-v1.yaml`, frozen)" if spin else
+                   "headline = floor force RMS / reference + slip / 5 mm + strike impulse / "
+                   "20 N s over the whole spin profile (`configs/score/`, frozen)")
+        md += [formula + ". A policy's "
                "interval is over the evaluation loads; the columns `- B` are the paired "
                "difference from baseline B on the same (load, seed) episodes, mean [95 % "
                "bootstrap CI]: negative means better than B. An episode that ended in a "
@@ -159,6 +166,18 @@ def render_report(out_dir: Path | str) -> str:
                "25 % trimmed mean with a stratified bootstrap CI over runs (a group: its "
                "seeds x loads).", ""]
         md += [poi, ""]
+    gap = format_gap_table(summary)
+    if gap is not None:
+        g = summary["gap_closed"]
+        md += ["### Gap closed to the oracle", ""]
+        md += [f"(B - X) / (B - oracle) of the mean scores over the loads, B = {g['baseline']} "
+               f"(the best baseline, {g['baseline_mean']:.3f}), the oracle "
+               f"{g['oracle_mean']:.3f}: 0 ties the best baseline, 1 closes the gap. The "
+               "oracle is privileged (per load the best plan of a grid, over that load's "
+               "evaluation seeds: it knows the load, not the future draws), an upper "
+               "reference, never ranked; its choices are in summary.json (`oracle`). A "
+               "group's value is the mean over its training seeds (Student-t 95 % CI).",
+               "", gap, ""]
     normalized = format_normalized_table(summary)
     if normalized is not None:
         ref = summary["normalized"]["reference"]

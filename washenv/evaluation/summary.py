@@ -37,7 +37,8 @@ from typing import Any
 import numpy as np
 
 from washenv import metrics
-from washenv.evaluation.normalized import normalized_scores, per_load_scores
+from washenv.evaluation.normalized import gap_closed, normalized_scores, per_load_scores
+from washenv.evaluation.oracle import is_plan, oracle_rows
 from washenv.evaluation.schema import BASELINES, METRIC_COLUMNS, metric_columns
 from washenv.evaluation.stats import (
     iqm_interval,
@@ -244,6 +245,12 @@ def _seed_paired(stable: dict[str, list[dict[str, Any]]], policies: list[str],
 def build_summary(rows: list[dict[str, Any]], config: dict[str, Any]) -> dict[str, Any]:
     rng = np.random.default_rng(BOOT_SEED)
     rows = charge_catastrophes([_with_derived(r) for r in rows])
+    # SpinControl's privileged oracle: per load the best of the plan grid's episodes; the
+    # plans themselves are its material, not policies of the report.
+    grid = list((config or {}).get("oracle_grid") or ())
+    oracle, choices = oracle_rows(rows, grid=grid)
+    if oracle:
+        rows = [r for r in rows if not is_plan(str(r["policy"]), grid)] + oracle
     policies = list(dict.fromkeys(r["policy"] for r in rows))
     stable = {p: [r for r in rows if r["policy"] == p and not r["unstable"]] for p in policies}
     columns = metric_columns(rows[0]) if rows else METRIC_COLUMNS
@@ -276,6 +283,11 @@ def build_summary(rows: list[dict[str, Any]], config: dict[str, Any]) -> dict[st
     summary["per_load"] = per_load_scores(stable, groups)
     if (normalized := normalized_scores(summary["per_load"], summary["policies"])):
         summary["normalized"] = normalized
+    if oracle:
+        summary["oracle"] = {"privileged": True, "choices": choices,
+                             "plans": sorted({p for c in choices.values() for p in c["plans"]})}
+        if (gap := gap_closed(summary["per_load"], summary["policies"], groups, stable)):
+            summary["gap_closed"] = gap
     return summary
 
 

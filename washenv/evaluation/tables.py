@@ -362,3 +362,21 @@ def _number(v: Any) -> str:
     if x is None:
         return NA
     return f"{x:.{3 if abs(x) < 10 else 2 if abs(x) < 100 else 1}f}"
+
+
+def format_gap_table(summary: Mapping[str, Any]) -> str | None:
+    """Each entry's gap closed between the best baseline and the privileged oracle."""
+    gap = summary.get("gap_closed")
+    if not isinstance(gap, Mapping) or not gap.get("entries"):
+        return None
+    entries = gap["entries"]
+    order = sorted(entries, key=lambda e: -float(entries[e]["gap_closed"]))
+    rows = []
+    for e in order:
+        d = entries[e]
+        cell = (format_ci({"mean": d["gap_closed"], "ci_low": d.get("ci_low"),
+                           "ci_high": d.get("ci_high")})
+                if "n_seeds" in d else f"{d['gap_closed']:.2f}")
+        seeds = ", ".join(f"{v:.2f}" for v in d.get("per_seed", []))
+        rows.append([e + (" (privileged)" if e == gap["oracle"] else ""), cell, seeds])
+    return md_table(["policy", "gap closed", "per training seed"], rows)

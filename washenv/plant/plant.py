@@ -28,7 +28,7 @@ from washenv.plant.interpreted import advance_interpreted
 from washenv.plant.kinematics import Vec, cross, rot
 from washenv.plant.suspension import BodyState, Suspension, SuspensionOutput, output_from_array
 from washenv.plant.truth import GroundTruth
-from washenv.plant.world import WorldIds, build_world
+from washenv.plant.world import LUMP_INERTIA, WorldIds, build_world
 from washenv.profiles import SpinProfile
 from washenv.sensors import DriveSample, DriveSensor, HostReader, Imu, ImuSample
 
@@ -410,12 +410,13 @@ class Plant:
         kw = {"physicsClientId": self.client}
         tub = self.ids.tub
         # Mass and inertia in calls of their own (world.py: PyBullet 3.2.7 may write a
-        # link's inertia onto the base otherwise); these links have no collision shape,
-        # so a new mass leaves their inertia as set.
+        # link's inertia onto the base otherwise), the inertia after the mass: a new mass
+        # on a link without a collision shape zeroes its inertia (measured).
         pb.changeDynamics(tub, 0, mass=float(drum_mass), **kw)
         pb.changeDynamics(tub, 0, localInertiaDiagonal=tuple(drum_inertia), **kw)
         for link, m in enumerate(lumps, start=1):
             pb.changeDynamics(tub, link, mass=m, **kw)
+            pb.changeDynamics(tub, link, localInertiaDiagonal=(LUMP_INERTIA,) * 3, **kw)
         before = self._masses
         ix, iy, iz = (float(v) for v in drum_inertia)
         self._masses = (float(drum_mass), (ix, iy, iz), lumps)

@@ -1,0 +1,58 @@
+"""SpinControl's baselines are chosen on validation only, and the oracle is derived from
+its plans' own episodes."""
+
+from __future__ import annotations
+
+import pytest
+
+import agents.spin_tune as spin_tune
+from washenv.evaluation.oracle import ORACLE, oracle_grid, oracle_rows
+
+
+@pytest.mark.parametrize("split", ["spin-test", "spin-test-id", "test"])
+def test_tuning_and_calibration_refuse_a_test_split_before_reading_a_load(split, monkeypatch):
+    def never(*args, **kwargs):
+        raise AssertionError("a test split was evaluated")
+
+    monkeypatch.setattr(spin_tune, "_evaluate", never)
+    monkeypatch.setattr(spin_tune._loads, "load_set", never)
+    for fn in (spin_tune.tune_spin, spin_tune.calibrate_spin):
+        with pytest.raises(ValueError, match="test"):
+            fn(split)
+
+
+def test_tuning_picks_the_best_candidates_of_its_own_episodes(monkeypatch, tmp_path):
+    """A fake evaluation whose scores are known: cap 1100 and the second table win."""
+    calls = []
+
+    def fake(policies, split, seed, workers, env_kwargs=None):
+        calls.append((tuple(policies), split))
+        rows = []
+        for i, p in enumerate(policies):
+            score = 5.0 - (p == "cap:1100") - 0.001 * i if p.startswith("cap") else 3.0 + i
+            rows += [{"policy": p, "load": f"l{k}", "seed": k, "headline": score,
+                      "unstable": False} for k in range(3)]
+        return rows
+
+    monkeypatch.setattr(spin_tune, "_evaluate", fake)
+    choices = spin_tune.tune_spin("spin-validation", out_dir=tmp_path)
+    assert choices["cap:best"] == 1100.0
+    assert all(split == "spin-validation" for _, split in calls) and len(calls) == 2
+    first_rule = spin_tune.firmware_rules()[0]
+    assert choices["firmware"]["attempts"] == first_rule.attempts  # stage 1's lowest
+    text = (tmp_path / "spin-firmware.yaml").read_text()
+    assert "selected_on: spin-validation" in text and "stage_2_table_scores" in text
+
+
+def test_the_oracle_takes_each_loads_best_plan_by_its_mean_over_seeds():
+    grid = oracle_grid(wet=True)
+    assert len(grid) == 15 and "plan:0@1400" in grid
+    rows = []
+    for plan, by_seed in (("plan:0@1400", (1.0, 9.0)), ("plan:1@800", (4.0, 4.0))):
+        rows += [{"policy": plan, "load": "a", "seed": s, "headline": v, "unstable": False}
+                 for s, v in enumerate(by_seed)]
+    rows += [{"policy": "full", "load": "a", "seed": 0, "headline": 2.0, "unstable": False}]
+    oracle, choices = oracle_rows(rows)
+    # plan:0@1400 is best on seed 0 but worse on average: the oracle does not know the draw
+    assert choices["a"]["plan"] == "plan:1@800" and choices["a"]["mean"] == 4.0
+    assert [r["policy"] for r in oracle] == [ORACLE, ORACLE]
