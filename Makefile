@@ -1,5 +1,9 @@
 # Newcomer entry points. Each target builds its own virtual environment in .venv first.
-PYTHON ?= python3.11
+# PYTHON: the first Python >= 3.11 on PATH (python3.11 first: the tested one, which CI
+# pins with PYTHON=python3.11); override with `make test PYTHON=/path/to/python3`.
+PYTHON ?= $(shell for p in python3.11 python3.12 python3.13 python3.14 python3 python; do \
+	  command -v $$p >/dev/null 2>&1 && $$p -c 'import sys; sys.exit(sys.version_info < (3, 11))' \
+	  2>/dev/null && { echo $$p; break; }; done)
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
@@ -7,6 +11,10 @@ STAMP := $(VENV)/.installed
 .PHONY: evaluate test setup lint typecheck ci wheel-smoke bench train-all clean
 
 $(STAMP): pyproject.toml constraints.txt
+	@if [ -z "$(PYTHON)" ]; then echo "washenv needs Python 3.11 or newer and found none on" \
+	  "PATH: install python3.11 (e.g. 'apt install python3.11 python3.11-venv', or pyenv)," \
+	  "or run make with PYTHON=/path/to/python3.11" >&2; exit 1; fi
+	@echo "setting up .venv with $(PYTHON) ($$($(PYTHON) --version 2>&1))"
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
 	$(BIN)/pip install --quiet -c constraints.txt -e ".[train,dev]"
@@ -35,7 +43,7 @@ ci: lint typecheck test
 wheel-smoke:
 	PYTHON=$(PYTHON) bash .ci/wheel-smoke
 
-# The shipped PPO models' training runs (issue 16): 5 seeds of headline, j_v and
+# The shipped PPO models' training runs: 5 seeds of headline, j_v and
 # headline-residual, 3 of j_omega, one after another, into $(RUNS)/CONFIG/seedN. Safe
 # to rerun: a run with a checkpoint is resumed (a finished one returns at once); one
 # killed before its first checkpoint starts again. Run it in the background:

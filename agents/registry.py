@@ -43,6 +43,7 @@ SPECS: dict[str, str] = {
     "cap:R": "SpinControl: straight to R rpm and hold it",
     "cap:best": "SpinControl: the single top speed chosen on spin-validation",
     "plan:K@R": "SpinControl: redistribute K times, then straight to R rpm",
+    "plan:K@R/L@B": "SpinControl: the same with the dampers at level L below B rpm, 11 above",
     "firmware": "SpinControl: the industry's logic (measure the torque ripple, redistribute, "
                 "cap by a threshold table), tuned on spin-validation",
     "firmware:manual": "SpinControl: the same with a shipped manual's numbers (480 g, 1,030 g)",
@@ -95,7 +96,7 @@ def _schedule(value: Any) -> ScheduleLevel:
 
 
 def _spin_baseline(spec: str, kind: str, arg: str) -> Policy:
-    from agents.spin import Firmware, FirmwareParams, SpinPlan
+    from agents.spin import DEFAULT_DAMPERS, Firmware, FirmwareParams, SpinPlan
 
     if spec == "full":
         return _named(SpinPlan(0, 1400.0), spec)
@@ -120,16 +121,17 @@ def _spin_baseline(spec: str, kind: str, arg: str) -> Policy:
         except ValueError:
             raise ValueError(f"policy {spec!r}: cap:R needs R, a top speed in (0, 1400] "
                              "rpm (or cap:best)") from None
-    k, at, cap = arg.partition("@")
+    head, _, dampers = arg.partition("/")
+    k, at, cap = head.partition("@")
     try:
-        return _named(SpinPlan(int(k), float(cap)), spec) if at else _bad_plan(spec)
+        if not at:
+            raise ValueError("no '@'")
+        schedule = f"schedule:{dampers},11" if dampers else DEFAULT_DAMPERS
+        return _named(SpinPlan(int(k), float(cap), schedule), spec)
     except ValueError as exc:
-        raise ValueError(f"policy {spec!r}: plan:K@R needs K redistributions (0-10) and R "
-                         f"a top speed in (0, 1400] rpm ({exc})") from None
-
-
-def _bad_plan(spec: str) -> Policy:
-    raise ValueError("no '@'")
+        raise ValueError(f"policy {spec!r}: plan:K@R[/L@B] needs K redistributions (0-10), "
+                         "R a top speed in (0, 1400] rpm and, optionally, the dampers' stiff "
+                         f"level L below B rpm (the softest above) ({exc})") from None
 
 
 def _named(policy: Any, name: str) -> Policy:

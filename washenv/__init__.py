@@ -8,7 +8,7 @@ neither PyBullet nor torch (the entry points are strings):
 - ``washenv/SpinCycleRL-v0``: the same with ``config="rl"`` (0.1 s control and IMU
   period), ``max_episode_steps=600``;
 - ``washenv/SpinControl-v0``: unbalance-aware spin control (damper level and drum
-  command, the water extracted, the load inferred), ``max_episode_steps=300``.
+  command, the water extracted, the load inferred), ``max_episode_steps=200``.
 
 The env ends every episode at the end of its spin profile itself; the TimeLimit only
 guards against runaway loops. Another profile or control period changes the episode
@@ -31,7 +31,7 @@ LENGTH_CHECK = WrapperSpec("EpisodeLengthCheck",
 
 for _id, _entry, _steps, _kwargs in ((ENV_ID, ENTRY_POINT, 100, {}),
                                      (RL_ENV_ID, ENTRY_POINT, 600, {"config": "rl"}),
-                                     (SPIN_CONTROL_ID, SPIN_CONTROL_ENTRY_POINT, 300, {})):
+                                     (SPIN_CONTROL_ID, SPIN_CONTROL_ENTRY_POINT, 200, {})):
     if _id not in registry:
         register(id=_id, entry_point=_entry, max_episode_steps=_steps, kwargs=_kwargs,
                  disable_env_checker=False, additional_wrappers=(LENGTH_CHECK,))

@@ -275,9 +275,9 @@ def run_benchmark(config: BenchConfig, log: Callable[[str], None] = print) -> di
     figures["spin_step_us"] = spin["wall_s"] / spin["physics_steps"] * 1e6
     figures["spin_engine_step_us"] = spin["step_simulation_s"] / spin["physics_steps"] * 1e6
     figures["spin_full_over_engine"] = spin["wall_s"] / spin["step_simulation_s"]
-    # An episode of each, in this run: SpinControl's 90 s budget against SpinCycle's 60 s
+    # An episode of each, in this run: SpinControl's 60 s budget against SpinCycle's 60 s
     # ramp, each at its own cost per physics step.
-    figures["spin_episode_over_cycle"] = (90.0 * spin["wall_s"] / spin["physics_steps"]) / (
+    figures["spin_episode_over_cycle"] = (60.0 * spin["wall_s"] / spin["physics_steps"]) / (
         60.0 * timed["wall_s"] / timed["physics_steps"])
     log(f"{config.resets} resets ...")
     figures.update(reset_figures(config.resets))

@@ -53,7 +53,7 @@ def _spin_rows(f: dict) -> list[tuple[str, str]]:
     return [("SpinControl-v0, cost per physics step",
              f"{f['spin_step_us']:.1f} us; {f['spin_full_over_engine']:.2f}x its engine step "
              f"({f['spin_engine_step_us']:.1f} us: eight lump links)"),
-            ("SpinControl episode (90 s) / SpinCycle episode (60 s)",
+            ("SpinControl episode (60 s budget) / SpinCycle episode (60 s ramp)",
              f"{f['spin_episode_over_cycle']:.2f}x")]
 
 

@@ -1,4 +1,5 @@
-"""Training PPO agents (stable-baselines3) on washenv/SpinCycle-v0.
+"""Training PPO agents (stable-baselines3) on washenv/SpinCycle-v0 or SpinControl-v0 (the
+config's ``env_id``).
 
 A run is one (config, seed): ``configs/ppo/<name>.yaml`` holds the env arguments, the
 PPO hyperparameters and the schedule; the seed drives the envs, the network's

@@ -150,7 +150,7 @@ class Validation(EventCallback):
         """Validate the model now (``train`` also calls it once after the last rollout)."""
         if self._env is None:
             # The plain env: a residual's offsets are applied by the policy, as in evaluation.
-            self._env = make_env(self.state.config.env)
+            self._env = make_env(self.state.config.env, None, self.state.config.env_id)
         row = validation_row(self.state, self.model, self._env)
         for key in ("return", "j_v_sum", "headline"):
             if np.isfinite(row[key]):

@@ -28,6 +28,7 @@ SELECTION = {"return": ("return", True), "j_v": ("j_v_sum", False),
              "headline": ("headline", False)}
 PPO_KEYS = set(PPO_RANGES) | set(PPO_INTS)
 SB3_DEFAULT_N_STEPS = 2048  # stable_baselines3.PPO's n_steps when a config sets none
+ENV_IDS = ("washenv/SpinCycle-v0", "washenv/SpinControl-v0")
 
 
 @dataclass(frozen=True)
@@ -36,6 +37,7 @@ class TrainConfig:
 
     name: str
     env: Mapping[str, Any] = field(default_factory=dict)  # gym.make keyword arguments
+    env_id: str = "washenv/SpinCycle-v0"  # or washenv/SpinControl-v0
     total_timesteps: int = 20_000
     n_envs: int = 2
     normalize_obs: bool = True
@@ -57,6 +59,8 @@ class TrainConfig:
     residual: Mapping[str, Any] | None = None
 
     def __post_init__(self) -> None:
+        if self.env_id not in ENV_IDS:
+            raise ValueError(f"env_id = {self.env_id!r}: allowed {list(ENV_IDS)}")
         _check_int("total_timesteps", self.total_timesteps, 1, 10**8)
         _check_int("n_envs", self.n_envs, 1, 64)
         _check_int("validation_episodes", self.validation_episodes, 1, 1000)

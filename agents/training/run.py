@@ -1,4 +1,4 @@
-"""Training one PPO run (stable-baselines3) on washenv/SpinCycle-v0: the vectorised envs,
+"""Training one PPO run (stable-baselines3) on a washenv env: the vectorised envs,
 a new model or the checkpoint's, ``learn`` with the run's callbacks, and what a run ends
 with (the final validation, ``final/``, ``best/``, ``run.json``), whether it finished, was
 stopped by a signal or lost an env worker. The run directory is described in
@@ -78,7 +78,8 @@ def train(config: TrainConfig, seed: int, out: Path, *, resume: bool = False,
     torch.set_num_threads(1)  # the envs own the cores; PPO's small MLP does not need them
 
     residual = config.residual_spec
-    env_fns = [make_env_fn(config.env, rank, seed, residual) for rank in range(config.n_envs)]
+    env_fns = [make_env_fn(config.env, rank, seed, residual, config.env_id)
+               for rank in range(config.n_envs)]
     subproc = (SubprocVecEnv(env_fns, start_method="spawn") if config.n_envs > 1
                else None)
     vec: VecEnv = VecMonitor(subproc if subproc is not None else DummyVecEnv(env_fns))

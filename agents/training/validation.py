@@ -39,12 +39,12 @@ class TrainingModelPolicy:
         if self.residual is not None:
             self.residual.reset(context)
 
-    def act(self, obs: np.ndarray, info: dict[str, Any]) -> int:
+    def act(self, obs: np.ndarray, info: dict[str, Any]) -> Any:
         norm = self.venv.normalize_obs(obs) if self.venv is not None else obs
         action, _ = self.model.predict(norm, deterministic=True)
         if self.residual is not None:
             return self.residual.level(obs, action)
-        return int(action)
+        return int(action) if np.ndim(action) == 0 else np.asarray(action)
 
 
 def validation_row(state: RunState, model: Any, env: Any) -> dict[str, Any]:
@@ -61,7 +61,7 @@ def validation_row(state: RunState, model: Any, env: Any) -> dict[str, Any]:
         # An unstable or tipped episode has no score worth ranking: it disqualifies
         # this checkpoint (inf) on both criteria, as `washenv tune` disqualifies a
         # candidate (a shorter, tipped episode would otherwise lower J_v).
-        failed = bool(ep["unstable"] or ep.get("tipped"))
+        failed = bool(ep["unstable"] or ep.get("tipped") or ep.get("catastrophe"))
         j_v.append(float("inf") if failed else
                    sum(v for k, v in ep.items() if k.startswith("J_v_")))
         h = ep.get("headline", float("nan"))

@@ -8,53 +8,53 @@ name: spin-validation
 description: 'Eight fixed draws from spin-train (seed 2026): what baselines are tuned and checkpoints
   selected on.'
 loads:
-- dry_mass: 2.895
+- dry_mass: 3.305
   rmc0: 1.156
   lumps:
-  - {dry_mass: 0.285, radius: 0.201, axial: 0.465, angle_deg: 325.852, release: 0.677}
-  foot_mu: 0.644
+  - {dry_mass: 0.354, radius: 0.214, axial: 0.523, angle_deg: 325.852, release: 0.677}
+  foot_mu: 0.561
   name: spin-validation-00
-- dry_mass: 3.492
+- dry_mass: 3.842
   rmc0: 1.287
   lumps:
-  - {dry_mass: 0.56, radius: 0.218, axial: 0.404, angle_deg: 185.455, release: 1.326}
-  foot_mu: 0.552
+  - {dry_mass: 0.656, radius: 0.225, axial: 0.455, angle_deg: 185.455, release: 1.326}
+  foot_mu: 0.479
   name: spin-validation-01
-- dry_mass: 3.694
+- dry_mass: 4.025
   rmc0: 1.011
   lumps:
-  - {dry_mass: 0.363, radius: 0.206, axial: 0.261, angle_deg: 4.623, release: 0.948}
-  foot_mu: 0.514
+  - {dry_mass: 0.439, radius: 0.217, axial: 0.294, angle_deg: 4.623, release: 0.948}
+  foot_mu: 0.446
   name: spin-validation-02
-- dry_mass: 2.977
+- dry_mass: 3.379
   rmc0: 1.138
   lumps:
-  - {dry_mass: 0.318, radius: 0.198, axial: -0.465, angle_deg: 314.865, release: 1.297}
-  foot_mu: 0.623
+  - {dry_mass: 0.389, radius: 0.212, axial: -0.523, angle_deg: 314.865, release: 1.297}
+  foot_mu: 0.543
   name: spin-validation-03
-- dry_mass: 3.726
+- dry_mass: 4.053
   rmc0: 1.279
   lumps:
-  - {dry_mass: 0.316, radius: 0.234, axial: -0.289, angle_deg: 250.558, release: 0.814}
-  - {dry_mass: 0.231, radius: 0.222, axial: -0.435, angle_deg: 177.52, release: 1.08}
-  foot_mu: 0.435
+  - {dry_mass: 0.388, radius: 0.236, axial: -0.325, angle_deg: 250.558, release: 0.814}
+  - {dry_mass: 0.294, radius: 0.228, axial: -0.49, angle_deg: 177.52, release: 1.08}
+  foot_mu: 0.376
   name: spin-validation-04
-- dry_mass: 5.656
+- dry_mass: 5.791
   rmc0: 1.119
   lumps:
-  - {dry_mass: 0.411, radius: 0.202, axial: -0.128, angle_deg: 178.139, release: 0.97}
-  - {dry_mass: 0.438, radius: 0.215, axial: -0.134, angle_deg: 0.649, release: 1.294}
-  foot_mu: 0.584
+  - {dry_mass: 0.492, radius: 0.215, axial: -0.144, angle_deg: 178.139, release: 0.97}
+  - {dry_mass: 0.522, radius: 0.223, axial: -0.151, angle_deg: 0.649, release: 1.294}
+  foot_mu: 0.508
   name: spin-validation-05
-- dry_mass: 3.633
+- dry_mass: 3.969
   rmc0: 1.1
   lumps:
-  - {dry_mass: 0.552, radius: 0.239, axial: -0.706, angle_deg: 128.963, release: 1.23}
-  foot_mu: 0.491
+  - {dry_mass: 0.648, radius: 0.24, axial: -0.794, angle_deg: 128.963, release: 1.23}
+  foot_mu: 0.426
   name: spin-validation-06
-- dry_mass: 4.835
+- dry_mass: 5.052
   rmc0: 1.067
   lumps:
-  - {dry_mass: 0.487, radius: 0.238, axial: 0.621, angle_deg: 223.537, release: 0.66}
-  foot_mu: 0.776
+  - {dry_mass: 0.576, radius: 0.238, axial: 0.699, angle_deg: 223.537, release: 0.66}
+  foot_mu: 0.679
   name: spin-validation-07

@@ -24,7 +24,7 @@
 name: spin-v1
 rmc_ref: 0.35
 rmc_scale: 0.05
-floor_force_ref_n: 85.209
+floor_force_ref_n: 105.492
 walk_tolerance_mm: 5.0
 strike_impulse_ref_ns: 20.0
 catastrophe_charge: 1000.0
@@ -34,6 +34,6 @@ provenance:
   policy: full
   episodes: 24
   seeds: 0..23
-  per_episode_n: [63.2, 116.6, 72.8, 64.9, 100.0, 20.4, 129.8, 113.8, 63.2, 116.6, 72.8, 64.9, 100.0, 20.4, 129.8, 113.8, 63.2, 116.6, 72.8, 64.9, 100.0, 20.4, 129.8, 113.8]
-  date: 2026-12-16
+  per_episode_n: [80.9, 143.5, 90.3, 82.4, 127.0, 18.6, 161.2, 140.0, 80.9, 143.5, 90.3, 82.4, 127.0, 18.6, 161.2, 140.0, 80.9, 143.5, 90.3, 82.4, 127.0, 18.6, 161.2, 140.0]
+  date: 2026-12-17
   command: washenv tune --task spin --split spin-validation --seed 0

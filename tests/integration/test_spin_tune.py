@@ -46,7 +46,7 @@ def test_tuning_picks_the_best_candidates_of_its_own_episodes(monkeypatch, tmp_p
 
 def test_the_oracle_takes_each_loads_best_plan_by_its_mean_over_seeds():
     grid = oracle_grid(wet=True)
-    assert len(grid) == 15 and "plan:0@1400" in grid
+    assert len(grid) == 30 and "plan:0@1400" in grid and "plan:2@93/0@400" in grid
     rows = []
     for plan, by_seed in (("plan:0@1400", (1.0, 9.0)), ("plan:1@800", (4.0, 4.0))):
         rows += [{"policy": plan, "load": "a", "seed": s, "headline": v, "unstable": False}

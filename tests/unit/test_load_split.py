@@ -173,9 +173,13 @@ def test_every_ppo_config_trains_and_validates_inside_the_training_support(path)
     cfg = TrainConfig.from_yaml(path)
     training = load_set(cfg.env.get("load", "train"))
     assert training.kind == "distribution"
-    assert _support_inside(training.distribution, TRAIN.distribution) == [], path.stem
     validation = load_set(cfg.validation_loads)
     assert all(training.contains(ld) for ld in validation.loads), path.stem
+    if training.wet:  # SpinControl's: inside spin-train, never seeing spin-test
+        assert training.name == "spin-train", path.stem
+        assert not any(training.contains(ld) for ld in SPIN_SETS["spin-test"].loads)
+        return
+    assert _support_inside(training.distribution, TRAIN.distribution) == [], path.stem
     assert not any(training.contains(ld) for ld in TEST.loads), path.stem
 
 

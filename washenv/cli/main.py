@@ -10,7 +10,7 @@ from washenv.cli.arguments import add_env_args
 from washenv.cli.evaluate import evaluate_command, report_command
 from washenv.cli.policies import DEFAULT_POLICIES
 from washenv.cli.rollout import rollout_command
-from washenv.cli.tools import bench_command, list_command, spin_command
+from washenv.cli.tools import bench_command, leaderboard_command, list_command, spin_command
 
 #: Entry-point group of the CLI plugins: ``hook(subparsers)`` adds subcommands, each with
 #: ``set_defaults(func=handler)``; ``handler(args)`` returns the exit status.
@@ -92,6 +92,12 @@ def build_parser() -> argparse.ArgumentParser:
                                        "finished evaluation from its episodes.csv")
     rp.add_argument("dir", help="the evaluation's output directory")
     rp.set_defaults(func=report_command)
+
+    lb = sub.add_parser("leaderboard", help="rewrite docs/leaderboard.md from the committed "
+                                            "results (docs/results/<split>/summary.json)")
+    lb.add_argument("--results", default="docs/results")
+    lb.add_argument("--out", default="docs/leaderboard.md")
+    lb.set_defaults(func=leaderboard_command)
 
     be = sub.add_parser("bench", help="measure env throughput against bare PyBullet stepping")
     be.add_argument("--seconds", type=float, default=20.0,

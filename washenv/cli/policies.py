@@ -10,7 +10,8 @@ DEFAULT_POLICIES = ("uncontrolled", "rule", "rule:calibrated", "fixed:best", "sc
                     "resonance", "shipped")
 #: On SpinControl's wet loads: its baselines, the oracle's plans and the shipped models
 #: trained on it (a model of the other task does not fit the env and is refused).
-SPIN_DEFAULT_POLICIES = ("full", "cap:best", "firmware", "firmware:manual", "oracle")
+SPIN_DEFAULT_POLICIES = ("full", "cap:best", "firmware", "firmware:manual", "oracle",
+                         "shipped")
 
 
 def _shipped_models_dir() -> Path:
@@ -21,6 +22,23 @@ def _shipped_models_dir() -> Path:
 
 
 MODELS_DIR = _shipped_models_dir()
+
+
+SPIN_CYCLE_ID = "washenv/SpinCycle-v0"
+SPIN_CONTROL_ID = "washenv/SpinControl-v0"
+
+
+def _trained_on(model_dir: Path) -> str:
+    """The env id a shipped model was trained on (its model.json's config.env_id; the
+    models from before SpinControl are SpinCycle's)."""
+    import json
+
+    try:
+        config = json.loads((model_dir / "model.json").read_text()).get("config") or {}
+    except (OSError, ValueError, AttributeError):
+        return SPIN_CYCLE_ID
+    return str(config.get("env_id", SPIN_CYCLE_ID)) if isinstance(config, dict) \
+        else SPIN_CYCLE_ID
 
 
 def expand_policies(specs: Sequence[str], models: str | Path = MODELS_DIR,
@@ -39,8 +57,9 @@ def expand_policies(specs: Sequence[str], models: str | Path = MODELS_DIR,
 
             out += oracle_grid(wet)
         elif spec == "shipped":
-            found = [d for d in sorted(Path(models).glob("*")) if (d / "model.json").is_file()]
-            if not found:
+            found = [d for d in sorted(Path(models).glob("*")) if (d / "model.json").is_file()
+                     and _trained_on(d) == (SPIN_CONTROL_ID if wet else SPIN_CYCLE_ID)]
+            if not found and not wet:
                 warnings.warn(f"policy 'shipped': no exported model (DIR/model.json) in "
                               f"{models}; it adds no policy", stacklevel=2)
             for d in found:

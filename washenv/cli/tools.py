@@ -79,3 +79,12 @@ def bench_command(args: argparse.Namespace) -> int:
         update_readme(Path(args.readme), figures)
         print(f"performance table of {args.readme} regenerated")
     return 0
+
+
+def leaderboard_command(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from washenv.evaluation.leaderboard import write
+
+    print(f"wrote {write(Path(args.results), Path(args.out))}")
+    return 0

@@ -39,7 +39,7 @@ class SpinControlEnv(PlantEnv):
     """
     ## Description
     The spin phase of a front-loading washer, from the distribution plateau (93 rpm, the
-    laundry plastered on the drum wall) to the end of a fixed time budget (90 s). The
+    laundry plastered on the drum wall) to the end of a fixed time budget (60 s). The
     agent sets the dampers as in ``SpinCycle-v0`` and commands the drum: faster, hold,
     slower, or redistribute (drop below the plastering speed, tumble, re-plaster). The
     laundry is wet: the spin extracts its water, more at a higher g-level and the longer
@@ -83,7 +83,7 @@ class SpinControlEnv(PlantEnv):
     it says. A different load rebuilds the world.
 
     ## Episode End
-    **Terminated** when the time budget is spent (``budget_s``, 300 steps of 0.3 s).
+    **Terminated** when the time budget is spent (``budget_s``, 200 steps of 0.3 s).
     Terminated early by a catastrophe: the cabinet tilted past ``max_tilt_deg`` (tipped)
     or an unstable simulation (``info["unstable"]``). It ends the spin with the laundry
     as wet as it came and adds the score's ``catastrophe_charge`` (1000), so failing early
@@ -91,7 +91,7 @@ class SpinControlEnv(PlantEnv):
 
     ## Arguments
     ``load`` (a WetLoad, a mapping, or a wet load set: ``spin-train`` by default, drawn
-    per reset), ``budget_s`` (90), ``control_period`` (0.3 s: the IMU and drive sample
+    per reset), ``budget_s`` (60), ``control_period`` (0.3 s: the IMU and drive sample
     period too), ``history`` (3), ``drive`` (``{accel_rpm_s: 30, decel_rpm_s: 60,
     max_rpm: 1400, plateau_rpm: 93, tumble_rpm: 45, tumble_s: 4}``), ``water``
     (washenv.spin.water's ExtractionParams), ``redistribution`` (washenv.spin.laundry's

@@ -6,10 +6,11 @@ new lumps, the sensors' noise): per load it takes the plan, from the grid of
 (each load runs on several seeds: ``--episodes`` a multiple of the set's size), and its
 score on the load is that mean. ``--policy oracle`` runs the grid; the summary derives the
 oracle from the plans' episodes (:func:`oracle_rows`) and reports it as the upper
-reference, marked privileged and never ranked. A plan is ``plan:K@R``: redistribute K
-times, then straight up to R rpm (agents.spin.SpinPlan); R = 93 never leaves the
-distribution plateau. Selecting on the same episodes it is scored on makes the oracle
-optimistic by the noise of a best-of-15 choice; the README reports its seeds.
+reference, marked privileged and never ranked. A plan is ``plan:K@R[/L@B]``:
+redistribute K times, then straight up to R rpm, the dampers at level L below B rpm and
+11 above (default: schedule:tuned's 2 below 270 rpm; agents.spin.SpinPlan); R = 93 never
+leaves the distribution plateau. Selecting on the same episodes it is scored on makes
+the oracle optimistic by the noise of a best-of-30 choice; the README reports its seeds.
 
 SpinCycle's oracle is the same over a band-profile grid (:func:`spin_cycle_plans`): a
 stiff level below a breakpoint and the softest above, 5 levels x 5 breakpoints around
@@ -27,6 +28,9 @@ import numpy as np
 ORACLE = "oracle"
 ORACLE_CAPS = (93.0, 400.0, 800.0, 1100.0, 1400.0)
 ORACLE_REDISTRIBUTIONS = (0, 1, 2)
+#: The dampers of a plan: schedule:tuned's (level 2 below 270 rpm, 11 above), or stiff
+#: (level 0) through the whole resonance band, to 400 rpm.
+ORACLE_DAMPERS = ("", "0@400")
 PLAN_PREFIX = "plan:"
 
 
@@ -35,8 +39,10 @@ SPIN_CYCLE_BREAKPOINTS = (230, 250, 270, 290, 310)
 
 
 def oracle_plans() -> list[str]:
-    """SpinControl's grid: redistribute K times, then straight to a cap."""
-    return [f"{PLAN_PREFIX}{k}@{cap:g}" for k in ORACLE_REDISTRIBUTIONS for cap in ORACLE_CAPS]
+    """SpinControl's grid: redistribute K times, then straight to a cap, with one of two
+    damper schedules (30 plans)."""
+    return [f"{PLAN_PREFIX}{k}@{cap:g}" + (f"/{d}" if d else "") for d in ORACLE_DAMPERS
+            for k in ORACLE_REDISTRIBUTIONS for cap in ORACLE_CAPS]
 
 
 def spin_cycle_plans() -> list[str]:

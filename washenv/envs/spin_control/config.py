@@ -51,7 +51,7 @@ class SpinControlConfig:
 
     preset: str = "realistic"
     load: Any = "spin-train"  # a WetLoad, a mapping, a wet load set's name
-    budget_s: float = 90.0
+    budget_s: float = 60.0
     control_period: float = 0.3
     history: int = 3
     drive: DrumDrive = field(default_factory=DrumDrive)

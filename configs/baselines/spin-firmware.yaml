@@ -1,0 +1,139 @@
+# firmware: written by `washenv tune --task spin --split spin-validation --seed 0` (agents/spin_tune.py) on 2026-12-17.
+# Selected on the spin-validation split only; rerun the command rather than editing by hand.
+params:
+  measure_steps: 8
+  settle_steps: 2
+  redistribute_kgm: 0.12
+  attempts: 3
+  low_kgm: 0.08
+  high_kgm: 0.25
+  max_rpm: 1400.0
+  mid_rpm: 1400.0
+  low_rpm: 93.0
+selected_on: spin-validation
+loads:
+- spin-validation-00
+- spin-validation-01
+- spin-validation-02
+- spin-validation-03
+- spin-validation-04
+- spin-validation-05
+- spin-validation-06
+- spin-validation-07
+episodes_per_load: 3
+seeds:
+- 0
+- 1
+- 2
+- 3
+- 4
+- 5
+- 6
+- 7
+- 8
+- 9
+- 10
+- 11
+- 12
+- 13
+- 14
+- 15
+- 16
+- 17
+- 18
+- 19
+- 20
+- 21
+- 22
+- 23
+date: '2026-12-17'
+command: washenv tune --task spin --split spin-validation --seed 0
+criterion: lowest mean of column 'headline' (the spin-v1 score, lower is better) over
+  the candidate's episodes on split 'spin-validation'; a candidate with an unstable
+  episode is disqualified; ties go to the earlier candidate
+stage_1_rule_scores:
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=0,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 26.84750598455322
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.06,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.9442871921885905
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.09,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.9442871921885905
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.9442871921885905
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 7.512542902622603
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.06,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 31.110933886239152
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.09,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 31.020278103513476
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 31.002330651263602
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 31.859715914258363
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.06,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 4.391147821875841
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.09,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 4.310126722090074
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 4.285103814298771
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 5.200113211217261
+stage_2_table_scores:
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 4.739744088697503
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 4.39297846777188
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 4.165588340569129
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 4.739744088697503
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 4.39297846777188
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 4.165588340569129
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 4.285103814298771
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 4.211762820487008
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 4.165588340569129
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 4.285103814298771
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 4.211762820487008
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 4.165588340569129
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 4.217773516582887
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 4.184695985298986
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 4.165588340569129
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 4.217773516582887
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 4.184695985298986
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 4.165588340569129
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 4.165588340569129
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 4.165588340569129
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 4.165588340569129
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 4.165588340569129
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 4.165588340569129
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 4.165588340569129
+manual:
+  measure_steps: 8
+  settle_steps: 2
+  redistribute_kgm: 0.115
+  attempts: 3
+  low_kgm: 0.115
+  high_kgm: 0.247
+  max_rpm: 1400.0
+  mid_rpm: 800.0
+  low_rpm: 400.0

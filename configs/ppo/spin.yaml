@@ -1,0 +1,29 @@
+# PPO on SpinControl-v0 (unbalance-aware spin control): the damper level and the drum
+# command from the IMU, the drive's torque ripple and the drum speed. Reward: the
+# telescoping spin-v1 score (its episode return is minus the score the harness ranks by).
+# An episode is 300 decisions of 0.3 s (the 90 s budget); the choices that matter most
+# (redistribute or not, when to cross the resonance band) come early and pay at the end,
+# hence the long horizon (gamma 0.995: about 200 steps).
+env_id: washenv/SpinControl-v0
+env:
+  load: spin-train
+total_timesteps: 307200   # 1,024 whole episodes, 150 rollouts
+n_envs: 2
+normalize_obs: true
+normalize_reward: true
+net_arch: [128, 128]
+activation: tanh
+ppo:
+  learning_rate: 0.0003
+  n_steps: 1024           # per env: 2,048 samples (about 7 episodes) per update
+  batch_size: 256
+  n_epochs: 10
+  gamma: 0.995
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.01          # two discrete heads (12 levels, 4 drum commands) to explore
+validation_loads: spin-validation
+validation_episodes: 8    # all of them
+validation_every: 30720   # every 15 rollouts
+checkpoint_every: 10240
+select_on: headline       # best/ = the lowest validation spin-v1 score
