@@ -1,5 +1,5 @@
 """The bench's figures as text: the console listing, the JSON file, and the README's
-generated performance table, each with the performance issues' targets
+generated performance table, each with its target
 (``washenv bench``, washenv.bench measures them)."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-TARGETS = {  # the performance issues' targets: (figure, comparison, bound)
+TARGETS = {  # the targets the bench is held to: (figure, comparison, bound)
     "full_over_engine": ("<=", 1.5),
     "real_time_factor": (">=", 60.0),
     "reset_same_load_ms": ("<=", 5.0),

@@ -1,6 +1,6 @@
 """Episode videos: the env's rgb_array frames of one episode, written as an animated GIF.
 
-``episode_frames(job, env_kwargs)`` runs the episode of an evaluation job (the same
+``episode_frames(job)`` runs the episode of an evaluation job (the same
 policy, load and seed, through the same
 :func:`~washenv.evaluation.rollout.run_policy_episode` as
 ``washenv.evaluation.episode.run_episode``, so the same episode: rendering draws
@@ -27,13 +27,13 @@ from washenv.io import atomic_write_bytes
 DEFAULT_FPS = 10
 
 
-def episode_frames(job: Any, env_kwargs: Mapping[str, Any] | None = None, *,
-                   trust_model: bool = False, every: int = 1, scale: float = 10.0,
-                   exposure_s: float = 0.02) -> tuple[list[np.ndarray], list[str]]:
-    """Frames (H x W x 3 uint8) and captions of the episode of ``job`` (a harness Job).
+def episode_frames(job: Any, *, trust_model: bool = False, every: int = 1,
+                   scale: float = 10.0, exposure_s: float = 0.02
+                   ) -> tuple[list[np.ndarray], list[str]]:
+    """Frames (H x W x 3 uint8) and captions of the episode of ``job`` (a harness Job:
+    its env, env id, load and seed).
 
-    ``env_kwargs`` are gym.make's (``job.env`` wins when set, as in the harness); the
-    env is made with ``render_mode="rgb_array"`` and no TimeLimit (it ends at its
+    The env is made with ``render_mode="rgb_array"`` and no TimeLimit (it ends at its
     profile's end itself). Frames are drawn by
     :class:`~washenv.envs.spin_cycle.render.MotionView`: the camera follows the cabinet,
     displacements are drawn ``scale`` times larger (1: true size; the caption says it)
@@ -48,12 +48,9 @@ def episode_frames(job: Any, env_kwargs: Mapping[str, Any] | None = None, *,
     if isinstance(every, bool) or not isinstance(every, int) or every < 1:
         raise ValueError(f"every = {every!r}: must be a positive integer (control steps "
                          "per frame)")
-    own = getattr(job, "env", None)
-    kwargs = {"max_episode_steps": -1,
-              **dict(own if own is not None else (env_kwargs or {})),
-              "render_mode": "rgb_array"}
-    policy = make_policy(job.policy, trust_model=trust_model)
-    env = gym.make("washenv/SpinCycle-v0", **kwargs)
+    kwargs = {"max_episode_steps": -1, **dict(job.env), "render_mode": "rgb_array"}
+    policy = make_policy(job.policy, trust_model=trust_model or job.trust_model)
+    env = gym.make(job.env_id, **kwargs)
     frames: list[np.ndarray] = []
     captions: list[str] = []
     views: list[MotionView] = []

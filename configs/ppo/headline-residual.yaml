@@ -5,9 +5,8 @@
 # its fine stage, now 2@270,11), clipped to 0..11.
 # zero_logit 2 adds 2 to the zero offset's initial logit, so the untrained policy is the
 # schedule and samples off it on 45 % of steps.
-# Validation headline of best/, 5 seeds: 0.4443-0.4467 (mean 0.4460), its base 0.4465 in
-# this timing; plain PPO's shipped seeds 0.4506-0.4531 (docs/results/ppo-headline-trials.md).
-# 102,400 steps: 9-12 min a seed on 2 cores.
+# The trials that chose it and its seeds' validation scores:
+# docs/results/ppo-headline-trials.md.
 env:
   config: rl
   load: train
@@ -23,7 +22,7 @@ ppo:
   n_steps: 1024         # per env: 2048 samples (about 3.4 episodes) per update
   batch_size: 256
   n_epochs: 10
-  gamma: 0.95           # a 20-step (2 s) horizon: validation headline 0.461 at 41k steps against 0.535 with 0.99
+  gamma: 0.95           # a 20-step (2 s) horizon
   gae_lambda: 0.95
   clip_range: 0.2
   ent_coef: 0.001       # 0.01 kept the policy hedging between levels

@@ -1,8 +1,8 @@
 # PPO minimising the paper's J_v summed over the six signals (eq. 23, Tables 3-4):
 # reward j_v_paper = minus sum |theta| (deg) + |alpha| (deg/s^2) over each step's samples.
 # The paper's timing (0.6 s decisions, 0.3 s IMU), so the harness evaluates it exactly as
-# it evaluates the rule. 100k steps (1000 whole-profile
-# episodes) take about 17 min on 2 cores (about 100 agent steps/s with n_envs 2).
+# it evaluates the rule. 100k steps are 1000 whole-profile episodes (wall times:
+# docs/training.md).
 env:
   config: paper
   load: train

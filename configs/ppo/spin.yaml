@@ -1,13 +1,13 @@
 # PPO on SpinControl-v0 (unbalance-aware spin control): the damper level and the drum
 # command from the IMU, the drive's torque ripple and the drum speed. Reward: the
 # telescoping spin-v1 score (its episode return is minus the score the harness ranks by).
-# An episode is 300 decisions of 0.3 s (the 90 s budget); the choices that matter most
+# An episode is 200 decisions of 0.3 s (the 60 s budget); the choices that matter most
 # (redistribute or not, when to cross the resonance band) come early and pay at the end,
 # hence the long horizon (gamma 0.995: about 200 steps).
 env_id: washenv/SpinControl-v0
 env:
   load: spin-train
-total_timesteps: 307200   # 1,024 whole episodes, 150 rollouts
+total_timesteps: 307200   # 1,536 whole episodes, 150 rollouts
 n_envs: 2
 normalize_obs: true
 normalize_reward: true
@@ -15,7 +15,7 @@ net_arch: [128, 128]
 activation: tanh
 ppo:
   learning_rate: 0.0003
-  n_steps: 1024           # per env: 2,048 samples (about 7 episodes) per update
+  n_steps: 1024           # per env: 2,048 samples (about 10 episodes) per update
   batch_size: 256
   n_epochs: 10
   gamma: 0.995

@@ -1,4 +1,4 @@
-"""The benchmark runs end to end and reports every figure the performance issue names."""
+"""The benchmark runs end to end and reports every figure it is held to (bench_report.TARGETS)."""
 
 from __future__ import annotations
 

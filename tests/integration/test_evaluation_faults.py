@@ -1,4 +1,4 @@
-"""Faults during an evaluation, each created for real (issue 17): a worker process
+"""Faults during an evaluation, each created for real: a worker process
 SIGKILLed, two runs into one directory, a full disk and a read-only directory (a tmpfs in
 a private mount namespace), corrupt result files."""
 

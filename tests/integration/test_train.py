@@ -173,7 +173,7 @@ def test_training_envs_have_no_time_limit_shorter_than_their_episodes():
 
 
 def test_shipped_configs_parse():
-    budgets = {"headline": 100_000, "j_v": 100_000, "j_omega": 50_000}  # issue 16's floors
+    budgets = {"headline": 100_000, "j_v": 100_000, "j_omega": 50_000}  # the shipped floors
     for name, least in budgets.items():
         config = TrainConfig.from_yaml(name)
         assert config.env["load"] == "train" and config.total_timesteps >= least

@@ -55,7 +55,7 @@ def test_a_failed_run_never_blocks_its_own_rerun(tmp_path):
     config = EvalConfig(policies=("uncontrolled",), load_names=("heavy-1.0kg",),
                         env_kwargs={"profile": {"ramp": {"duration": 1.2}}})
 
-    def broken(job, env_kwargs, trust_model):
+    def broken(job):
         raise ValueError("the episode failed")
 
     out = tmp_path / "run"
@@ -82,7 +82,7 @@ def test_rollout_reproduces_evaluates_episode_and_finds_a_load_in_any_set(tmp_pa
     job = rollout_job(args)  # no --loads: found in test-id, with evaluate's seed
     assert (job.load["name"], job.seed) == ("test-id-04", 4) == (rows[0]["load"],
                                                                    rows[0]["seed"])
-    row, _ = run_episode(job, job.env)
+    row, _ = run_episode(job)
     assert {k: v for k, v in row.items() if k not in ("wall_s", "detail")} == {
         k: v for k, v in rows[0].items() if k not in ("wall_s", "detail")}
     draw = rollout_job(build_parser().parse_args(["rollout", "--load", "train-s5-2", *SHORT,

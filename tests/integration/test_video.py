@@ -49,20 +49,20 @@ def test_bad_input_is_refused(tmp_path: Path, frames, kw, match):
 
 
 def test_an_episode_becomes_a_gif(tmp_path: Path):
-    job = Job("fixed:3", LoadSpec(name="default").to_dict(), 4)
-    frames, captions = episode_frames(job, SHORT)
+    job = Job("fixed:3", LoadSpec(name="default").to_dict(), 4, env=SHORT)
+    frames, captions = episode_frames(job)
     assert len(frames) == len(captions) == 4  # reset + 3 steps
     assert all(f.shape == (300, 400, 3) and f.dtype == np.uint8 for f in frames)
     assert "fixed:3" in captions[-1] and "t =   1.8 s" in captions[-1]
     assert not np.array_equal(frames[0], frames[-1])
-    sparse, _ = episode_frames(job, SHORT, every=2)
+    sparse, _ = episode_frames(job, every=2)
     assert len(sparse) == 3  # reset, step 2, the last step
     np.testing.assert_array_equal(sparse[1], frames[2])  # the same episode
     path = write_episode_gif(frames, tmp_path / "ep.gif", 10, captions=captions)
     with Image.open(path) as gif:
         assert gif.n_frames == 4 and gif.size == (400, 300)
     with pytest.raises(ValueError, match="every"):
-        episode_frames(job, SHORT, every=0)
+        episode_frames(job, every=0)
 
 
 def test_the_video_view_mirrors_follows_scales_and_exposes(env_factory):

@@ -1,7 +1,7 @@
 """Physics validation of the plant: each test compares a simulation with an analysis.
 
-The tolerances are the ones the project promises (issue 2); the measured errors are
-printed with ``pytest -s`` and quoted in the README.
+The tolerances are the ones the project promises; the measured errors are printed with
+``pytest -s`` and quoted in docs/plant.md (Validation).
 """
 
 from __future__ import annotations

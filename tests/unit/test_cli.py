@@ -54,9 +54,10 @@ def test_evaluate_runs_an_episode_that_walks_away_to_the_end():
     load = next(ld for ld in load_set("test").loads if ld.name == "heavy-front-1.2kg")
     kwargs = env_kwargs(build_parser().parse_args(["evaluate"]))
     assert "terminate_on" not in kwargs
-    job = Job("uncontrolled", load.to_dict(), 0, False)
-    whole, _ = run_episode(job, kwargs)
-    early, _ = run_episode(job, {**kwargs, "terminate_on": ["walked"]})
+    job = Job("uncontrolled", load.to_dict(), 0, False, kwargs)
+    whole, _ = run_episode(job)
+    early, _ = run_episode(Job("uncontrolled", load.to_dict(), 0, False,
+                               {**kwargs, "terminate_on": ["walked"]}))
     assert early["termination"] == "walked" and early["steps"] < 60
     assert whole["termination"] == "" and whole["steps"] == 100
     assert whole["slip_mm"] > 5 * early["slip_mm"]

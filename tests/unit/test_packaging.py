@@ -1,4 +1,4 @@
-"""A non-editable install works (issue 14): configs/ and models/ ship as package data
+"""A non-editable install works: configs/ and models/ ship as package data
 (``washenv.configs``, ``washenv.models``, mapped in pyproject.toml) and are read through
 importlib.resources. The full wheel install, used from outside the repo, is
 ``make wheel-smoke`` (.ci/wheel-smoke), run by CI."""

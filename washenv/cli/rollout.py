@@ -86,14 +86,15 @@ def rollout_job(args: argparse.Namespace) -> Any:
     if args.load == "default":
         policy = make_policy(args.policy, trust_model=args.trust_model)
         env, _ = policy_env(args.policy, policy, env_kwargs(args), bindings.get(args.policy))
-        return Job(args.policy, LoadSpec().to_dict(), args.seed, True, env)
+        return Job(args.policy, LoadSpec().to_dict(), args.seed, True, env,
+                   trust_model=args.trust_model)
     set_name, name, episodes = find_load(args.load, args.loads)
     config = EvalConfig(policies=(args.policy,), loads=set_name, episodes=episodes,
                         seed=args.seed, load_names=() if name is None else (name,),
                         env_kwargs=env_kwargs(args), trust_model=args.trust_model,
                         policy_env=bindings)
     job = make_plan(config).jobs[0]
-    return Job(job.policy, job.load, job.seed, True, job.env)
+    return Job(job.policy, job.load, job.seed, True, job.env, job.env_id, job.trust_model)
 
 
 def rollout_command(args: argparse.Namespace) -> int:
@@ -104,8 +105,7 @@ def rollout_command(args: argparse.Namespace) -> int:
     from washenv.io import atomic_write_npz
 
     job = rollout_job(args)
-    env = job.env
-    row, trace = run_episode(job, env, args.trust_model)
+    row, trace = run_episode(job)
     args.seed = job.seed  # the episode's own seed, for the messages and file names
     print(f"{args.policy} on load {row['load']}, seed {args.seed}: {episode_end(row)}")
     for k in ("headline", "J_omega_paper_rpm", "J_omega_measured_rpm", "slip_mm",
@@ -124,7 +124,7 @@ def rollout_command(args: argparse.Namespace) -> int:
     if args.video:
         from washenv.video import episode_frames, write_episode_gif
 
-        frames, captions = episode_frames(job, env, trust_model=args.trust_model,
+        frames, captions = episode_frames(job, trust_model=args.trust_model,
                                           scale=args.video_scale,
                                           exposure_s=args.video_exposure)
         gif = Path(args.out) / f"{trace_stem(args.policy, row['load'], args.seed)}.gif"

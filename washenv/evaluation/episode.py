@@ -18,9 +18,9 @@ from washenv.evaluation.rollout import run_policy_episode
 from washenv.evaluation.schema import TRACE_KEYS, metric_columns
 
 
-def run_episode(job: Job, env_kwargs: Mapping[str, Any], trust_model: bool = False
-                ) -> tuple[dict[str, Any], dict[str, np.ndarray] | None]:
-    """Run one episode and return its CSV row (and its trace, if asked for)."""
+def run_episode(job: Job) -> tuple[dict[str, Any], dict[str, np.ndarray] | None]:
+    """Run one episode and return its CSV row (and its trace, if asked for): the job
+    says everything, its env (``job.env``, ``job.env_id``) included."""
     import gymnasium as gym
 
     from washenv.loads import LoadSpec
@@ -28,11 +28,10 @@ def run_episode(job: Job, env_kwargs: Mapping[str, Any], trust_model: bool = Fal
     from washenv.policy import make_policy
 
     t0 = time.perf_counter()
-    policy = make_policy(job.policy, trust_model=trust_model)
+    policy = make_policy(job.policy, trust_model=job.trust_model)
     # No TimeLimit: the env ends every episode at its profile's end itself, and other
     # profiles or control periods than the registered default have other lengths.
-    env = gym.make(job.env_id, **{"max_episode_steps": -1,
-                                  **(job.env if job.env is not None else env_kwargs)})
+    env = gym.make(job.env_id, **{"max_episode_steps": -1, **job.env})
     load = WetLoad.from_dict(job.load) if is_wet(job.load) else LoadSpec.from_dict(job.load)
     trace: dict[str, list] = {k: [] for k in TRACE_KEYS}
 

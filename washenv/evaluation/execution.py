@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import os
 import signal
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from multiprocessing import get_context
@@ -35,11 +35,11 @@ class EpisodeLost(RuntimeError):
 
 #: An episode's row of episodes.csv and its trace (None unless the job records one).
 Result = tuple[dict[str, Any], dict[str, np.ndarray] | None]
-#: :func:`~washenv.evaluation.episode.run_episode` or a stand-in with its arguments.
-EpisodeFn = Callable[..., Result]
+#: :func:`~washenv.evaluation.episode.run_episode` or a stand-in: a job in, its result out.
+EpisodeFn = Callable[[Job], Result]
 
 
-def run_jobs(jobs: list[Job], env_kwargs: Mapping[str, Any], config: EvalConfig, *,
+def run_jobs(jobs: list[Job], config: EvalConfig, *,
              retries: dict[tuple[str, str, int], int] | None = None,
              episode_fn: EpisodeFn | None = None) -> Iterator[tuple[Job, Result]]:
     """Run the jobs on the configured backend, yielding each as it finishes.
@@ -52,12 +52,12 @@ def run_jobs(jobs: list[Job], env_kwargs: Mapping[str, Any], config: EvalConfig,
     fn = episode_fn or run_episode
     counts: dict[tuple[str, str, int], int] = {} if retries is None else retries
     if config.backend == "ray":
-        yield from _run_on_ray(jobs, env_kwargs, config, counts, fn)
+        yield from _run_on_ray(jobs, config, counts, fn)
     elif config.workers == 1:
         for job in jobs:
-            yield job, fn(job, env_kwargs, config.trust_model)
+            yield job, fn(job)
     else:
-        yield from _run_in_processes(jobs, env_kwargs, config, counts, fn)
+        yield from _run_in_processes(jobs, config, counts, fn)
 
 
 def _lost(job: Job, config: EvalConfig, lost: list[Job], how: str) -> EpisodeLost:
@@ -77,24 +77,40 @@ def _charge(job: Job, config: EvalConfig, counts: dict[tuple[str, str, int], int
     return True
 
 
-# In a pool worker: job index -> pid of the worker that took it. A shared array reaches a
-# worker only through the pool's initializer (it cannot be pickled into a task), so each
-# worker process keeps its handle here; the parent never sets it.
+# In a pool worker: the shared arrays (job index -> pid of the worker that took it; job
+# index -> 1 when its worker ended by SIGTERM) and the job it runs now. A shared array
+# reaches a worker only through the pool's initializer (it cannot be pickled into a
+# task), so each worker process keeps its handles here; the parent never sets them.
 _STARTED: Any = None
+_TERMINATED: Any = None
+_CURRENT: int | None = None
 
 
-def _init_worker(started: Any) -> None:
-    global _STARTED
-    _STARTED = started
+def _init_worker(started: Any, terminated: Any) -> None:
+    global _STARTED, _TERMINATED
+    _STARTED, _TERMINATED = started, terminated
+    # After one worker dies the executor terminates the others (SIGTERM): each marks the
+    # job it was running, so the parent tells the dead worker's job from the bystanders'.
+    signal.signal(signal.SIGTERM, _on_terminate)
 
 
-def _tracked(fn: EpisodeFn, index: int, job: Job, env_kwargs: Mapping[str, Any],
-             trust_model: bool) -> Result:
+def _on_terminate(signum: int, frame: Any) -> None:
+    if _CURRENT is not None:
+        _TERMINATED[_CURRENT] = 1
+    os._exit(128 + signum)
+
+
+def _tracked(fn: EpisodeFn, index: int, job: Job) -> Result:
+    global _CURRENT
+    _CURRENT = index
     _STARTED[index] = os.getpid()
-    return fn(job, env_kwargs, trust_model)
+    try:
+        return fn(job)
+    finally:
+        _CURRENT = None
 
 
-def _run_in_processes(jobs: list[Job], env_kwargs: Mapping[str, Any], config: EvalConfig,
+def _run_in_processes(jobs: list[Job], config: EvalConfig,
                       counts: dict[tuple[str, str, int], int], fn: EpisodeFn
                       ) -> Iterator[tuple[Job, Result]]:
     """A pool of ``config.workers`` processes; when one dies the pool breaks, the job
@@ -107,16 +123,15 @@ def _run_in_processes(jobs: list[Job], env_kwargs: Mapping[str, Any], config: Ev
     idle_breaks = 0  # pools that broke before any worker took a job
     while todo:
         started = ctx.Array("i", len(jobs), lock=False)
+        terminated = ctx.Array("b", len(jobs), lock=False)
         finished: set[int] = set()
         broken = False
         with ProcessPoolExecutor(min(config.workers, len(todo)), mp_context=ctx,
-                                 initializer=_init_worker, initargs=(started,)) as pool:
-            futures = {pool.submit(_tracked, fn, i, jobs[i], env_kwargs, config.trust_model): i
-                       for i in todo}
-            procs = dict(getattr(pool, "_processes", None) or {})
+                                 initializer=_init_worker,
+                                 initargs=(started, terminated)) as pool:
+            futures = {pool.submit(_tracked, fn, i, jobs[i]): i for i in todo}
             try:
                 for fut in as_completed(futures):
-                    procs.update(getattr(pool, "_processes", None) or {})
                     i = futures[fut]
                     try:
                         result = fut.result()
@@ -141,10 +156,10 @@ def _run_in_processes(jobs: list[Job], env_kwargs: Mapping[str, Any], config: Ev
                                   f"{config.max_retries}); {len(todo)} episodes not run; "
                                   "rerun with --resume to run them")
             continue
-        # The executor SIGTERMs the survivors after a death: the dead worker is the one
-        # that did not end by SIGTERM (all running jobs are suspects when none is known).
-        dead = [i for i in running if (p := procs.get(started[i])) is not None
-                and p.exitcode not in (None, -signal.SIGTERM)]
+        # The executor SIGTERMs the survivors after a death: the dead worker's job is the
+        # one whose worker did not mark it on SIGTERM (all running jobs are suspects when
+        # every one was marked).
+        dead = [i for i in running if not terminated[i]]
         for i in dead or running:
             if not _charge(jobs[i], config, counts, lost):
                 todo.remove(i)
@@ -169,7 +184,7 @@ def connect_ray(address: str | None, num_cpus: int | None = None) -> Any:
     return ray
 
 
-def _run_on_ray(jobs: list[Job], env_kwargs: Mapping[str, Any], config: EvalConfig,
+def _run_on_ray(jobs: list[Job], config: EvalConfig,
                 counts: dict[tuple[str, str, int], int], fn: EpisodeFn
                 ) -> Iterator[tuple[Job, Result]]:
     """One Ray task per job (Ray's own retries off); a task whose worker crashed is
@@ -178,10 +193,9 @@ def _run_on_ray(jobs: list[Job], env_kwargs: Mapping[str, Any], config: EvalConf
     from ray.exceptions import NodeDiedError, OutOfMemoryError, WorkerCrashedError
 
     remote = ray.remote(num_cpus=1, max_retries=0)(_call)
-    kwargs = dict(env_kwargs)
 
     def submit(job: Job) -> Any:
-        return remote.remote(fn, job, kwargs, config.trust_model)
+        return remote.remote(fn, job)
 
     pending = {submit(job): job for job in jobs}
     lost: list[Job] = []
@@ -205,6 +219,5 @@ def _run_on_ray(jobs: list[Job], env_kwargs: Mapping[str, Any], config: EvalConf
         raise _lost(lost[0], config, lost, "crashed")
 
 
-def _call(fn: EpisodeFn, job: Job, env_kwargs: Mapping[str, Any], trust_model: bool
-          ) -> Result:
-    return fn(job, env_kwargs, trust_model)
+def _call(fn: EpisodeFn, job: Job) -> Result:
+    return fn(job)

@@ -6,7 +6,7 @@ at once (atomically: a temp file then ``os.replace``), so an interrupted run kee
 it finished and ``resume`` skips it, and finally writes ``summary.json``. The figures and
 report.md follow from those files (:mod:`~washenv.evaluation.pipeline`).
 
-Faults (issue 17):
+Faults, each tested by creating it for real (tests/integration/test_evaluation_faults.py):
 
 - **A worker dies**: its episode is rerun within ``EvalConfig.max_retries``
   (:mod:`~washenv.evaluation.execution`). A job's seed fixes its episode, so episodes.csv
@@ -50,8 +50,8 @@ def evaluate(config: EvalConfig, out: Path, *, overwrite: bool = False, resume: 
     ``out/summary.json`` (the figures and report: :mod:`~washenv.evaluation.pipeline`).
 
     ``out/.lock`` is held for the whole run (:func:`~washenv.evaluation.outdir.output_lock`).
-    ``episode_fn`` replaces :func:`~washenv.evaluation.episode.run_episode` (same
-    arguments; picklable) for fault-injection tests.
+    ``episode_fn`` replaces :func:`~washenv.evaluation.episode.run_episode` (a job in,
+    its result out; picklable) for fault-injection tests.
     """
     out = Path(out)
     plan = make_plan(config)  # validates policies, envs and loads before touching the disk
@@ -74,7 +74,6 @@ def _evaluate_locked(config: EvalConfig, out: Path, plan: Plan, overwrite: bool,
         check_summary_file(out / "summary.json")  # refuse before anything is written
     done = {(r["policy"], r["load"], r["seed"]) for r in rows}
     todo = [j for j in jobs if j.key not in done]
-    env_kwargs = dict(config.env_kwargs)
     config_text = json.dumps(config_dict(config, plan), indent=2)
     config_path = out / "config.json"
     if not (config_path.is_file() and config_path.read_text() == config_text):
@@ -93,7 +92,7 @@ def _evaluate_locked(config: EvalConfig, out: Path, plan: Plan, overwrite: bool,
             progress(len(rows), len(jobs))
 
     retries: dict[tuple[str, str, int], int] = {}
-    for job, (row, trace) in run_jobs(todo, env_kwargs, config, retries=retries,
+    for job, (row, trace) in run_jobs(todo, config, retries=retries,
                                       episode_fn=episode_fn):
         finish(job, row, trace)
     write_summary(out, rows, config_dict(config, plan), retries=retry_record(retries, config))

@@ -52,8 +52,9 @@ class Job:
     load: dict[str, Any]  # LoadSpec.to_dict()
     seed: int
     record_trace: bool = False
-    env: Mapping[str, Any] | None = None  # this job's env kwargs (None: the run's)
+    env: Mapping[str, Any] = field(default_factory=dict)  # gym.make's keyword arguments
     env_id: str = "washenv/SpinCycle-v0"
+    trust_model: bool = False  # the policy may unpickle code (an SB3 .zip)
 
     @property
     def key(self) -> tuple[str, str, int]:
@@ -267,7 +268,7 @@ def make_plan(config: EvalConfig) -> Plan:
         seen_first.add(spec.name)
         for policy in config.policies:
             jobs.append(Job(policy, spec.to_dict(), config.seed + i, record, envs[policy],
-                            env_id))
+                            env_id, config.trust_model))
     return Plan(jobs, envs, sources, env_id)
 
 
