@@ -17,10 +17,10 @@ from typing import Any
 def _train(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from agents.training.config import TrainConfig
-    from agents.training.interruption import EXIT_WORKER_DIED, EnvWorkerDied, StopFlag
-    from agents.training.run import run_dir, train
-    from agents.training.sweep import train_sweep_on_ray
+    from washenv_agents.training.config import TrainConfig
+    from washenv_agents.training.interruption import EXIT_WORKER_DIED, EnvWorkerDied, StopFlag
+    from washenv_agents.training.run import run_dir, train
+    from washenv_agents.training.sweep import train_sweep_on_ray
 
     config = TrainConfig.from_yaml(args.config)
     seeds = args.seed or [0]
@@ -58,7 +58,7 @@ def _train(args: argparse.Namespace) -> int:
 def _ship(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from agents.training.ship import ship
+    from washenv_agents.training.ship import ship
 
     for run in args.run:
         print(f"shipped {run} -> {ship(Path(run), Path(args.models), force=args.force)}")
@@ -67,7 +67,7 @@ def _ship(args: argparse.Namespace) -> int:
 
 def _tune(args: argparse.Namespace) -> int:
     if args.task == "spin":
-        from agents.spin_tune import calibrate_spin, tune_spin
+        from washenv_agents.spin_tune import calibrate_spin, tune_spin
 
         split = args.split if args.split != "validation" else "spin-validation"
         ref = calibrate_spin(split, args.seed, args.workers)
@@ -76,7 +76,7 @@ def _tune(args: argparse.Namespace) -> int:
         for alias, value in tune_spin(split, args.seed, args.workers).items():
             print(f"  {alias:16s} {value}")
         return 0
-    from agents.tune import calibrate_headline, tune_baselines
+    from washenv_agents.tune import calibrate_headline, tune_baselines
 
     ref = calibrate_headline(args.split, args.seed, args.workers)
     if ref is not None:

@@ -2,11 +2,11 @@
 
 ``uncontrolled`` | ``fixed:K`` | ``random`` | ``rule`` | ``rule:bin=W`` | ``resonance``
 | ``resonance:margin=M`` | ``schedule:L0@R1,L1@R2,...,Ln`` (level L0 below R1 rpm, L1
-from R1 to R2, ..., Ln above Rn; see :class:`agents.baselines.ScheduleLevel`) |
+from R1 to R2, ..., Ln above Rn; see :class:`washenv_agents.baselines.ScheduleLevel`) |
 ``ppo:PATH``.
 
 Tuned baselines, chosen on the validation split by ``washenv tune --split validation
---seed 0`` (:func:`agents.tune.tune_baselines`) and read from ``configs/baselines/``
+--seed 0`` (:func:`washenv_agents.tune.tune_baselines`) and read from ``configs/baselines/``
 (:data:`washenv.tuned.BASELINES_DIR`); each keeps the alias as its ``name``:
 
 - ``rule:calibrated``: the Table 1 rule with ``bin_width`` from ``rule-calibrated.yaml``;
@@ -20,10 +20,10 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from agents.baselines import FixedLevel, RandomLevel, ResonanceSwitch, ScheduleLevel
-from agents.rule import GradientRule
 from washenv.policy import Policy
 from washenv.tuned import TUNED, read_tuned, tuned_path
+from washenv_agents.baselines import FixedLevel, RandomLevel, ResonanceSwitch, ScheduleLevel
+from washenv_agents.rule import GradientRule
 
 #: Every spec form this package's families accept -> what it means (``washenv list
 #: policies`` prints them; an unknown spec's error lists them).
@@ -62,7 +62,7 @@ def register_policies(registry: Any) -> None:
     """The ``washenv.policies`` entry point (pyproject.toml): this package's families,
     each built by :func:`make_policy`."""
     for family in FAMILIES:
-        registry.register(family, "agents.registry:make_policy",
+        registry.register(family, "washenv_agents.registry:make_policy",
                           {s: what for s, what in SPECS.items()
                            if s.partition(":")[0] == family})
 
@@ -96,7 +96,7 @@ def _schedule(value: Any) -> ScheduleLevel:
 
 
 def _spin_baseline(spec: str, kind: str, arg: str) -> Policy:
-    from agents.spin import DEFAULT_DAMPERS, Firmware, FirmwareParams, SpinPlan
+    from washenv_agents.spin import DEFAULT_DAMPERS, Firmware, FirmwareParams, SpinPlan
 
     if spec == "full":
         return _named(SpinPlan(0, 1400.0), spec)
@@ -181,7 +181,7 @@ def make_policy(spec: str, *, trust_model: bool = False) -> Policy:
         path = Path(arg)
         if not arg or not (path.exists() or path.with_suffix(".zip").exists()):
             raise ValueError(f"policy {spec!r}: model file {arg!r} does not exist")
-        from agents.ppo import load_ppo_policy  # torch only when a PPO policy is asked for
+        from washenv_agents.ppo import load_ppo_policy  # torch only when a PPO policy is asked for
 
         return load_ppo_policy(path, trust_model=trust_model, name=spec)
     raise ValueError(f"policy {spec!r}: unknown; allowed: {list(SPECS)}")

@@ -6,7 +6,7 @@ the SpinCycle choice, stiff through resonance and soft above) and command the dr
 
 - ``plan:K@CAP`` (:class:`SpinPlan`): redistribute K times at the start, then speed up
   to CAP rpm and hold it. ``full`` is ``plan:0@1400``; ``cap:CAP`` is ``plan:0@CAP``.
-  The per-load best of a grid of plans is the privileged oracle (agents.spin_tune).
+  The per-load best of a grid of plans is the privileged oracle (washenv_agents.spin_tune).
 - ``firmware`` (:class:`Firmware`): the industry's logic. Hold at the plateau and
   measure the unbalance from the drive's torque ripple (RMS over whole revolutions: a
   lump's gravity torque gives ``m g r / sqrt 2``, so ``U = sqrt 2 ripple / g`` kg m);
@@ -25,8 +25,8 @@ from typing import Any
 
 import numpy as np
 
-from agents.baselines import ScheduleLevel
 from washenv.policy import PolicyContext
+from washenv_agents.baselines import ScheduleLevel
 
 HOLD, FASTER, SLOWER, REDISTRIBUTE = range(4)
 DEFAULT_DAMPERS = "schedule:2@270,11"

@@ -30,10 +30,16 @@ from typing import Any
 import numpy as np
 
 import washenv.loads as _loads
-from agents.spin import FirmwareParams
-from agents.tune import _refuse_test_split, _truthy, atomic_write_yaml, score_candidates, select
 from washenv.evaluation.oracle import ORACLE_CAPS
 from washenv.tuned import BASELINES_DIR, TUNED
+from washenv_agents.spin import FirmwareParams
+from washenv_agents.tune import (
+    _refuse_test_split,
+    _truthy,
+    atomic_write_yaml,
+    score_candidates,
+    select,
+)
 
 EPISODES_PER_LOAD = 3
 CAPS = ORACLE_CAPS  # 93: never leave the plateau
@@ -62,7 +68,7 @@ def firmware_tables(rule: FirmwareParams) -> list[FirmwareParams]:
 
 
 def _firmware_spec(p: FirmwareParams) -> str:
-    """A candidate as a policy spec the registry builds (agents.registry)."""
+    """A candidate as a policy spec the registry builds (washenv_agents.registry)."""
     return "firmware:" + ",".join(f"{k}={v:g}" for k, v in asdict(p).items())
 
 

@@ -1,7 +1,7 @@
 """Baseline selection on the validation split: ``washenv tune --split validation --seed 0``.
 
 Three tuned baselines, each written to ``configs/baselines/<name>.yaml`` with its
-provenance and read back by :mod:`agents.registry`:
+provenance and read back by :mod:`washenv_agents.registry`:
 
 - ``rule:calibrated``: the Table 1 rule with its bin width calibrated on the uncontrolled
   machine, W = (95th percentile of the positive G values) / 11, so that the uncontrolled
@@ -30,9 +30,9 @@ import numpy as np
 import yaml
 
 import washenv.loads as _loads
-from agents.baselines import ScheduleLevel, parse_schedule
 from washenv.params import N_LEVELS
 from washenv.tuned import BASELINES_DIR, TUNED
+from washenv_agents.baselines import ScheduleLevel, parse_schedule
 
 EvaluateFn = Callable[[Sequence[str], str, int], list[dict[str, Any]]]
 CollectGFn = Callable[[str, int, Mapping[str, Any]], np.ndarray]
@@ -128,8 +128,8 @@ def collect_uncontrolled_g(load_set_name: str, seed: int,
     held) on every load of a FIXED load set; load i runs with ``reset(seed=seed + i)``."""
     import gymnasium as gym
 
-    from agents.baselines import FixedLevel
     from washenv.policy import PolicyContext
+    from washenv_agents.baselines import FixedLevel
 
     _refuse_test_split(load_set_name)
     ls = _loads.load_set(load_set_name)

@@ -1,6 +1,6 @@
 """The tuned baselines' choices: one YAML file each in ``configs/baselines/``.
 
-``washenv tune --split validation --seed 0`` (agents.tune) writes them; the policy
+``washenv tune --split validation --seed 0`` (washenv_agents.tune) writes them; the policy
 aliases ``rule:calibrated``, ``fixed:best`` and ``schedule:tuned`` read them, and
 ``washenv list policies`` shows them. Reading lives here, beside the other config files,
 so that listing them needs no policy code.
@@ -21,7 +21,7 @@ TUNE_COMMAND = "washenv tune --split validation --seed 0"
 TUNED = {"rule:calibrated": ("rule-calibrated", "bin_width"),
          "fixed:best": ("fixed-best", "level"),
          "schedule:tuned": ("schedule-tuned", "schedule"),
-         # SpinControl's, written by `washenv tune --task spin` (agents.spin_tune)
+         # SpinControl's, written by `washenv tune --task spin` (washenv_agents.spin_tune)
          "cap:best": ("spin-cap-best", "cap_rpm"),
          "firmware": ("spin-firmware", "params")}
 
@@ -39,7 +39,7 @@ def read_tuned(alias: str) -> Mapping[str, Any]:
     key = TUNED[alias][1]
     if not path.is_file():
         raise ValueError(f"policy {alias!r}: {path} does not exist; it is written by "
-                         f"`{TUNE_COMMAND}` (agents.tune.tune_baselines)")
+                         f"`{TUNE_COMMAND}` (washenv_agents.tune.tune_baselines)")
     try:
         data = read_yaml(path)
     except ValueError as exc:

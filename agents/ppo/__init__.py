@@ -15,15 +15,16 @@ pickled Python objects and can run code when opened; it is only opened when the 
 says it trusts the file (``--trust-model``).
 
 The modules, lowest first (none imports torch before a model is built or loaded):
-:mod:`~agents.ppo.network` (activations, the policy class), :mod:`~agents.ppo.format`
-(``model.json`` and its checks), :mod:`~agents.ppo.export` (writing an export),
-:mod:`~agents.ppo.load` (reading one back).
+:mod:`~washenv_agents.ppo.network` (activations, the policy class),
+:mod:`~washenv_agents.ppo.format` (``model.json`` and its checks),
+:mod:`~washenv_agents.ppo.export` (writing an export), :mod:`~washenv_agents.ppo.load`
+(reading one back).
 """
 
-from agents.ppo.export import export_weights, replace_dir
-from agents.ppo.format import FORMAT, FORMAT_RESIDUAL, METADATA, WEIGHTS, read_metadata
-from agents.ppo.load import load_ppo_policy, load_weights_policy
-from agents.ppo.network import ACTIVATIONS, PPOPolicy, SB3Policy, activation_class
+from washenv_agents.ppo.export import export_weights, replace_dir
+from washenv_agents.ppo.format import FORMAT, FORMAT_RESIDUAL, METADATA, WEIGHTS, read_metadata
+from washenv_agents.ppo.load import load_ppo_policy, load_weights_policy
+from washenv_agents.ppo.network import ACTIVATIONS, PPOPolicy, SB3Policy, activation_class
 
 __all__ = ["ACTIVATIONS", "FORMAT", "FORMAT_RESIDUAL", "METADATA", "WEIGHTS", "PPOPolicy",
            "SB3Policy", "activation_class", "export_weights", "load_ppo_policy",

@@ -12,8 +12,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from agents.ppo.format import FORMAT, FORMAT_RESIDUAL, METADATA, WEIGHTS
-from agents.ppo.network import ACTIVATIONS, activation_class
+from washenv_agents.ppo.format import FORMAT, FORMAT_RESIDUAL, METADATA, WEIGHTS
+from washenv_agents.ppo.network import ACTIVATIONS, activation_class
 
 
 def export_weights(model: Any, where: Path, metadata: Mapping[str, Any]) -> None:
@@ -48,7 +48,7 @@ def export_weights(model: Any, where: Path, metadata: Mapping[str, Any]) -> None
         "activation": activation,
         "obs_normalization": obs_norm,
         "env": dict(metadata.get("config", {}).get("env", {})),
-        # The base schedule and span of a residual policy (agents.ppo.residual), or None.
+        # The base schedule and span of a residual policy (washenv_agents.ppo.residual), or None.
         "residual": residual,
         "versions": {"stable_baselines3": stable_baselines3.__version__,
                      "torch": torch.__version__.split("+")[0], "washenv": washenv.__version__,

@@ -10,8 +10,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from agents.ppo.network import ACTIVATIONS
-from agents.ppo.residual import ResidualSpec
+from washenv_agents.ppo.network import ACTIVATIONS
+from washenv_agents.ppo.residual import ResidualSpec
 
 FORMAT = "washenv-ppo-weights/1"
 # A residual export's actions are offsets, not levels: a reader that knows only /1 must

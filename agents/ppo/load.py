@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.ppo.format import METADATA, WEIGHTS, read_metadata
-from agents.ppo.network import PPOPolicy, SB3Policy, activation_class
-from agents.ppo.residual import ResidualSpec
+from washenv_agents.ppo.format import METADATA, WEIGHTS, read_metadata
+from washenv_agents.ppo.network import PPOPolicy, SB3Policy, activation_class
+from washenv_agents.ppo.residual import ResidualSpec
 
 
 def _check_torch_archive(weights: Path, name: str) -> None:
@@ -100,7 +100,7 @@ def load_ppo_policy(path: Path, *, trust_model: bool, name: str) -> PPOPolicy:
                          "only for a file you trust")
     from stable_baselines3 import PPO
 
-    from agents.ppo.sidecar import read_env, read_vec_normalize
+    from washenv_agents.ppo.sidecar import read_env, read_vec_normalize
 
     env, source = read_env(path)
     policy = SB3Policy(PPO.load(str(path), device="cpu"), name, env,

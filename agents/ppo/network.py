@@ -8,9 +8,9 @@ from typing import Any
 
 import numpy as np
 
-from agents.ppo.residual import ResidualMap, ResidualSpec
 from washenv.params import N_LEVELS
 from washenv.policy import PolicyContext
+from washenv_agents.ppo.residual import ResidualMap, ResidualSpec
 
 ACTIVATIONS = ("tanh", "relu")
 
@@ -80,7 +80,7 @@ class PPOPolicy:
 
 class SB3Policy(PPOPolicy):
     """A trusted SB3 archive, with the env and the VecNormalize statistics of its sidecar
-    (agents.ppo.sidecar): observations are normalised by that VecNormalize object itself,
+    (washenv_agents.ppo.sidecar): observations are normalised by that VecNormalize object itself,
     exactly as in training."""
 
     def __init__(self, model: Any, name: str, env: Mapping[str, Any] | None = None,

@@ -2,7 +2,7 @@
 level itself (residual reinforcement learning: Johannink et al., ICRA 2019; Silver et
 al., arXiv:1812.06298).
 
-The base is a speed schedule (:class:`agents.baselines.ScheduleLevel`, latency
+The base is a speed schedule (:class:`washenv_agents.baselines.ScheduleLevel`, latency
 compensation included), e.g. ``schedule:tuned``'s spec. Action ``a`` in ``0 .. 2*span``
 is the offset ``a - span``, and the level sent to the dampers is ``clip(base + offset,
 0, 11)``. An untrained network therefore behaves like the schedule give or take
@@ -10,7 +10,7 @@ is the offset ``a - span``, and the level sent to the dampers is ``clip(base + o
 is where and for which load to leave it.
 
 One :class:`ResidualMap` serves training (:class:`ResidualActions`, the gym wrapper the
-vectorised env steps) and evaluation (the exported policy, :mod:`agents.ppo.network`):
+vectorised env steps) and evaluation (the exported policy, :mod:`washenv_agents.ppo.network`):
 both compute the same level from the same observation, one call per step.
 """
 
@@ -22,9 +22,9 @@ from typing import Any
 
 import numpy as np
 
-from agents.baselines import SCHEDULE_GRAMMAR, ScheduleLevel, parse_schedule
 from washenv.params import N_LEVELS
 from washenv.policy import PolicyContext
+from washenv_agents.baselines import SCHEDULE_GRAMMAR, ScheduleLevel, parse_schedule
 
 RESIDUAL_KEYS = ("base", "span")
 RESIDUAL_OPTIONAL = ("zero_logit",)

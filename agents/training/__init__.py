@@ -13,7 +13,7 @@ initialisation and PPO's sampling. A run directory holds:
   checkpoint of the last complete rollout is saved and ``washenv train`` exits with 3
   (EXIT_WORKER_DIED), naming the worker; ``--resume`` finishes the run;
 - ``best/``: the model with the best validation score, exported weights-only
-  (``policy.pt`` + ``model.json``, see :mod:`agents.ppo`);
+  (``policy.pt`` + ``model.json``, see :mod:`washenv_agents.ppo`);
 - ``final/``: the same export at the end of the run;
 - ``validation.csv``, ``episodes.csv``, ``curves.png`` and TensorBoard logs in ``tb/``;
 - ``run.json``: the config as run (its ``total_timesteps`` is the total given, by
@@ -24,12 +24,9 @@ initialisation and PPO's sampling. A run directory holds:
 Validation runs the deterministic policy on the first ``validation.episodes`` loads of
 the validation split (fixed draws from the training distribution, never the test set).
 
-The pipeline, each module importing only those above it: :mod:`~agents.training.config`
-(TrainConfig), :mod:`~agents.training.envs` (the training envs),
-:mod:`~agents.training.interruption` (signals, dead workers), :mod:`~agents.training.state`
-(what the callbacks share), :mod:`~agents.training.curves`,
-:mod:`~agents.training.records` (run.json, the exports), :mod:`~agents.training.checkpoint`,
-:mod:`~agents.training.validation`, :mod:`~agents.training.callbacks`,
-:mod:`~agents.training.run` (:func:`~agents.training.run.train`), then
-:mod:`~agents.training.sweep` (seeds on Ray) and :mod:`~agents.training.ship`.
+The pipeline, each module of ``washenv_agents.training`` importing only those above it:
+``config`` (TrainConfig), ``envs`` (the training envs), ``interruption`` (signals, dead
+workers), ``state`` (what the callbacks share), ``curves``, ``records`` (run.json, the
+exports), ``checkpoint``, ``validation``, ``callbacks``, ``run`` (``train``), then
+``sweep`` (seeds on Ray) and ``ship``.
 """

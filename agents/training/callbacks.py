@@ -2,7 +2,7 @@
 ``CheckpointCallback`` and ``callback_on_new_best``: :class:`RunCallbacks` is the
 ``CallbackList`` of one run.
 
-They share one :class:`~agents.training.state.RunState` and never reach into each other.
+They share one :class:`~washenv_agents.training.state.RunState` and never reach into each other.
 On every step, in this order: the progress bar, the episode log, the stop flag. At every
 rollout start (the only point where the weights are trained on exactly the steps counted,
 so a checkpoint there is consistent and a resumed run ends on the same total): the
@@ -18,13 +18,13 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EventCallback
 
-from agents.training.checkpoint import save_checkpoint
-from agents.training.envs import make_env
-from agents.training.interruption import StopFlag
-from agents.training.records import export_model
-from agents.training.state import VALIDATION_COLUMNS, RunState
-from agents.training.validation import is_new_best, validation_row
 from washenv.io import atomic_write_text, rows_to_csv
+from washenv_agents.training.checkpoint import save_checkpoint
+from washenv_agents.training.envs import make_env
+from washenv_agents.training.interruption import StopFlag
+from washenv_agents.training.records import export_model
+from washenv_agents.training.state import VALIDATION_COLUMNS, RunState
+from washenv_agents.training.validation import is_new_best, validation_row
 
 
 class Every:

@@ -2,7 +2,7 @@
 saved consistent with a rollout boundary, and read back for ``--resume``.
 
 At each boundary the callbacks record the step count and a copy of VecNormalize's running
-statistics (:class:`~agents.training.state.RunState`); a run stopped inside a rollout (a
+statistics (:class:`~washenv_agents.training.state.RunState`); a run stopped inside a rollout (a
 signal, or a dead env worker) saves the weights as last trained (PPO trains between
 rollouts, never inside one) with the step count and the statistics of that boundary, and
 drops the partial rollout's episodes from episodes.csv.
@@ -17,9 +17,9 @@ import zipfile
 from pathlib import Path
 from typing import Any
 
-from agents.training.records import write_summary
-from agents.training.state import EPISODE_LOG_COLUMNS, RunState
 from washenv.io import atomic_write_text, rows_to_csv
+from washenv_agents.training.records import write_summary
+from washenv_agents.training.state import EPISODE_LOG_COLUMNS, RunState
 
 
 def save_checkpoint(state: RunState, model: Any) -> None:

@@ -9,10 +9,10 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from agents.ppo.network import ACTIVATIONS
-from agents.ppo.residual import ResidualSpec
 from washenv.loads import is_test_split
 from washenv.params import CONFIG_DIR, check_range, config_file, read_yaml_mapping
+from washenv_agents.ppo.network import ACTIVATIONS
+from washenv_agents.ppo.residual import ResidualSpec
 
 PPO_CONFIG_DIR = CONFIG_DIR / "ppo"
 # PPO hyperparameters a config may set, with their allowed ranges (lo, hi, lo excluded?).
@@ -53,7 +53,7 @@ class TrainConfig:
     # episode return, higher is better), "j_v" (J_v summed) or "headline" (the headline
     # score), both lower is better; see SELECTION.
     select_on: str = "return"
-    # Residual PPO (agents.ppo.residual): {base: a schedule spec, span: K, zero_logit: B};
+    # Residual PPO (washenv_agents.ppo.residual): {base: a schedule spec, span: K, zero_logit: B};
     # the network then picks an offset in -K..K from the base schedule's level, the zero
     # offset favoured by B at the start. None: the network picks the level itself.
     residual: Mapping[str, Any] | None = None

@@ -8,14 +8,14 @@ import signal
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from agents.ppo.residual import ResidualSpec, residual_actions
+from washenv_agents.ppo.residual import ResidualSpec, residual_actions
 
 
 def make_env(env_kwargs: Mapping[str, Any], residual: ResidualSpec | None = None,
              env_id: str = "washenv/SpinCycle-v0") -> Any:
     """The training env: gym.make's kwargs; no TimeLimit unless the config names one (the
     env terminates at its profile's end, whatever its control period). With ``residual``,
-    its actions are offsets from the base schedule's level (agents.ppo.residual)."""
+    its actions are offsets from the base schedule's level (washenv_agents.ppo.residual)."""
     import gymnasium as gym
 
     import washenv  # noqa: F401  (registers the ids)

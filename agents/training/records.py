@@ -7,9 +7,9 @@ import json
 from pathlib import Path
 from typing import Any
 
-from agents.ppo.export import export_weights
-from agents.training.state import RunState
 from washenv.io import atomic_write_text
+from washenv_agents.ppo.export import export_weights
+from washenv_agents.training.state import RunState
 
 
 def export_model(state: RunState, model: Any, where: Path) -> None:
@@ -33,7 +33,7 @@ def write_summary(state: RunState, model: Any, *, interrupted: bool, final: bool
         summary["worker_died"] = worker_died
     atomic_write_text(state.out / "run.json", json.dumps(summary, indent=2))
     if final:
-        from agents.training.curves import plot_curves
+        from washenv_agents.training.curves import plot_curves
 
         plot_curves(state.out)
     return summary

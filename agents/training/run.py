@@ -2,7 +2,7 @@
 a new model or the checkpoint's, ``learn`` with the run's callbacks, and what a run ends
 with (the final validation, ``final/``, ``best/``, ``run.json``), whether it finished, was
 stopped by a signal or lost an env worker. The run directory is described in
-:mod:`agents.training`.
+:mod:`washenv_agents.training`.
 """
 
 from __future__ import annotations
@@ -11,11 +11,12 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from agents.ppo.network import activation_class
-from agents.training.checkpoint import load_checkpoint, save_checkpoint
-from agents.training.config import TrainConfig, check_total_timesteps
-from agents.training.envs import make_env_fn
-from agents.training.interruption import (
+from washenv.io import atomic_write_text
+from washenv_agents.ppo.network import activation_class
+from washenv_agents.training.checkpoint import load_checkpoint, save_checkpoint
+from washenv_agents.training.config import TrainConfig, check_total_timesteps
+from washenv_agents.training.envs import make_env_fn
+from washenv_agents.training.interruption import (
     PIPE_ERRORS,
     WORKER_PIDS,
     EnvWorkerDied,
@@ -23,9 +24,8 @@ from agents.training.interruption import (
     close_after_worker_death,
     dead_workers,
 )
-from agents.training.records import export_model, write_summary
-from agents.training.state import RunState
-from washenv.io import atomic_write_text
+from washenv_agents.training.records import export_model, write_summary
+from washenv_agents.training.state import RunState
 
 
 def train(config: TrainConfig, seed: int, out: Path, *, resume: bool = False,
@@ -58,7 +58,7 @@ def train(config: TrainConfig, seed: int, out: Path, *, resume: bool = False,
     )
 
     # SB3 (torch) only when a run starts: the sweep module and the CLI import this one.
-    from agents.training.callbacks import RunCallbacks
+    from washenv_agents.training.callbacks import RunCallbacks
 
     out = Path(out)
     total = total_timesteps if total_timesteps is not None else config.total_timesteps

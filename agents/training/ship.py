@@ -7,7 +7,7 @@ import json
 import shutil
 from pathlib import Path
 
-from agents.ppo.export import replace_dir
+from washenv_agents.ppo.export import replace_dir
 
 
 def ship(run: Path, models: Path, name: str | None = None, *, force: bool = False) -> Path:

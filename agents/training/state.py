@@ -1,7 +1,7 @@
 """What the callbacks of one run share: the run's identity and clock, the rows of its
 two logs, and the last rollout boundary (the only point a checkpoint is consistent with).
 
-Each callback of :mod:`agents.training.callbacks` reads and writes this one object, never
+Each callback of :mod:`washenv_agents.training.callbacks` reads and writes this one object, never
 another callback. A resumed run starts from the logs on disk.
 """
 
@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 from washenv.io import read_float_csv
 
 if TYPE_CHECKING:
-    from agents.training.config import TrainConfig
+    from washenv_agents.training.config import TrainConfig
 
 EPISODE_LOG_COLUMNS = ("timesteps", "return", "length")
 VALIDATION_COLUMNS = ("timesteps", "return", "j_v_sum", "headline", "wall_s")

@@ -6,8 +6,8 @@ import os
 from pathlib import Path
 from typing import Any
 
-from agents.training.config import TrainConfig, check_total_timesteps
-from agents.training.run import run_dir, train
+from washenv_agents.training.config import TrainConfig, check_total_timesteps
+from washenv_agents.training.run import run_dir, train
 
 
 def train_sweep_on_ray(config: TrainConfig, seeds: list[int], base: Path, *,

@@ -11,12 +11,12 @@ from typing import Any
 
 import numpy as np
 
-from agents.ppo.residual import ResidualMap, ResidualSpec
-from agents.training.config import SELECTION
-from agents.training.state import RunState
 from washenv.evaluation.rollout import run_policy_episode
 from washenv.loads import load_set
 from washenv.policy import PolicyContext
+from washenv_agents.ppo.residual import ResidualMap, ResidualSpec
+from washenv_agents.training.config import SELECTION
+from washenv_agents.training.state import RunState
 
 VALIDATION_SEED = 10_000  # validation episode i runs with seed VALIDATION_SEED + i
 

@@ -102,7 +102,7 @@ def sb3_model(tmp_path_factory):
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
-    from agents.ppo import export_weights
+    from washenv_agents.ppo import export_weights
 
     root = tmp_path_factory.mktemp("sb3")
     venv = VecNormalize(DummyVecEnv([lambda: gym.make("washenv/SpinCycleRL-v0",

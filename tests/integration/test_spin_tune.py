@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-import agents.spin_tune as spin_tune
+import washenv_agents.spin_tune as spin_tune
 from washenv.evaluation.oracle import ORACLE, oracle_grid, oracle_rows
 
 

@@ -10,10 +10,10 @@ import pytest
 import yaml
 
 import washenv.loads
-from agents import tune
-from agents.baselines import ScheduleLevel
-from agents.registry import make_policy
 from washenv import tuned
+from washenv_agents import tune
+from washenv_agents.baselines import ScheduleLevel
+from washenv_agents.registry import make_policy
 
 COMMAND = "washenv tune --split validation --seed 0"
 PROVENANCE = ("selected_on", "seeds", "date", "command", "criterion", "scores")
@@ -38,7 +38,7 @@ def test_calibrate_rule_bin_width_exact():
     assert w == pytest.approx(95.05 / 11, rel=1e-12)
     assert tune.calibrate_rule_bin_width([11.0] * 7) == pytest.approx(1.0)
     # the uncontrolled machine's G then spans the 12 levels
-    from agents.rule import table1_level
+    from washenv_agents.rule import table1_level
 
     assert {table1_level(x, w) for x in np.arange(1.0, 101.0)} == set(range(12))
 

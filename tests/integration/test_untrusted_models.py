@@ -11,8 +11,8 @@ import pytest
 
 torch = pytest.importorskip("torch")
 
-from agents.ppo import FORMAT, load_ppo_policy, read_metadata  # noqa: E402
-from agents.registry import make_policy  # noqa: E402
+from washenv_agents.ppo import FORMAT, load_ppo_policy, read_metadata  # noqa: E402
+from washenv_agents.registry import make_policy  # noqa: E402
 
 
 class _Payload:

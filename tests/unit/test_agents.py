@@ -7,21 +7,21 @@ import pytest
 import yaml
 from _support import ROOT
 
-from agents import registry
-from agents.baselines import (
+from washenv import tuned
+from washenv.envs.spin_cycle_v0 import SIGNAL_SCALES
+from washenv.params import MachineParams
+from washenv.plant.linear import plant_modes
+from washenv.policy import PolicyContext
+from washenv_agents import registry
+from washenv_agents.baselines import (
     FixedLevel,
     ResonanceSwitch,
     ScheduleLevel,
     parse_schedule,
     resonance_band_rpm,
 )
-from agents.registry import make_policy
-from agents.rule import GradientRule, table1_level
-from washenv import tuned
-from washenv.envs.spin_cycle_v0 import SIGNAL_SCALES
-from washenv.params import MachineParams
-from washenv.plant.linear import plant_modes
-from washenv.policy import PolicyContext
+from washenv_agents.registry import make_policy
+from washenv_agents.rule import GradientRule, table1_level
 
 
 @pytest.mark.parametrize("level", range(12))
@@ -238,11 +238,11 @@ def _agents_imports(folder: str) -> dict[str, set[str]]:
     import ast
 
     root = ROOT
-    names = {".".join(p.relative_to(root).with_suffix("").parts).removesuffix(".__init__"): p
-             for p in sorted((root / "agents").rglob("*.py"))}
+    names = {".".join(("washenv_agents",) + p.relative_to(root / "agents").with_suffix("").parts)
+             .removesuffix(".__init__"): p for p in sorted((root / "agents").rglob("*.py"))}
     graph: dict[str, set[str]] = {}
     for name, path in names.items():
-        if not name.startswith(f"agents.{folder}"):
+        if not name.startswith(f"washenv_agents.{folder}"):
             continue
         deps: set[str] = set()
         for node in ast.walk(ast.parse(path.read_text())):
@@ -290,16 +290,17 @@ def test_agents_ppo_and_training_have_no_import_cycle(folder):
 
 
 def test_the_pipeline_points_down_from_training_to_ppo():
-    """agents.ppo (the network and its files) knows nothing of training."""
+    """washenv_agents.ppo (the network and its files) knows nothing of training."""
     assert not {d for deps in _agents_imports("ppo").values() for d in deps
-                if d.startswith("agents.training")}
-    assert "agents.ppo.network" in _agents_imports("training")["agents.training.config"]
+                if d.startswith("washenv_agents.training")}
+    training = _agents_imports("training")
+    assert "washenv_agents.ppo.network" in training["washenv_agents.training.config"]
 
 
 def test_register_commands_adds_train_ship_and_tune():
     import argparse
 
-    from agents.commands import _ship, _train, _tune, register_commands
+    from washenv_agents.commands import _ship, _train, _tune, register_commands
 
     parser = argparse.ArgumentParser(prog="washenv")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -328,7 +329,7 @@ def test_the_washenv_cli_gets_the_training_commands_from_the_entry_point(monkeyp
     from washenv import cli
 
     eps = {ep.name: ep.value for ep in metadata.entry_points(group="washenv.commands")}
-    assert eps.get("agents") == "agents.commands:register_commands"
+    assert eps.get("washenv_agents") == "washenv_agents.commands:register_commands"
     assert {"spin", "evaluate", "train", "ship", "tune"} <= _subcommands(cli.build_parser())
 
     broken = metadata.EntryPoint(name="broken", value="no_such_module_xyz:hook",

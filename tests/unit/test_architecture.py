@@ -13,7 +13,10 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-PACKAGES = ("washenv", "agents")
+#: Source folder -> import name: agents/ installs as ``washenv_agents`` (a package-dir
+#: mapping in pyproject.toml), so it cannot collide with another ``agents`` package.
+IMPORT_NAMES = {"washenv": "washenv", "agents": "washenv_agents"}
+PACKAGES = tuple(IMPORT_NAMES)
 #: A file past WARN_LINES is reported (a warning: split it when it stops being one idea);
 #: past MAX_LINES the test fails. Cohesion wins over splitting by line count.
 WARN_LINES = 400
@@ -32,12 +35,13 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("washenv.evaluation", "washenv.video", "washenv.listing", "washenv.bench",
      "washenv.bench_report"),
     ("washenv.cli",),
-    ("agents",),
+    ("washenv_agents",),
 )
 
 
 def _module_name(path: Path) -> str:
     parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    parts[0] = IMPORT_NAMES[parts[0]]
     if parts[-1] == "__init__":
         parts.pop()
     return ".".join(parts)
@@ -131,9 +135,27 @@ def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
     return out
 
 
+def _in_package(module: str, package: str) -> bool:
+    return module == package or module.startswith(package + ".")
+
+
 def test_washenv_never_imports_agents():
-    bad = sorted(f"{m} -> {d}" for m, deps in _graph().items() if m.startswith("washenv")
-                 for d in deps if d == "agents" or d.startswith("agents."))
+    bad = sorted(f"{m} -> {d}" for m, deps in _graph().items() if _in_package(m, "washenv")
+                 for d in deps if _in_package(d, "washenv_agents"))
+    assert not bad, bad
+
+
+def test_nothing_imports_the_folder_name_agents():
+    """``agents`` is only the folder; importing it by that name would find whatever other
+    distribution owns the top-level ``agents`` (OpenAI's Agents SDK does)."""
+    bad = []
+    for path in [*ROOT.joinpath("washenv").rglob("*.py"), *ROOT.joinpath("agents").rglob("*.py"),
+                 *ROOT.joinpath("tests").rglob("*.py"), *ROOT.joinpath("benchmarks").rglob("*.py")]:
+        for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                     else [node.module or ""] if isinstance(node, ast.ImportFrom) and not node.level
+                     else [])
+            bad += [f"{path.relative_to(ROOT)}: {n}" for n in names if _in_package(n, "agents")]
     assert not bad, bad
 
 
@@ -150,7 +172,8 @@ def test_imports_only_point_down_the_layers():
 def test_the_checks_catch_a_cycle_and_an_upward_import():
     graph = {"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}
     assert _cycles(graph) == [["a", "b", "c"]]
-    assert _layer("washenv.io") < _layer("washenv.evaluation.harness") < _layer("agents.rule")
+    assert (_layer("washenv.io") < _layer("washenv.evaluation.harness")
+            < _layer("washenv_agents.rule"))
 
 
 @pytest.mark.parametrize("folder", [*PACKAGES, "tests"])

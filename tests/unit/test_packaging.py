@@ -49,11 +49,14 @@ def test_pyproject_lists_every_package():
     setuptools = PYPROJECT["tool"]["setuptools"]
     listed = set(setuptools["packages"])
     code = {".".join(p.parent.relative_to(ROOT).parts)
-            for top in ("washenv", "agents") for p in (ROOT / top).rglob("__init__.py")}
+            for p in (ROOT / "washenv").rglob("__init__.py")}
+    code |= {".".join(("washenv_agents",) + p.parent.relative_to(ROOT / "agents").parts)
+             for p in (ROOT / "agents").rglob("__init__.py")}
     config_dirs = {f"washenv.configs.{d.name}" for d in (ROOT / "configs").iterdir()
                    if d.is_dir() and d.name != "__pycache__"}
     assert code | config_dirs | {"washenv.configs", "washenv.models"} == listed
-    assert setuptools["package-dir"] == {"washenv.configs": "configs", "washenv.models": "models"}
+    assert setuptools["package-dir"] == {"washenv.configs": "configs", "washenv.models": "models",
+                                         "washenv_agents": "agents"}
 
 
 def test_the_wheel_holds_the_configs_and_models(tmp_path):
@@ -78,4 +81,5 @@ def test_the_wheel_holds_the_configs_and_models(tmp_path):
     missing += [f"washenv/models/{rel}" for rel in MODELS if f"washenv/models/{rel}" not in names]
     assert not missing
     assert {"washenv/configs/__init__.py", "washenv/models/__init__.py", "washenv/py.typed",
-            "washenv/envs/spin_cycle_v0.py", "agents/registry.py"} <= names
+            "washenv/envs/spin_cycle_v0.py", "washenv_agents/registry.py"} <= names
+    assert not any(n.startswith("agents/") for n in names)

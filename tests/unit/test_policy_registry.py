@@ -58,14 +58,15 @@ def test_the_installed_plugin_provides_the_agents_families():
     specs = registry.specs()
     for spec in ("uncontrolled", "fixed:K", "rule:calibrated", "schedule:tuned", "ppo:DIR"):
         assert spec in specs
-    assert type(make_policy("fixed:3")).__module__ == "agents.baselines"
+    assert type(make_policy("fixed:3")).__module__ == "washenv_agents.baselines"
 
 
 def test_importing_washenv_policy_imports_no_agents_module():
     import subprocess
 
     code = ("import sys, washenv.policy, washenv.evaluation.harness; "
-            "print(sorted(m for m in sys.modules if m == 'agents' or m.startswith('agents.')))")
+            "print(sorted(m for m in sys.modules\n"
+            "             if m.split('.')[0] in ('agents', 'washenv_agents')))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.strip()
     assert out == "[]"
