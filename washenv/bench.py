@@ -96,8 +96,7 @@ def _start_engine_clock(plant: Any) -> None:
     from washenv.plant.stepper import clock_gettime_address
 
     if plant.loop is not None:
-        plant.loop.engine_clock = clock_gettime_address()
-        plant.loop.engine_time_ns[0] = 0.0
+        plant.loop.time_engine(clock_gettime_address())
 
 
 def run_env(sim_seconds: float, *, time_steps: bool = False, step_loop: str = "compiled",
@@ -149,13 +148,13 @@ def _run_env(sim_seconds: float, time_steps: bool, env_id: str,
             if terminated or truncated:
                 episode += 1
                 if time_steps and plant.step_loop == "compiled":
-                    engine_ns += float(plant.loop.engine_time_ns[0])
+                    engine_ns += plant.loop.engine_time_ns
                 env.reset(seed=episode)
                 plant = env.unwrapped.plant
                 if time_steps:
                     _start_engine_clock(plant)
         if time_steps and plant.step_loop == "compiled":
-            engine_ns += float(plant.loop.engine_time_ns[0])
+            engine_ns += plant.loop.engine_time_ns
             step_time[0] = engine_ns * 1e-9
         result = {"physics_steps": physics_steps, "agent_steps": agent_steps, "wall_s": wall,
                   "dt": plant.dt, "step_loop": plant.step_loop,

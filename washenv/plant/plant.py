@@ -111,6 +111,12 @@ class Plant:
                                        self.total_mass * params.sim.gravity])
             self._out = kernel.new_output()
             self._bump = kernel.new_bump_state()
+            # The physics rows of the next host sample; the compiled loop writes the same
+            # arrays (stepper.LoopState).
+            rows = self._stop_rows
+            self._gyro_buf = np.zeros((rows, 3))
+            self._accel_buf = np.zeros((rows, 3))
+            self._drive_buf = np.zeros((rows, 2))  # per row: drum motor torque (N m), angle
             # The drive's torque sensor, read at the policy's period (attach_drive_sensor).
             self.drive: DriveSensor | None = None
             self.drive_samples: list[DriveSample] = []
@@ -193,10 +199,10 @@ class Plant:
             self.drive.reset(rng.spawn(1)[0])
             self.drive_samples = []
         first = self.imu.reset(rng)
-        n = self._stop_rows
-        self._gyro_buf = np.zeros((n, 3))
-        self._accel_buf = np.zeros((n, 3))
-        self._drive_buf = np.zeros((n, 2))  # per row: drum motor torque (N m), angle (rad)
+        for buf in (self._gyro_buf, self._accel_buf, self._drive_buf):
+            buf.fill(0.0)
+        if self.loop is not None:
+            self.loop.set_truth(self.truth.acc)
         self._buf_i = 0
         self.imu_samples: list[ImuSample] = [first]
         self.reference_samples: list[ImuSample] = [first]
@@ -239,8 +245,20 @@ class Plant:
     def _init_compiled(self) -> None:
         # CompiledLoop.open keeps any client but a DIRECT one (the GUI) on processed reads.
         stream = os.environ.get(STREAM_ENV, "1") != "0"
+        sim = self.params.sim
+        settings = np.zeros(stepper.N_SETTINGS)
+        settings[stepper.SET_DT] = self.dt
+        settings[stepper.SET_GRAVITY] = sim.gravity
+        settings[stepper.SET_MAX_SPEED2] = sim.max_body_speed ** 2
+        settings[stepper.SET_TORQUE] = self.params.drum.motor_torque_limit
+        settings[stepper.SET_LOCKED] = float(sim.suspension_locked)
+        settings[stepper.SET_CABINET_FIXED] = float(sim.cabinet_fixed)
         try:
-            self.loop = stepper.CompiledLoop.open(self.client, self.ids, self.profile, stream)
+            self.loop = stepper.CompiledLoop.open(
+                self.client, self.ids, self.profile, settings=settings,
+                constants=self.suspension.constants, geometry=self._geometry, out=self._out,
+                bump=self._bump, gyro=self._gyro_buf, accel=self._accel_buf,
+                drive=self._drive_buf, stream=stream)
         except capi.CApiUnavailable as exc:
             warnings.warn(f"the compiled step loop is unavailable ({exc}); using the "
                           "interpreted one", RuntimeWarning, stacklevel=3)
@@ -265,23 +283,17 @@ class Plant:
     def _advance_compiled(self, n: int) -> PlantState:
         sim = self.params.sim
         f_left, f_right, levels = self._force_schedule(n)
-        lp = self.loop
-        assert lp is not None
-        raw = lp.raw
+        assert self.loop is not None
+        state = self.loop.state
+        raw = state.raw
         raw[:] = [v for part in self._raw for v in part]
         gyro, accel = self._gyro_buf, self._accel_buf
         new_samples: list[ImuSample] = []
         new_reference: list[ImuSample] = []
         t, row, done = self.t, self._buf_i, 0
         while done < n:
-            k, code, t, row, speed2 = stepper.run_steps(
-                lp.fn, lp.handle, lp.ids, n - done, t, self.dt, sim.gravity,
-                sim.max_body_speed ** 2, self.params.drum.motor_torque_limit,
-                sim.suspension_locked, sim.cabinet_fixed, f_left[done:], f_right[done:],
-                lp.times, lp.rpms, self.suspension.constants, self._geometry, self._out,
-                self._bump, self.truth.acc, gyro, accel, self._drive_buf, row, raw,
-                lp.scratch, lp.pointers, lp.contact, lp.link, lp.engine_clock,
-                lp.engine_time_ns)
+            k, code, t, row, speed2 = stepper.run_steps(state, n - done, t, row,
+                                                        f_left[done:], f_right[done:])
             done += k
             self.levels = levels[min(done, len(levels)) - 1]
             if code == stepper.UNSTABLE:
@@ -391,9 +403,7 @@ class Plant:
         ``reset`` restores the plant's own profile)."""
         self.profile = profile
         if self.loop is not None:
-            bps = profile.breakpoints
-            self.loop.times = np.array([b[0] for b in bps])
-            self.loop.rpms = np.array([b[1] for b in bps])
+            self.loop.set_profile(profile)
 
     def set_masses(self, drum_mass: float, drum_inertia: tuple[float, float, float],
                    lump_masses: Sequence[float]) -> None:

@@ -22,8 +22,7 @@ The body state lives in one float64 array ``raw``: cabinet position (3), quatern
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from numba import carray, njit
@@ -39,8 +38,6 @@ if TYPE_CHECKING:
 RAW_CAB = 0
 RAW_TUB = 13
 N_RAW = 26
-# ids array: cabinet, tub, floor, the drum joint's velocity index (u index)
-ID_CAB, ID_TUB, ID_FLOOR, ID_DRUM_U = range(4)
 # Return codes of run_steps.
 DONE, IMU_SAMPLE, UNSTABLE, API_ERROR = range(4)
 N_SCRATCH = 32
@@ -189,52 +186,94 @@ def _now(clock, timespec):  # pragma: no cover - compiled
     return timespec[0] * 1e9 + timespec[1]
 
 
-@njit(cache=True)
-def run_steps(fn, h, ids, n, t, dt, gravity, max_speed2, torque, locked, cabinet_fixed,
-              f_left, f_right, times, rpms, constants, geometry, out, bump, acc, gyro,
-              accel, drive, row, raw, scratch, pointers, contact, link, clock,
-              timing):  # pragma: no cover - compiled
-    """Up to ``n`` physics steps from time ``t``; returns (steps done, code, t, row,
-    squared body speed). Step k takes the damper force limits f_left[k], f_right[k].
-    Row ``row`` of ``drive`` gets the step's drum motor torque and drum angle.
+#: LoopState.ints: the client's C handle, the bodies, the drum joint's velocity index
+#: (u index), and clock_gettime's address for the bench's engine timing (0: off).
+INT_HANDLE, INT_CAB, INT_TUB, INT_FLOOR, INT_DRUM_U, INT_CLOCK = range(6)
+N_INTS = 6
+#: LoopState.settings: the step, gravity, the instability limit on a body's squared
+#: speed, the drum motor's torque limit, and two switches (1.0: on).
+SET_DT, SET_GRAVITY, SET_MAX_SPEED2, SET_TORQUE, SET_LOCKED, SET_CABINET_FIXED = range(6)
+N_SETTINGS = 6
 
-    With ``clock`` the address of libc's clock_gettime (0: off), ``timing[0]``
-    accumulates the nanoseconds spent in Bullet's step command alone (for the bench).
+
+class LoopState(NamedTuple):
+    """Everything :func:`run_steps` reads and writes but the step's own inputs, as typed
+    arrays that one plant builds once per world and the loop updates in place. numba
+    passes the tuple as one argument; its fields are the loop's whole interface."""
+
+    fn: np.ndarray  # int64: capi.function_table()
+    ints: np.ndarray  # int64[N_INTS]: INT_* above
+    link: np.ndarray  # int64[3]: LINK_* above (capi.stream_layout; zeros: processed reads)
+    settings: np.ndarray  # float64[N_SETTINGS]: SET_* above
+    times: np.ndarray  # the spin profile's breakpoints (s, rpm)
+    rpms: np.ndarray
+    constants: np.ndarray  # the suspension's constants (kernel.suspension_kernel)
+    geometry: np.ndarray  # IMU and feet points, static weight (kernel.post_step_kernel)
+    out: np.ndarray  # the suspension kernel's output (forces, element states)
+    bump: np.ndarray  # the bump stop's contact state
+    truth: np.ndarray  # the episode's ground-truth accumulators (GroundTruth.acc)
+    gyro: np.ndarray  # (rows, 3): the IMU buffer's physics rows
+    accel: np.ndarray
+    drive: np.ndarray  # (rows, 2): each row's drum motor torque (N m) and angle (rad)
+    raw: np.ndarray  # float64[N_RAW]: both bodies' states, RAW_* above
+    scratch: np.ndarray  # float64[N_SCRATCH]: the wrench commands' vectors
+    pointers: np.ndarray  # int64[4]: answers' addresses, a timespec
+    contact: np.ndarray  # float64[7]: each foot's normal force, the floor's reaction
+    engine_ns: np.ndarray  # float64[1]: time in Bullet's step command (with INT_CLOCK)
+
+
+@njit(cache=True)
+def run_steps(s, n, t, row, f_left, f_right):  # pragma: no cover - compiled
+    """Up to ``n`` physics steps from time ``t`` on the world of LoopState ``s``; returns
+    (steps done, code, t, row, squared body speed). Step k takes the damper force limits
+    f_left[k], f_right[k]. Row ``row`` of the IMU and drive buffers gets the step's
+    physics; the loop stops when the buffers are full (IMU_SAMPLE).
+
+    With ``s.ints[INT_CLOCK]`` the address of libc's clock_gettime (0: off),
+    ``s.engine_ns[0]`` accumulates the nanoseconds spent in Bullet's step command alone
+    (for the bench).
     """
+    fn, ints, link, raw, pointers = s.fn, s.ints, s.link, s.raw, s.pointers
+    h, cab, tub, floor = ints[INT_HANDLE], ints[INT_CAB], ints[INT_TUB], ints[INT_FLOOR]
+    drum_u, clock = np.int32(ints[INT_DRUM_U]), ints[INT_CLOCK]
+    settings = s.settings
+    dt, gravity = settings[SET_DT], settings[SET_GRAVITY]
+    max_speed2, torque = settings[SET_MAX_SPEED2], settings[SET_TORQUE]
+    locked, cabinet_fixed = settings[SET_LOCKED] != 0.0, settings[SET_CABINET_FIXED] != 0.0
+    out, gyro, accel = s.out, s.gyro, s.accel
     block = gyro.shape[0]
-    cab, tub, floor, drum_u = ids[ID_CAB], ids[ID_TUB], ids[ID_FLOOR], ids[ID_DRUM_U]
     speed2 = 0.0
     for k in range(n):
-        suspension_kernel(constants, raw[0:3], raw[3:7], raw[7:10], raw[10:13], raw[13:16],
-                          raw[16:20], raw[20:23], raw[23:26], f_left[k], f_right[k], bump,
-                          out)
+        suspension_kernel(s.constants, raw[0:3], raw[3:7], raw[7:10], raw[10:13],
+                          raw[13:16], raw[16:20], raw[20:23], raw[23:26], f_left[k],
+                          f_right[k], s.bump, out)
         if not locked:  # a welded tub: its constraint carries every load (Plant._apply)
-            _apply(fn, h, tub, out[0:3], raw[13:16], out[3:6], scratch, link)
+            _apply(fn, h, tub, out[0:3], raw[13:16], out[3:6], s.scratch, link)
             if not cabinet_fixed:
-                _apply(fn, h, cab, out[6:9], raw[0:3], out[9:12], scratch, link)
-        target = _rad_s_at(times, rpms, t + dt)
-        u = np.int32(drum_u)
+                _apply(fn, h, cab, out[6:9], raw[0:3], out[9:12], s.scratch, link)
+        target = _rad_s_at(s.times, s.rpms, t + dt)
         cmd = call_i64(fn[capi.FN_JOINT_INIT], (h, np.int32(tub),
                                                 np.int32(capi.CONTROL_MODE_VELOCITY)))
-        call_i32(fn[capi.FN_JOINT_VELOCITY], (cmd, u, target))
-        call_i32(fn[capi.FN_JOINT_KD], (cmd, u, 1.0))
-        call_i32(fn[capi.FN_JOINT_MAX_FORCE], (cmd, u, torque))
+        call_i32(fn[capi.FN_JOINT_VELOCITY], (cmd, drum_u, target))
+        call_i32(fn[capi.FN_JOINT_KD], (cmd, drum_u, 1.0))
+        call_i32(fn[capi.FN_JOINT_MAX_FORCE], (cmd, drum_u, torque))
         _submit(fn, h, cmd, link)
         if clock != 0:
             start = _now(clock, pointers[2:4])
             _submit(fn, h, call_i64(fn[capi.FN_STEP_INIT], (h,)), link)
-            timing[0] += _now(clock, pointers[2:4]) - start
+            s.engine_ns[0] += _now(clock, pointers[2:4]) - start
         else:
             _submit(fn, h, call_i64(fn[capi.FN_STEP_INIT], (h,)), link)
         t += dt
         if not (_read_body(fn, h, cab, raw, RAW_CAB, pointers, link)
                 and _read_body(fn, h, tub, raw, RAW_TUB, pointers, link)):
             return k + 1, API_ERROR, t, row, speed2
-        _read_drive(link, pointers, drive, row)
-        if not _floor_contact(fn, h, cab, floor, raw, pointers, contact, link):
+        _read_drive(link, pointers, s.drive, row)
+        if not _floor_contact(fn, h, cab, floor, raw, pointers, s.contact, link):
             return k + 1, API_ERROR, t, row, speed2
-        speed2 = post_step_kernel(geometry, raw[0:3], raw[3:7], raw[7:10], raw[10:13],
-                                  raw[20:23], contact, out, acc, gyro, accel, row, dt, gravity)
+        speed2 = post_step_kernel(s.geometry, raw[0:3], raw[3:7], raw[7:10], raw[10:13],
+                                  raw[20:23], s.contact, out, s.truth, gyro, accel, row, dt,
+                                  gravity)
         if not speed2 < max_speed2:  # also catches NaN
             return k + 1, UNSTABLE, t, row, speed2
         row += 1
@@ -243,28 +282,26 @@ def run_steps(fn, h, ids, n, t, dt, gravity, max_speed2, torque, locked, cabinet
     return n, DONE, t, row, speed2
 
 
-@dataclass
-class CompiledLoop:
-    """What run_steps needs of one pybullet client besides the plant's own arrays."""
+def _breakpoints(profile: SpinProfile) -> tuple[np.ndarray, np.ndarray]:
+    bps = profile.breakpoints
+    return np.array([b[0] for b in bps]), np.array([b[1] for b in bps])
 
-    fn: np.ndarray  # capi.function_table()
-    handle: int  # the client's C handle
-    ids: np.ndarray  # ID_* above
-    times: np.ndarray  # the spin profile's breakpoints (s, rpm)
-    rpms: np.ndarray
-    link: np.ndarray  # LINK_* above
-    raw: np.ndarray = field(default_factory=lambda: np.zeros(N_RAW))
-    scratch: np.ndarray = field(default_factory=lambda: np.zeros(N_SCRATCH))
-    pointers: np.ndarray = field(default_factory=lambda: np.zeros(4, dtype=np.int64))
-    contact: np.ndarray = field(default_factory=lambda: np.zeros(7))
-    # The bench sets engine_clock to clock_gettime's address to time the engine step.
-    engine_clock: int = 0
-    engine_time_ns: np.ndarray = field(default_factory=lambda: np.zeros(1))
+
+class CompiledLoop:
+    """The compiled loop on one pybullet client: its LoopState, built once per world,
+    and what changes it (a new spin profile, an episode's accumulators)."""
+
+    def __init__(self, state: LoopState) -> None:
+        self.state = state
 
     @classmethod
-    def open(cls, client: int, ids: WorldIds, profile: SpinProfile,
+    def open(cls, client: int, ids: WorldIds, profile: SpinProfile, *, settings: np.ndarray,
+             constants: np.ndarray, geometry: np.ndarray, out: np.ndarray, bump: np.ndarray,
+             gyro: np.ndarray, accel: np.ndarray, drive: np.ndarray,
              stream: bool = True) -> CompiledLoop:
-        """The loop on ``client``'s world; capi.CApiUnavailable if it cannot be reached.
+        """The loop on ``client``'s world, with the plant's own arrays (kept by reference:
+        the loop and the plant see the same numbers, LoopState's fields say which is
+        which); capi.CApiUnavailable if the C API cannot be reached.
         ``stream=False`` keeps every state read on the C API's processed answers."""
         import pybullet as pb
 
@@ -277,15 +314,52 @@ class CompiledLoop:
         link = (capi.stream_layout(h, (ids.cabinet, ids.tub), fn) if stream
                 else np.zeros(3, dtype=np.int64))
         drum_u = pb.getJointInfo(ids.tub, ids.drum_joint, **kw)[4]
-        bps = profile.breakpoints
-        return cls(fn, h, np.array([ids.cabinet, ids.tub, ids.floor, drum_u], dtype=np.int64),
-                   np.array([b[0] for b in bps]), np.array([b[1] for b in bps]), link)
+        ints = np.array([h, ids.cabinet, ids.tub, ids.floor, drum_u, 0], dtype=np.int64)
+        times, rpms = _breakpoints(profile)
+        return cls(LoopState(
+            fn=fn, ints=ints, link=link, settings=np.asarray(settings, dtype=np.float64),
+            times=times, rpms=rpms, constants=constants, geometry=geometry, out=out,
+            bump=bump, truth=np.zeros(0), gyro=gyro, accel=accel, drive=drive,
+            raw=np.zeros(N_RAW),
+            scratch=np.zeros(N_SCRATCH), pointers=np.zeros(4, dtype=np.int64),
+            contact=np.zeros(7), engine_ns=np.zeros(1)))
+
+    def set_profile(self, profile: SpinProfile) -> None:
+        times, rpms = _breakpoints(profile)
+        self.state = self.state._replace(times=times, rpms=rpms)
+
+    def set_truth(self, truth: np.ndarray) -> None:
+        """The new episode's ground-truth accumulators (a fresh GroundTruth each reset,
+        so a finished episode's numbers stay as they were)."""
+        self.state = self.state._replace(truth=truth)
+
+    def time_engine(self, clock: int) -> None:
+        """Time Bullet's step command from now on (``clock``: clock_gettime's address,
+        0: off), from zero."""
+        self.state.ints[INT_CLOCK] = clock
+        self.state.engine_ns[0] = 0.0
+
+    @property
+    def engine_time_ns(self) -> float:
+        return float(self.state.engine_ns[0])
+
+    @property
+    def handle(self) -> int:
+        return int(self.state.ints[INT_HANDLE])
+
+    @property
+    def fn(self) -> np.ndarray:
+        return self.state.fn
+
+    @property
+    def link(self) -> np.ndarray:
+        return self.state.link
 
     @property
     def state_reads(self) -> str:
         """"stream": states read where the server wrote them; "processed": the C API's
         copies (no verified stream layout on this build, or ``stream=False``)."""
-        return "stream" if self.link[LINK_STREAM] != 0 else "processed"
+        return "stream" if self.state.link[LINK_STREAM] != 0 else "processed"
 
 
 def clock_gettime_address() -> int:
