@@ -51,7 +51,7 @@ def resonance_band_rpm(params: MachineParams, margin: float = 0.15) -> tuple[flo
     from washenv.loads import LoadSpec
     from washenv.plant import Plant
     from washenv.plant.linear import plant_modes
-    from washenv.profiles import SpinProfile
+    from washenv.spin_profiles import SpinProfile
 
     plant = Plant(params, LoadSpec(), SpinProfile.constant(0.0, 1.0))
     try:

@@ -17,10 +17,10 @@ from typing import Any
 def _train(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from washenv_agents.training.config import TrainConfig
     from washenv_agents.training.interruption import EXIT_WORKER_DIED, EnvWorkerDied, StopFlag
     from washenv_agents.training.run import run_dir, train
     from washenv_agents.training.sweep import train_sweep_on_ray
+    from washenv_agents.training.train_config import TrainConfig
 
     config = TrainConfig.from_yaml(args.config)
     seeds = args.seed or [0]

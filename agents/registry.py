@@ -7,7 +7,7 @@ from R1 to R2, ..., Ln above Rn; see :class:`washenv_agents.baselines.ScheduleLe
 
 Tuned baselines, chosen on the validation split by ``washenv tune --split validation
 --seed 0`` (:func:`washenv_agents.tune.tune_baselines`) and read from ``configs/baselines/``
-(:data:`washenv.tuned.BASELINES_DIR`); each keeps the alias as its ``name``:
+(:data:`washenv.baseline_files.BASELINES_DIR`); each keeps the alias as its ``name``:
 
 - ``rule:calibrated``: the Table 1 rule with ``bin_width`` from ``rule-calibrated.yaml``;
 - ``fixed:best``: the fixed level ``level`` from ``fixed-best.yaml``;
@@ -20,8 +20,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from washenv.baseline_files import TUNED, read_tuned, tuned_path
 from washenv.policy import Policy
-from washenv.tuned import TUNED, read_tuned, tuned_path
 from washenv_agents.baselines import FixedLevel, RandomLevel, ResonanceSwitch, ScheduleLevel
 from washenv_agents.rule import GradientRule
 
@@ -96,7 +96,7 @@ def _schedule(value: Any) -> ScheduleLevel:
 
 
 def _spin_baseline(spec: str, kind: str, arg: str) -> Policy:
-    from washenv_agents.spin import DEFAULT_DAMPERS, Firmware, FirmwareParams, SpinPlan
+    from washenv_agents.spin_baselines import DEFAULT_DAMPERS, Firmware, FirmwareParams, SpinPlan
 
     if spec == "full":
         return _named(SpinPlan(0, 1400.0), spec)

@@ -14,7 +14,7 @@ episodes: each load of the split ``EPISODES_PER_LOAD`` times (seeds ``seed + i``
 name says test is refused before a load is read.
 
 The **oracle** is not tuned here: it is the per-load best plan of the grid
-(washenv.evaluation.oracle) over a load's evaluation seeds, derived by the harness from
+(washenv.evaluation.run.oracle) over a load's evaluation seeds, derived by the harness from
 the plans' own episodes (``--policy oracle``), and never ranked.
 """
 
@@ -30,9 +30,9 @@ from typing import Any
 import numpy as np
 
 import washenv.loads as _loads
-from washenv.evaluation.oracle import ORACLE_CAPS
-from washenv.tuned import BASELINES_DIR, TUNED
-from washenv_agents.spin import FirmwareParams
+from washenv.baseline_files import BASELINES_DIR, TUNED
+from washenv.evaluation.run.oracle import ORACLE_CAPS
+from washenv_agents.spin_baselines import FirmwareParams
 from washenv_agents.tune import (
     _refuse_test_split,
     _truthy,
@@ -75,7 +75,7 @@ def _firmware_spec(p: FirmwareParams) -> str:
 def _evaluate(policies: Sequence[str], split: str, seed: int, workers: int,
               env_kwargs: dict[str, Any] | None = None) -> list[dict[str, Any]]:
     from washenv.evaluation.harness import evaluate
-    from washenv.evaluation.jobs import EvalConfig
+    from washenv.evaluation.run.jobs import EvalConfig
 
     ls = _loads.load_set(split)
     cfg = EvalConfig(policies=tuple(policies), loads=split, seed=seed, workers=workers,

@@ -30,8 +30,8 @@ import numpy as np
 import yaml
 
 import washenv.loads as _loads
+from washenv.baseline_files import BASELINES_DIR, TUNED
 from washenv.params import N_LEVELS
-from washenv.tuned import BASELINES_DIR, TUNED
 from washenv_agents.baselines import ScheduleLevel, parse_schedule
 
 EvaluateFn = Callable[[Sequence[str], str, int], list[dict[str, Any]]]
@@ -228,7 +228,7 @@ def _harness_evaluate(workers: int, env_kwargs: Mapping[str, Any],
 
     def run(policies: Sequence[str], split: str, seed: int) -> list[dict[str, Any]]:
         from washenv.evaluation.harness import evaluate
-        from washenv.evaluation.jobs import EvalConfig
+        from washenv.evaluation.run.jobs import EvalConfig
 
         nonlocal calls
         calls += 1
@@ -337,7 +337,7 @@ def calibrate_headline(split: str = "validation", seed: int = 0, workers: int = 
     import tempfile
 
     from washenv.evaluation.harness import evaluate
-    from washenv.evaluation.jobs import EvalConfig
+    from washenv.evaluation.run.jobs import EvalConfig
     from washenv.params import config_file, read_yaml_mapping
     from washenv.score import SCORE_DIR, write_calibration
 

@@ -35,7 +35,7 @@ import pybullet as pb  # noqa: E402
 
 from washenv.bench import rss_mb  # noqa: E402
 from washenv.evaluation.harness import evaluate  # noqa: E402
-from washenv.evaluation.jobs import EvalConfig  # noqa: E402
+from washenv.evaluation.run.jobs import EvalConfig  # noqa: E402
 
 ENV_KWARGS = {"profile": {"ramp": {"duration": 2.0}}}
 POLICIES = ("uncontrolled", "random")

@@ -8,8 +8,8 @@ import signal
 from pathlib import Path
 from typing import Any
 
-from washenv.evaluation.episode import run_episode
-from washenv.evaluation.jobs import Job
+from washenv.evaluation.run.episodes import run_episode
+from washenv.evaluation.run.jobs import Job
 
 
 class KillWorker:

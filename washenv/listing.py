@@ -61,8 +61,8 @@ def list_loads() -> str:
 
 def list_policies() -> str:
     """The policy spec grammar and the tuned aliases with their current choice."""
+    from washenv.baseline_files import TUNED, read_tuned, tuned_path
     from washenv.policy import registry
-    from washenv.tuned import TUNED, read_tuned, tuned_path
 
     grammar = {**registry.specs(), **CLI_SPECS}
     width = max(len(k) for k in grammar)

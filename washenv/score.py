@@ -11,12 +11,12 @@ Every reference is > 0, so no term can blow up or vanish by construction. The fl
 term is an RMS over every physics step of the episode and the others are totals, so a
 run that ends early does not look better by design: episodes run the whole profile,
 and one that ends in a catastrophe (the cabinet tips over) is charged at least the worst
-score seen on its load (``washenv.evaluation.summary``).
+score seen on its load (``washenv.evaluation.stats.summary``).
 
 For training, the env's ``headline`` reward telescopes: each control step earns
 S_{t-1} - S_t, S_t being this score of the episode so far with its floor RMS normalised
 over a whole episode's physics steps, so an episode's return is minus its score
-(``washenv.envs.spin_cycle.reward.StepReward``).
+(``washenv.envs.spin_cycle.stepping.StepReward``).
 """
 
 from __future__ import annotations

@@ -2,8 +2,8 @@
 
 ``episode_frames(job)`` runs the episode of an evaluation job (the same
 policy, load and seed, through the same
-:func:`~washenv.evaluation.rollout.run_policy_episode` as
-``washenv.evaluation.episode.run_episode``, so the same episode: rendering draws
+:func:`~washenv.evaluation.run.rollout_loop.run_policy_episode` as
+``washenv.evaluation.run.episodes.run_episode``, so the same episode: rendering draws
 visual-only shapes and never changes the simulation) and returns one frame at reset and
 one after every ``every`` control steps, with a caption each;
 ``write_episode_gif(frames, path, fps)`` writes them with matplotlib's PillowWriter
@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from washenv.evaluation.rollout import run_policy_episode
+from washenv.evaluation.run.rollout_loop import run_policy_episode
 from washenv.io import atomic_write_bytes
 
 #: Frames per second of a GIF by default: the env's ``metadata["render_fps"]``; with one

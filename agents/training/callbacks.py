@@ -20,10 +20,10 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList, Event
 
 from washenv.io import atomic_write_text, rows_to_csv
 from washenv_agents.training.checkpoint import save_checkpoint
-from washenv_agents.training.envs import make_env
 from washenv_agents.training.interruption import StopFlag
 from washenv_agents.training.records import export_model
 from washenv_agents.training.state import VALIDATION_COLUMNS, RunState
+from washenv_agents.training.train_envs import make_env
 from washenv_agents.training.validation import is_new_best, validation_row
 
 

@@ -17,7 +17,7 @@ def _read(path: Path) -> dict[str, np.ndarray]:
 
 def plot_curves(run: Path) -> Path:
     """Write ``run/curves.png`` from ``episodes.csv`` and ``validation.csv``."""
-    from washenv.evaluation.canvas import new_figure, save_figure
+    from washenv.evaluation.report.canvas import new_figure, save_figure
 
     run = Path(run)
     episodes, validation = _read(run / "episodes.csv"), _read(run / "validation.csv")

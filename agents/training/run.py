@@ -14,8 +14,6 @@ from typing import Any
 from washenv.io import atomic_write_text
 from washenv_agents.ppo.network import activation_class
 from washenv_agents.training.checkpoint import load_checkpoint, save_checkpoint
-from washenv_agents.training.config import TrainConfig, check_total_timesteps
-from washenv_agents.training.envs import make_env_fn
 from washenv_agents.training.interruption import (
     PIPE_ERRORS,
     WORKER_PIDS,
@@ -26,6 +24,8 @@ from washenv_agents.training.interruption import (
 )
 from washenv_agents.training.records import export_model, write_summary
 from washenv_agents.training.state import RunState
+from washenv_agents.training.train_config import TrainConfig, check_total_timesteps
+from washenv_agents.training.train_envs import make_env_fn
 
 
 def train(config: TrainConfig, seed: int, out: Path, *, resume: bool = False,

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 from washenv.io import read_float_csv
 
 if TYPE_CHECKING:
-    from washenv_agents.training.config import TrainConfig
+    from washenv_agents.training.train_config import TrainConfig
 
 EPISODE_LOG_COLUMNS = ("timesteps", "return", "length")
 VALIDATION_COLUMNS = ("timesteps", "return", "j_v_sum", "headline", "wall_s")

@@ -6,15 +6,15 @@ import os
 from pathlib import Path
 from typing import Any
 
-from washenv_agents.training.config import TrainConfig, check_total_timesteps
 from washenv_agents.training.run import run_dir, train
+from washenv_agents.training.train_config import TrainConfig, check_total_timesteps
 
 
 def train_sweep_on_ray(config: TrainConfig, seeds: list[int], base: Path, *,
                        ray_address: str | None, resume: bool = False,
                        total_timesteps: int | None = None) -> list[dict[str, Any]]:
     """One Ray task per seed, each with ``n_envs`` CPUs; returns the run summaries."""
-    from washenv.evaluation.execution import connect_ray
+    from washenv.evaluation.run.execution import connect_ray
 
     if total_timesteps is not None:  # refused here, not in every task
         check_total_timesteps(config, total_timesteps, "--timesteps")

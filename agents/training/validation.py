@@ -1,7 +1,7 @@
 """Validation of the policy being trained: the deterministic policy on the first
 ``validation_episodes`` loads of the validation split (fixed draws from the training
 distribution, never the test set), each episode run by washenv's one episode loop
-(:func:`washenv.evaluation.rollout.run_policy_episode`), and the rule that ranks the
+(:func:`washenv.evaluation.run.rollout_loop.run_policy_episode`), and the rule that ranks the
 validations for ``best/`` (``select_on``)."""
 
 from __future__ import annotations
@@ -11,12 +11,12 @@ from typing import Any
 
 import numpy as np
 
-from washenv.evaluation.rollout import run_policy_episode
+from washenv.evaluation.run.rollout_loop import run_policy_episode
 from washenv.loads import load_set
 from washenv.policy import PolicyContext
 from washenv_agents.ppo.residual import ResidualMap, ResidualSpec
-from washenv_agents.training.config import SELECTION
 from washenv_agents.training.state import RunState
+from washenv_agents.training.train_config import SELECTION
 
 VALIDATION_SEED = 10_000  # validation episode i runs with seed VALIDATION_SEED + i
 

@@ -21,8 +21,8 @@ pytest.importorskip("stable_baselines3")
 
 from washenv.params import MachineParams, load_yaml_text, read_yaml_mapping  # noqa: E402
 from washenv_agents.ppo import load_ppo_policy  # noqa: E402
-from washenv_agents.training.config import TrainConfig  # noqa: E402
 from washenv_agents.training.run import run_dir, train  # noqa: E402
+from washenv_agents.training.train_config import TrainConfig  # noqa: E402
 
 TINY = TINY_PPO
 

@@ -9,7 +9,7 @@ import pytest
 
 from washenv.cli import build_parser, env_kwargs, main, parse_env_pairs
 from washenv.evaluation.harness import evaluate
-from washenv.evaluation.jobs import CANONICAL, EvalConfig, make_plan, plan_jobs, policy_env
+from washenv.evaluation.run.jobs import CANONICAL, EvalConfig, make_plan, plan_jobs, policy_env
 
 SHORT = {"ramp": {"duration": 3.0}}
 RL = {"control_period": 0.1, "imu_period": 0.1, "history": 3, "window_rms": True}
@@ -205,7 +205,7 @@ def test_policies_of_different_timings_each_run_in_their_own_env(sb3_model, tmp_
                                          "source": "its model.json"}
     summary = json.loads((tmp_path / "mixed" / "summary.json").read_text())
     assert summary["groups"]["PPO-tiny-rl"]["policies"] == [spec]
-    from washenv.evaluation.report import render_report
+    from washenv.evaluation.report.document import render_report
 
     text = render_report(tmp_path / "mixed")
     assert "- loads run: heavy-1.0kg" in text

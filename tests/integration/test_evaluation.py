@@ -7,8 +7,8 @@ import json
 import pytest
 
 from washenv.evaluation.harness import evaluate
-from washenv.evaluation.jobs import EvalConfig, plan_jobs
-from washenv.evaluation.schema import read_episodes
+from washenv.evaluation.run.jobs import EvalConfig, plan_jobs
+from washenv.evaluation.run.schema import read_episodes
 from washenv.loads import load_set
 
 ENV = {"profile": {"ramp": {"duration": 1.8}}}

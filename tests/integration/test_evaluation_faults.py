@@ -17,10 +17,10 @@ from _faults import KillWorker
 from _support import ROOT
 
 from washenv.cli import main
-from washenv.evaluation.execution import EpisodeLost
 from washenv.evaluation.harness import evaluate
-from washenv.evaluation.jobs import EvalConfig
-from washenv.evaluation.schema import read_episodes
+from washenv.evaluation.run.execution import EpisodeLost
+from washenv.evaluation.run.jobs import EvalConfig
+from washenv.evaluation.run.schema import read_episodes
 
 WASHENV = str(Path(sys.executable).parent / "washenv")
 PROFILE = '{ramp: {duration: 3.0}}'

@@ -30,7 +30,7 @@ from hypothesis import strategies as st
 from washenv.envs.spin_cycle_v0 import SpinCycleEnv
 from washenv.loads import LoadSpec
 from washenv.params import MachineParams
-from washenv.profiles import SpinProfile
+from washenv.spin_profiles import SpinProfile
 
 CASES: Counter[str] = Counter()
 #: Not cases: what the valid-physics targets saw (strikes, unstable ends), for the report.
@@ -382,7 +382,7 @@ SPIN_FIELDS = {"drive": ("accel_rpm_s", "decel_rpm_s", "max_rpm", "plateau_rpm",
 @given(group=st.sampled_from(sorted(SPIN_FIELDS)), data=st.data(),
        value=st.one_of(st.floats(-1e4, 1e4), st.floats(allow_nan=True), ANY_VALUE))
 def test_any_spin_control_parameter_is_valid_or_names_the_field(group, data, value) -> None:
-    from washenv.envs.spin_control.config import resolve_config
+    from washenv.envs.spin_control.control_config import resolve_config
 
     CASES["spin parameters"] += 1
     key = data.draw(st.sampled_from(SPIN_FIELDS[group]))

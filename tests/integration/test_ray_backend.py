@@ -6,7 +6,7 @@ import pytest
 from _support import TINY_PPO
 
 from washenv.evaluation.harness import evaluate
-from washenv.evaluation.jobs import EvalConfig
+from washenv.evaluation.run.jobs import EvalConfig
 
 ray = pytest.importorskip("ray")
 
@@ -44,9 +44,9 @@ def test_unknown_backend_is_refused():
 def test_training_sweep_runs_seeds_as_ray_tasks(tmp_path, local_ray):
     pytest.importorskip("stable_baselines3")
 
-    from washenv_agents.training.config import TrainConfig
     from washenv_agents.training.run import run_dir, train
     from washenv_agents.training.sweep import train_sweep_on_ray
+    from washenv_agents.training.train_config import TrainConfig
 
     config = TrainConfig.from_yaml(TINY_PPO)
     summaries = train_sweep_on_ray(config, [1, 2], tmp_path / "ray", ray_address=None)

@@ -17,8 +17,8 @@ from washenv.policy import PolicyContext  # noqa: E402
 from washenv_agents.baselines import ScheduleLevel  # noqa: E402
 from washenv_agents.ppo import FORMAT, FORMAT_RESIDUAL, load_ppo_policy  # noqa: E402
 from washenv_agents.ppo.residual import ResidualMap, ResidualSpec, residual_actions  # noqa: E402
-from washenv_agents.training.config import TrainConfig  # noqa: E402
 from washenv_agents.training.run import train  # noqa: E402
+from washenv_agents.training.train_config import TrainConfig  # noqa: E402
 
 BASE = "schedule:4@250,11"
 RAMP = {"ramp": {"start_rpm": 200, "end_rpm": 400, "duration": 6.0}}  # crosses 250 rpm
@@ -98,7 +98,7 @@ def test_a_residual_run_exports_a_policy_that_acts_as_in_training(tmp_path: Path
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
-    from washenv_agents.training.envs import make_env_fn
+    from washenv_agents.training.train_envs import make_env_fn
 
     tiny = TrainConfig.from_yaml(TINY_PPO)
     config = TrainConfig(**{**tiny.__dict__, "residual": {"base": BASE, "span": 2}})

@@ -13,7 +13,7 @@ import pytest
 
 from washenv.bench import rss_mb
 from washenv.envs.spin_cycle_v0 import SpinCycleEnv
-from washenv.evaluation.schema import read_episodes
+from washenv.evaluation.run.schema import read_episodes
 from washenv.loads import LoadSpec, UnbalanceLump
 
 # One 0.1 s control step per episode: the soak is about resets, builds and closes.

@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 import washenv_agents.spin_tune as spin_tune
-from washenv.evaluation.oracle import ORACLE, oracle_grid, oracle_rows
+from washenv.evaluation.run.oracle import ORACLE, oracle_grid, oracle_rows
 
 
 @pytest.mark.parametrize("split", ["spin-test", "spin-test-id", "test"])

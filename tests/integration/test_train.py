@@ -17,10 +17,10 @@ from _support import TINY_PPO
 pytest.importorskip("stable_baselines3")
 
 from washenv.evaluation.harness import evaluate  # noqa: E402
-from washenv.evaluation.jobs import EvalConfig  # noqa: E402
+from washenv.evaluation.run.jobs import EvalConfig  # noqa: E402
 from washenv_agents.ppo import load_ppo_policy  # noqa: E402
-from washenv_agents.training.config import TrainConfig  # noqa: E402
 from washenv_agents.training.run import train  # noqa: E402
+from washenv_agents.training.train_config import TrainConfig  # noqa: E402
 
 TINY = TINY_PPO
 
@@ -53,7 +53,7 @@ def test_exported_policy_acts_like_the_trained_model(trained: Path):
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
-    from washenv_agents.training.envs import make_env_fn
+    from washenv_agents.training.train_envs import make_env_fn
 
     config = TrainConfig.from_yaml(TINY)
     model = PPO.load(str(trained / "checkpoint.zip"), device="cpu")
@@ -164,7 +164,7 @@ def test_run_json_records_the_steps_actually_trained(tmp_path: Path):
 
 
 def test_training_envs_have_no_time_limit_shorter_than_their_episodes():
-    from washenv_agents.training.envs import make_env
+    from washenv_agents.training.train_envs import make_env
 
     env = make_env({"config": "rl"})  # 600 steps: above SpinCycle-v0's registered 100
     assert env.spec.max_episode_steps is None

@@ -21,9 +21,9 @@ from _support import TINY_PPO
 
 pytest.importorskip("stable_baselines3")
 
-from washenv_agents.training.config import TrainConfig  # noqa: E402
 from washenv_agents.training.interruption import EXIT_WORKER_DIED, WORKER_PIDS  # noqa: E402
 from washenv_agents.training.run import train  # noqa: E402
+from washenv_agents.training.train_config import TrainConfig  # noqa: E402
 
 TINY = TINY_PPO
 TOTAL = 128  # 2 rollouts of 32 steps x 2 envs: killed in the second

@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 import washenv.loads
-from washenv import tuned
+from washenv import baseline_files as tuned
 from washenv_agents import tune
 from washenv_agents.baselines import ScheduleLevel
 from washenv_agents.registry import make_policy

@@ -11,7 +11,7 @@ import pytest
 
 from washenv.cli import main
 from washenv.evaluation.harness import evaluate
-from washenv.evaluation.jobs import EvalConfig
+from washenv.evaluation.run.jobs import EvalConfig
 
 SHORT = ["--profile-duration", "3"]
 
@@ -71,7 +71,7 @@ def test_a_failed_run_never_blocks_its_own_rerun(tmp_path):
 def test_rollout_reproduces_evaluates_episode_and_finds_a_load_in_any_set(tmp_path):
     from washenv.cli import build_parser
     from washenv.cli.rollout import rollout_job
-    from washenv.evaluation.episode import run_episode
+    from washenv.evaluation.run.episodes import run_episode
 
     rows = evaluate(EvalConfig(policies=("rule",), loads="test-id",
                                load_names=("test-id-04",),

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from washenv.evaluation.jobs import Job
+from washenv.evaluation.run.jobs import Job
 from washenv.loads import LoadSpec
 from washenv.video import episode_frames, write_episode_gif
 

@@ -13,7 +13,7 @@ from washenv.params import MachineParams
 from washenv.plant import Plant, kernel
 from washenv.plant.energy import mechanical_energy
 from washenv.plant.suspension import BodyState
-from washenv.profiles import SpinProfile
+from washenv.spin_profiles import SpinProfile
 
 # A free tub: no gravity, no springs worth the name, no gasket, dampers released, the
 # cabinet welded to the world and a negligible lump, so that only the bump stop acts.

@@ -12,7 +12,7 @@ import pytest
 from washenv.loads import LoadSpec, UnbalanceLump
 from washenv.params import MachineParams
 from washenv.plant import Plant
-from washenv.profiles import SpinProfile
+from washenv.spin_profiles import SpinProfile
 
 LUMP = UnbalanceLump(mass=0.9, radius=0.21)
 PLATEAU = SpinProfile.constant(93.0, 30.0)

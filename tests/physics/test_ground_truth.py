@@ -10,13 +10,13 @@ import pytest
 from _support import make_env
 
 import washenv  # noqa: F401  (registers the env)
-from washenv.evaluation.summary import charge_catastrophes
+from washenv.evaluation.stats.summary import charge_catastrophes
 from washenv.loads import LoadSpec, UnbalanceLump, load_set
 from washenv.params import MachineParams
 from washenv.plant import Plant, kernel
 from washenv.plant.suspension import BodyState
 from washenv.plant.truth import GroundTruth
-from washenv.profiles import SpinProfile
+from washenv.spin_profiles import SpinProfile
 
 DT = 1e-3
 N = 1000  # one second: five whole periods at 5 Hz

@@ -12,7 +12,7 @@ from washenv.params import MachineParams
 from washenv.plant import Plant, kernel
 from washenv.plant.kinematics import cross
 from washenv.plant.suspension import BodyState, Suspension
-from washenv.profiles import SpinProfile
+from washenv.spin_profiles import SpinProfile
 
 
 @pytest.fixture(scope="module")

@@ -14,13 +14,13 @@ from washenv.params import ActuatorParams, MachineParams
 from washenv.plant import Plant, PlantUnstable
 from washenv.plant.actuator import StepMotor
 from washenv.plant.dampers import DamperBank
-from washenv.profiles import SpinProfile
+from washenv.spin_profiles import SpinProfile
 
 TRAJECTORY_SCRIPT = """
 import sys, numpy as np
 from washenv.params import MachineParams
 from washenv.loads import LoadSpec
-from washenv.profiles import SpinProfile
+from washenv.spin_profiles import SpinProfile
 from washenv.plant import Plant
 plant = Plant(MachineParams.from_preset(), LoadSpec(), SpinProfile.ramp(duration=10.0))
 plant.reset(np.random.default_rng(int(sys.argv[1])))

@@ -21,7 +21,7 @@ from washenv.plant.quasistatic import (
     tip_over_omega,
     translational_slip_omega,
 )
-from washenv.profiles import SpinProfile
+from washenv.spin_profiles import SpinProfile
 
 RPM = 30.0 / math.pi
 SLIP_THRESHOLD = 2e-4  # m of sliding at any foot: onset detected

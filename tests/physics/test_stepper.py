@@ -13,7 +13,7 @@ from washenv.loads import LoadSpec, UnbalanceLump, load_set
 from washenv.params import MachineParams
 from washenv.plant import Plant, PlantUnstable, capi
 from washenv.plant.plant import STEP_LOOP_ENV, STREAM_ENV, resolve_step_loop
-from washenv.profiles import SpinProfile
+from washenv.spin_profiles import SpinProfile
 
 TEST_LOADS = {ld.name: ld for ld in load_set("test").loads}
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from washenv.evaluation.adaptation_figure import (
+from washenv.evaluation.report.decision_figures import (
     adaptation_figure,
     spread_loads,
     unbalance_kgm,
@@ -45,7 +45,7 @@ def test_the_figure_has_a_panel_per_group_and_skips_without_one(tmp_path):
 
 
 def test_a_group_is_drawn_by_its_lowest_training_seed():
-    from washenv.evaluation.adaptation_figure import _first_seeds
+    from washenv.evaluation.report.decision_figures import _first_seeds
 
     traces = [{"policy": f"ppo:m/x-seed{k}", "load": "a"} for k in (10, 2, 3)]
     group_of = {t["policy"]: "PPO-x" for t in traces}

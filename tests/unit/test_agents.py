@@ -7,7 +7,7 @@ import pytest
 import yaml
 from _support import ROOT
 
-from washenv import tuned
+from washenv import baseline_files as tuned
 from washenv.envs.spin_cycle_v0 import SIGNAL_SCALES
 from washenv.params import MachineParams
 from washenv.plant.linear import plant_modes
@@ -66,7 +66,7 @@ def test_resonance_band_comes_from_the_plants_modes():
     lo, hi = resonance_band_rpm(params, 0.0)
     from washenv.loads import LoadSpec
     from washenv.plant import Plant
-    from washenv.profiles import SpinProfile
+    from washenv.spin_profiles import SpinProfile
 
     plant = Plant(params, LoadSpec(), SpinProfile.constant(0.0, 1.0))
     f = plant_modes(plant).frequencies_hz
@@ -294,7 +294,7 @@ def test_the_pipeline_points_down_from_training_to_ppo():
     assert not {d for deps in _agents_imports("ppo").values() for d in deps
                 if d.startswith("washenv_agents.training")}
     training = _agents_imports("training")
-    assert "washenv_agents.ppo.network" in training["washenv_agents.training.config"]
+    assert "washenv_agents.ppo.network" in training["washenv_agents.training.train_config"]
 
 
 def test_register_commands_adds_train_ship_and_tune():

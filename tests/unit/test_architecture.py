@@ -27,13 +27,18 @@ COPY_LINES = 6
 #: package __init__ only registers string entry points, so it sits at the bottom.
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("washenv", "washenv.io", "washenv.rng", "washenv.params"),
-    ("washenv.loads", "washenv.profiles", "washenv.metrics", "washenv.score",
-     "washenv.tuned", "washenv.rewards", "washenv.spin"),
+    ("washenv.loads", "washenv.spin_profiles", "washenv.metrics", "washenv.score",
+     "washenv.baseline_files", "washenv.rewards", "washenv.spin"),
     ("washenv.plant", "washenv.sensors"),
     ("washenv.envs",),
     ("washenv.policy",),
-    ("washenv.evaluation", "washenv.video", "washenv.listing", "washenv.bench",
+    # The evaluation reads bottom-up: running episodes, their statistics, the report,
+    # then the harness and pipeline that chain them.
+    ("washenv.evaluation.run", "washenv.video", "washenv.listing", "washenv.bench",
      "washenv.bench_report"),
+    ("washenv.evaluation.stats",),
+    ("washenv.evaluation.report",),
+    ("washenv.evaluation",),
     ("washenv.cli",),
     ("washenv_agents",),
 )
@@ -228,3 +233,26 @@ def test_no_block_of_six_code_lines_is_copied_between_files():
                 if first.split(":")[0] != rel:
                     copies.add(f"{first} == {where}")
     assert not copies, sorted(copies)
+
+
+def test_every_module_basename_is_unique():
+    """One name, one module: a traceback or a grep for ``episode.py`` finds one file."""
+    seen: dict[str, list[str]] = {}
+    for name, path in _sources().items():
+        if path.name != "__init__.py":
+            seen.setdefault(path.name, []).append(name)
+    assert {b: m for b, m in seen.items() if len(m) > 1} == {}
+
+
+@pytest.mark.parametrize("module", ["washenv.envs.spin_cycle.cycle_config",
+                                    "washenv.envs.spin_control.control_config"])
+def test_the_env_configs_import_neither_pybullet_nor_numba(module: str):
+    """The command line reads the envs' defaults from these modules at start-up."""
+    import subprocess
+    import sys
+
+    code = (f"import sys, {module}; "
+            "print([m for m in ('pybullet', 'numba', 'torch') if m in sys.modules])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.strip()
+    assert out == "[]"

@@ -47,8 +47,8 @@ def test_evaluate_runs_an_episode_that_walks_away_to_the_end():
     330 rpm); evaluation runs the whole ramp and keeps measuring the sliding, while the
     training-style termination ends the same episode early."""
     from washenv.cli import env_kwargs
-    from washenv.evaluation.episode import run_episode
-    from washenv.evaluation.jobs import Job
+    from washenv.evaluation.run.episodes import run_episode
+    from washenv.evaluation.run.jobs import Job
     from washenv.loads import load_set
 
     load = next(ld for ld in load_set("test").loads if ld.name == "heavy-front-1.2kg")

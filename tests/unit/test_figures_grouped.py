@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from washenv.evaluation import canvas, figures
-from washenv.evaluation.schema import EPISODE_COLUMNS, slug
+from washenv.evaluation.report import canvas, figures
+from washenv.evaluation.run.schema import EPISODE_COLUMNS, slug
 
 LOAD = "heavy-1.0kg"
 BASELINES = ("uncontrolled", "rule", "schedule:tuned")

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from washenv.evaluation.schema import METRIC_COLUMNS
-from washenv.evaluation.summary import build_summary
-from washenv.evaluation.tables import format_results_table
+from washenv.evaluation.report.tables import format_results_table
+from washenv.evaluation.run.schema import METRIC_COLUMNS
+from washenv.evaluation.stats.summary import build_summary
 from washenv.metrics import SIGNALS
 
 
@@ -104,6 +104,6 @@ def test_one_seed_is_reported_without_an_interval(tmp_path):
     stat = summary["groups"]["PPO-j_v"]["metrics"]["headline"]
     assert stat["mean"] == pytest.approx(1.5) and stat["ci_low"] is None
     assert summary["policies"]["rule"]["headline"]["ci_low"] is None  # one episode
-    from washenv.evaluation.markdown import format_ci
+    from washenv.evaluation.report.markdown import format_ci
 
     assert format_ci(stat) == "1.50"  # not "1.50 [1.50, 1.50]"

@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from washenv.evaluation.leaderboard import render
+from washenv.evaluation.report.leaderboard import render
 
 ROOT = Path(__file__).resolve().parents[2]
 

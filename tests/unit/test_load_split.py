@@ -168,7 +168,7 @@ def _ppo_configs() -> list[Path]:
 def test_every_ppo_config_trains_and_validates_inside_the_training_support(path):
     """What a shipped model was trained and selected on stays inside train.yaml's support,
     so the test set is unseen by every config, not only by those that train on train.yaml."""
-    from washenv_agents.training.config import TrainConfig
+    from washenv_agents.training.train_config import TrainConfig
 
     cfg = TrainConfig.from_yaml(path)
     training = load_set(cfg.env.get("load", "train"))

@@ -6,7 +6,7 @@ import pytest
 
 from washenv.loads import LoadSpec, UnbalanceLump
 from washenv.params import TABLE1_LEFT_N, TABLE1_RIGHT_N, MachineParams
-from washenv.profiles import SpinProfile
+from washenv.spin_profiles import SpinProfile
 
 
 def test_table1_levels_are_the_printed_table():

@@ -11,12 +11,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from washenv.evaluation.figures import write_figures
-from washenv.evaluation.markdown import format_ci
-from washenv.evaluation.report import write_report
-from washenv.evaluation.tables import format_table
-from washenv.evaluation.trace_figures import plot_trace
-from washenv.evaluation.traces import load_trace
+from washenv.evaluation.report.document import write_report
+from washenv.evaluation.report.figures import write_figures
+from washenv.evaluation.report.markdown import format_ci
+from washenv.evaluation.report.tables import format_table
+from washenv.evaluation.report.trace_figures import load_trace, plot_trace
 from washenv.metrics import PAPER_TABLE3, PAPER_TABLE4, SIGNALS
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -263,6 +262,6 @@ def test_load_trace_and_plot_trace(figdir, tmp_path):
 
 
 def test_imports_stay_light():
-    code = ("import sys, washenv.evaluation.report, washenv.evaluation.figures; "
+    code = ("import sys, washenv.evaluation.report.document, washenv.evaluation.report.figures; "
             "sys.exit(1 if 'matplotlib' in sys.modules else 0)")
     assert subprocess.run([sys.executable, "-c", code], timeout=60).returncode == 0

@@ -11,17 +11,18 @@ import numpy as np
 import pytest
 from scipy import stats as scipy_stats
 
-from washenv.evaluation import stats
-from washenv.evaluation.schema import METRIC_COLUMNS
-from washenv.evaluation.summary import build_summary
+from washenv.evaluation.run.schema import METRIC_COLUMNS
+from washenv.evaluation.stats import estimators as stats
+from washenv.evaluation.stats.summary import build_summary
 from washenv.metrics import SIGNALS
 
 LOADS = ("a", "b", "c", "d")
 
 
 def test_import_washenv_imports_neither_rliable_nor_torch():
-    code = ("import sys, washenv, washenv.cli, washenv.evaluation.summary, "
-            "washenv.evaluation.stats, washenv.evaluation.figures, washenv.evaluation.report; "
+    code = ("import sys, washenv, washenv.cli, washenv.evaluation.stats.summary, "
+            "washenv.evaluation.stats.estimators, washenv.evaluation.report.figures, "
+            "washenv.evaluation.report.document; "
             "bad = [m for m in ('rliable', 'torch', 'arch', 'pandas') if m in sys.modules]; "
             "print(bad); sys.exit(1 if bad else 0)")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
@@ -120,9 +121,9 @@ def test_summary_holds_rliable_aggregates(tmp_path):
 
 
 def test_report_groups_seeds_and_writes_per_seed_detail_and_rliable_figures(tmp_path):
-    from washenv.evaluation.aggregate_figures import write_aggregate_figures
-    from washenv.evaluation.report import write_report
-    from washenv.evaluation.tables import format_table
+    from washenv.evaluation.report.document import write_report
+    from washenv.evaluation.report.figures import write_aggregate_figures
+    from washenv.evaluation.report.tables import format_table
 
     summary = build_summary(_rows(tmp_path, n_seeds=4), {"loads": "test"})
     out = tmp_path / "run"

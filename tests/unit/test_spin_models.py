@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from washenv.envs.spin_control.config import DrumDrive
+from washenv.envs.spin_control.control_config import DrumDrive
 from washenv.envs.spin_control.drum import DOWN, RUN, TUMBLE, UP, DrumCommand
 from washenv.loads.wet import WetLoad, WetLump
 from washenv.spin import ExtractionParams, Laundry, RedistributionParams, equilibrium_rmc, g_level
@@ -125,7 +125,7 @@ def test_the_drum_command_ramps_and_runs_a_redistribution_by_itself():
     ("water", {"tau_s": -1.0}), ("redistribution", {"sigma": -0.1}),
     ("budget_s", 1.0), ("budget_s", 90.1), ("drive", {"colour": 1.0})])
 def test_bad_parameters_name_the_field(field, value):
-    from washenv.envs.spin_control.config import resolve_config
+    from washenv.envs.spin_control.control_config import resolve_config
 
     key = next(iter(value)) if isinstance(value, dict) else field
     with pytest.raises(ValueError, match=key):

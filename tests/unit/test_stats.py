@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from washenv import metrics
-from washenv.evaluation import stats
-from washenv.evaluation.stats import bootstrap_ci, improvement_percent, iqm, summarize
+from washenv.evaluation.stats import estimators as stats
+from washenv.evaluation.stats.estimators import bootstrap_ci, improvement_percent, iqm, summarize
 
 
 def test_iqm_of_known_arrays():

@@ -78,7 +78,7 @@ def policy_env_bindings(args: argparse.Namespace) -> dict[str, str]:
 
 
 def add_env_args(p: argparse.ArgumentParser) -> None:
-    from washenv.envs.spin_cycle.config import SpinCycleConfig
+    from washenv.envs.spin_cycle.cycle_config import SpinCycleConfig
 
     ramp = SpinCycleConfig().profile
     p.add_argument("--env-config", default=None, metavar="NAME|PATH",

@@ -25,9 +25,9 @@ def evaluate_command(args: argparse.Namespace) -> int:
 
     from tqdm import tqdm
 
-    from washenv.evaluation.jobs import EvalConfig
-    from washenv.evaluation.oracle import oracle_grid
     from washenv.evaluation.pipeline import run_evaluation
+    from washenv.evaluation.run.jobs import EvalConfig
+    from washenv.evaluation.run.oracle import oracle_grid
     from washenv.loads import load_set
 
     wet = load_set(args.loads).wet
@@ -101,7 +101,7 @@ def evaluate_command(args: argparse.Namespace) -> int:
 
 def print_outputs(outputs: Outputs) -> None:
     """The tables of a finished run on the console, and where its report is."""
-    from washenv.evaluation.tables import (
+    from washenv.evaluation.report.tables import (
         format_headline_table,
         format_probability_table,
         format_results_table,

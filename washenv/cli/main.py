@@ -142,7 +142,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"washenv: error: {exc}", file=sys.stderr)
         return 2
     except RuntimeError as exc:
-        from washenv.evaluation.execution import EpisodeLost
+        from washenv.evaluation.run.execution import EpisodeLost
 
         if not isinstance(exc, EpisodeLost):
             raise

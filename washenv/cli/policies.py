@@ -53,7 +53,7 @@ def expand_policies(specs: Sequence[str], models: str | Path = MODELS_DIR,
     out: list[str] = []
     for spec in specs:
         if spec == "oracle":  # the plans it picks from (SpinControl's on wet loads)
-            from washenv.evaluation.oracle import oracle_grid
+            from washenv.evaluation.run.oracle import oracle_grid
 
             out += oracle_grid(wet)
         elif spec == "shipped":

@@ -78,7 +78,7 @@ def rollout_job(args: argparse.Namespace) -> Any:
     """The job of this rollout: the evaluation's job of the same policy, load and base
     seed (``evaluate --seed S`` gives load i of a set the seed S + i), so the episode is
     the same, bit for bit."""
-    from washenv.evaluation.jobs import EvalConfig, Job, make_plan, policy_env
+    from washenv.evaluation.run.jobs import EvalConfig, Job, make_plan, policy_env
     from washenv.loads import LoadSpec
     from washenv.policy import make_policy
 
@@ -100,8 +100,8 @@ def rollout_job(args: argparse.Namespace) -> Any:
 def rollout_command(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from washenv.evaluation.episode import run_episode
-    from washenv.evaluation.schema import trace_stem
+    from washenv.evaluation.run.episodes import run_episode
+    from washenv.evaluation.run.schema import trace_stem
     from washenv.io import atomic_write_npz
 
     job = rollout_job(args)
@@ -113,7 +113,7 @@ def rollout_command(args: argparse.Namespace) -> int:
               *(c for c in row if c.startswith("J_v_"))):
         print(f"  {k:22s} {row[k]}")
     if args.plot and trace is not None:
-        from washenv.evaluation.trace_figures import plot_trace
+        from washenv.evaluation.report.trace_figures import plot_trace
 
         out = Path(args.out)
         npz = out / f"{trace_stem(args.policy, row['load'], args.seed)}.npz"

@@ -16,7 +16,7 @@ def spin_command(args: argparse.Namespace) -> int:
     from washenv.loads import LoadSpec
     from washenv.params import MachineParams
     from washenv.plant import Plant
-    from washenv.profiles import SpinProfile
+    from washenv.spin_profiles import SpinProfile
 
     params = MachineParams.from_preset(args.preset)
     profile = SpinProfile.ramp(args.start_rpm, args.end_rpm, args.duration)
@@ -84,7 +84,7 @@ def bench_command(args: argparse.Namespace) -> int:
 def leaderboard_command(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from washenv.evaluation.leaderboard import write
+    from washenv.evaluation.report.leaderboard import write
 
     print(f"wrote {write(Path(args.results), Path(args.out))}")
     return 0

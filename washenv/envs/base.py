@@ -9,7 +9,7 @@ import gymnasium as gym
 import numpy as np
 
 from washenv.envs.spin_cycle.render import rgb_frame
-from washenv.envs.spin_cycle.wrappers import EpisodeLengthAware
+from washenv.envs.time_limit import EpisodeLengthAware
 
 
 class PlantEnv(gym.Env, EpisodeLengthAware):

@@ -14,23 +14,25 @@ import numpy as np
 from gymnasium import spaces
 
 from washenv.envs.base import PlantEnv
-from washenv.envs.spin_control.config import DRUM_COMMANDS, SpinControlConfig, resolve_config
+from washenv.envs.spin_control.control_config import (
+    DRUM_COMMANDS,
+    SpinControlConfig,
+    resolve_config,
+)
 from washenv.envs.spin_control.drum import RUN, DrumCommand
 from washenv.envs.spin_control.observation import SpinObservation
-from washenv.envs.spin_cycle.episode import SUMMARY_KEY, TIPPED, Episode
-from washenv.envs.spin_cycle.info import StepFloorForce, step_info, vibration_j_g
-from washenv.envs.spin_cycle.simulation import simulate
-from washenv.envs.spin_cycle.walking import WalkingIndex
-from washenv.envs.spin_cycle.wrappers import check_time_limit
+from washenv.envs.spin_cycle.signals import SUMMARY_KEY, StepFloorForce, step_info, vibration_j_g
+from washenv.envs.spin_cycle.stepping import TIPPED, Episode, WalkingIndex, simulate
+from washenv.envs.time_limit import check_time_limit
 from washenv.loads import LoadSet, load_set
 from washenv.loads.wet import WetLoad
 from washenv.params import N_LEVELS, MachineParams
 from washenv.plant import Plant, PlantUnstable, kernel
 from washenv.plant.plant import resolve_step_loop
 from washenv.plant.world import drum_mass_properties
-from washenv.profiles import SpinProfile
 from washenv.score import SpinScore
 from washenv.spin import Laundry, g_level
+from washenv.spin_profiles import SpinProfile
 
 __all__ = ["DRUM_COMMANDS", "SpinControlConfig", "SpinControlEnv"]
 

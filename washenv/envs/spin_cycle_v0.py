@@ -14,38 +14,43 @@ from typing import Any
 import numpy as np
 
 from washenv.envs.base import PlantEnv
-from washenv.envs.spin_cycle.action import action_space, validate_action
-from washenv.envs.spin_cycle.arguments import from_arguments
-from washenv.envs.spin_cycle.config import (
+from washenv.envs.spin_cycle.cycle_config import (
     ENV_CONFIG_DIR,
     TERMINATIONS,
     SpinCycleConfig,
+    action_space,
+    draw_load,
     env_config_path,
+    from_arguments,
     load_env_config,
+    validate_action,
 )
-from washenv.envs.spin_cycle.episode import SUMMARY_KEY, TIPPED, Episode, termination_reasons
-from washenv.envs.spin_cycle.info import (
-    StepFloorForce,
-    reset_info,
-    step_info,
-    unstable_info,
-    vibration_j_g,
-)
-from washenv.envs.spin_cycle.load_source import draw_load
-from washenv.envs.spin_cycle.observation import (
+from washenv.envs.spin_cycle.render import CAMERA, FRAME_SIZE, wants_gui
+from washenv.envs.spin_cycle.signals import (
     ACCEL_RMS_SCALE,
     ACCEL_SCALE,
     OBS_CLIP,
     RATE_RMS_SCALE,
     RATE_SCALE,
     SIGNAL_SCALES,
+    SUMMARY_KEY,
     Observation,
+    StepFloorForce,
+    reset_info,
+    step_info,
+    unstable_info,
+    vibration_j_g,
 )
-from washenv.envs.spin_cycle.render import CAMERA, FRAME_SIZE, wants_gui
-from washenv.envs.spin_cycle.reward import PAPER_UNITS, StepReward
-from washenv.envs.spin_cycle.simulation import simulate
-from washenv.envs.spin_cycle.walking import WalkingIndex
-from washenv.envs.spin_cycle.wrappers import (
+from washenv.envs.spin_cycle.stepping import (
+    PAPER_UNITS,
+    TIPPED,
+    Episode,
+    StepReward,
+    WalkingIndex,
+    simulate,
+    termination_reasons,
+)
+from washenv.envs.time_limit import (
     EpisodeLengthCheck,
     check_time_limit,
 )

@@ -1,7 +1,7 @@
 """The evaluation harness: every policy on the same loads and seeds, the same metrics.
 
-:func:`evaluate` plans the jobs (:mod:`~washenv.evaluation.jobs`), runs those not yet in
-``OUT/episodes.csv`` (:mod:`~washenv.evaluation.execution`), writes each finished episode
+:func:`evaluate` plans the jobs (:mod:`~washenv.evaluation.run.jobs`), runs those not yet in
+``OUT/episodes.csv`` (:mod:`~washenv.evaluation.run.execution`), writes each finished episode
 at once (atomically: a temp file then ``os.replace``), so an interrupted run keeps what
 it finished and ``resume`` skips it, and finally writes ``summary.json``. The figures and
 report.md follow from those files (:mod:`~washenv.evaluation.pipeline`).
@@ -9,20 +9,20 @@ report.md follow from those files (:mod:`~washenv.evaluation.pipeline`).
 Faults, each tested by creating it for real (tests/integration/test_evaluation_faults.py):
 
 - **A worker dies**: its episode is rerun within ``EvalConfig.max_retries``
-  (:mod:`~washenv.evaluation.execution`). A job's seed fixes its episode, so episodes.csv
+  (:mod:`~washenv.evaluation.run.execution`). A job's seed fixes its episode, so episodes.csv
   is the same as an undisturbed run's except ``wall_s``; summary.json's ``retries``
   records each retried episode. An episode that exhausts the budget makes the run fail
   (``EpisodeLost``) after every other episode finished and was written; ``resume`` runs
   it again.
 - **Two runs into one directory**: the second refuses at once, naming the holder's pid
-  (:func:`~washenv.evaluation.outdir.output_lock`).
+  (:func:`~washenv.evaluation.run.outdir.output_lock`).
 - **A full disk or a read-only directory**: the write raises OSError naming the file and
   the errno text (:func:`washenv.io.atomic_write_bytes`), no temp file is left, and the
   files already written stay as they were.
 - **A corrupt episodes.csv or summary.json** (truncated, wrong header, not JSON):
   ``resume`` refuses with a ValueError naming the file, the line and what is wrong, and
-  writes nothing (:func:`~washenv.evaluation.schema.read_episodes`,
-  :func:`~washenv.evaluation.outdir.check_summary_file`).
+  writes nothing (:func:`~washenv.evaluation.run.schema.read_episodes`,
+  :func:`~washenv.evaluation.run.outdir.check_summary_file`).
 """
 
 from __future__ import annotations
@@ -34,12 +34,12 @@ from typing import Any
 
 import numpy as np
 
-from washenv.evaluation.episode import run_episode
-from washenv.evaluation.execution import EpisodeFn, run_jobs
-from washenv.evaluation.jobs import EvalConfig, Job, Plan, config_dict, make_plan
-from washenv.evaluation.outdir import check_summary_file, output_lock, prepare_out_dir
-from washenv.evaluation.schema import episode_columns, read_episodes, trace_stem
-from washenv.evaluation.summary import write_summary
+from washenv.evaluation.run.episodes import run_episode
+from washenv.evaluation.run.execution import EpisodeFn, run_jobs
+from washenv.evaluation.run.jobs import EvalConfig, Job, Plan, config_dict, make_plan
+from washenv.evaluation.run.outdir import check_summary_file, output_lock, prepare_out_dir
+from washenv.evaluation.run.schema import episode_columns, read_episodes, trace_stem
+from washenv.evaluation.stats.summary import write_summary
 from washenv.io import atomic_write_npz, atomic_write_text, rows_to_csv
 
 
@@ -49,8 +49,8 @@ def evaluate(config: EvalConfig, out: Path, *, overwrite: bool = False, resume: 
     """Run every job not yet in ``out/episodes.csv``; write each episode, then
     ``out/summary.json`` (the figures and report: :mod:`~washenv.evaluation.pipeline`).
 
-    ``out/.lock`` is held for the whole run (:func:`~washenv.evaluation.outdir.output_lock`).
-    ``episode_fn`` replaces :func:`~washenv.evaluation.episode.run_episode` (a job in,
+    ``out/.lock`` is held for the whole run (:func:`~washenv.evaluation.run.outdir.output_lock`).
+    ``episode_fn`` replaces :func:`~washenv.evaluation.run.episodes.run_episode` (a job in,
     its result out; picklable) for fault-injection tests.
     """
     out = Path(out)

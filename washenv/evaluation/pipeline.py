@@ -17,12 +17,12 @@ from pathlib import Path
 from typing import Any
 
 from washenv.evaluation import harness
-from washenv.evaluation.figures import write_figures
-from washenv.evaluation.jobs import EvalConfig
-from washenv.evaluation.outdir import check_summary_file
-from washenv.evaluation.report import write_report
-from washenv.evaluation.schema import read_episodes
-from washenv.evaluation.summary import write_summary
+from washenv.evaluation.report.document import write_report
+from washenv.evaluation.report.figures import write_figures
+from washenv.evaluation.run.jobs import EvalConfig
+from washenv.evaluation.run.outdir import check_summary_file
+from washenv.evaluation.run.schema import read_episodes
+from washenv.evaluation.stats.summary import write_summary
 
 
 @dataclass(frozen=True)

@@ -29,8 +29,8 @@ from washenv.plant.kinematics import Vec, cross, rot
 from washenv.plant.suspension import BodyState, Suspension, SuspensionOutput, output_from_array
 from washenv.plant.truth import GroundTruth
 from washenv.plant.world import LUMP_INERTIA, WorldIds, build_world
-from washenv.profiles import SpinProfile
 from washenv.sensors import DriveSample, DriveSensor, HostReader, Imu, ImuSample
+from washenv.spin_profiles import SpinProfile
 
 #: The inner step loop: "compiled" (numba over Bullet's C API, stepper.py) or "python"
 #: (pybullet's Python API, for debugging); the environment variable sets the default.

@@ -33,7 +33,7 @@ from washenv.plant.kernel import post_step_kernel, suspension_kernel
 
 if TYPE_CHECKING:
     from washenv.plant.world import WorldIds
-    from washenv.profiles import SpinProfile
+    from washenv.spin_profiles import SpinProfile
 
 RAW_CAB = 0
 RAW_TUB = 13

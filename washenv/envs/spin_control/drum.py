@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from washenv.envs.spin_control.config import DRUM_COMMANDS, DrumDrive
+from washenv.envs.spin_control.control_config import DRUM_COMMANDS, DrumDrive
 
 RUN, DOWN, TUMBLE, UP = "run", "down", "tumble", "up"
 MODES = (RUN, DOWN, TUMBLE, UP)

@@ -2,7 +2,7 @@
 
 Unstable episodes are recorded as unstable with empty metrics (the statistics exclude
 them and say how many there were); a trace keeps the steps before the simulation became
-unstable. The episode itself is :func:`washenv.evaluation.rollout.run_policy_episode`'s.
+unstable. The episode itself is :func:`washenv.evaluation.run.rollout_loop.run_policy_episode`'s.
 """
 
 from __future__ import annotations
@@ -13,9 +13,9 @@ from typing import Any
 
 import numpy as np
 
-from washenv.evaluation.jobs import Job
-from washenv.evaluation.rollout import run_policy_episode
-from washenv.evaluation.schema import TRACE_KEYS, metric_columns
+from washenv.evaluation.run.jobs import Job
+from washenv.evaluation.run.rollout_loop import run_policy_episode
+from washenv.evaluation.run.schema import TRACE_KEYS, metric_columns
 
 
 def run_episode(job: Job) -> tuple[dict[str, Any], dict[str, np.ndarray] | None]:

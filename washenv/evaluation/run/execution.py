@@ -25,8 +25,8 @@ from typing import Any
 
 import numpy as np
 
-from washenv.evaluation.episode import run_episode
-from washenv.evaluation.jobs import EvalConfig, Job
+from washenv.evaluation.run.episodes import run_episode
+from washenv.evaluation.run.jobs import EvalConfig, Job
 
 
 class EpisodeLost(RuntimeError):
@@ -35,7 +35,7 @@ class EpisodeLost(RuntimeError):
 
 #: An episode's row of episodes.csv and its trace (None unless the job records one).
 Result = tuple[dict[str, Any], dict[str, np.ndarray] | None]
-#: :func:`~washenv.evaluation.episode.run_episode` or a stand-in: a job in, its result out.
+#: :func:`~washenv.evaluation.run.episodes.run_episode` or a stand-in: a job in, its result out.
 EpisodeFn = Callable[[Job], Result]
 
 

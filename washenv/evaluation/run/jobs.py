@@ -79,7 +79,7 @@ class EvalConfig:
     policy_env: Mapping[str, str] = field(default_factory=dict)
     #: the task's env id; None: from the load set (a wet set is SpinControl's)
     env_id: str | None = None
-    #: the oracle's grid among the policies (washenv.evaluation.oracle): the summary
+    #: the oracle's grid among the policies (washenv.evaluation.run.oracle): the summary
     #: derives the oracle from their episodes
     oracle_grid: tuple[str, ...] = ()
 

@@ -1,32 +1,100 @@
-"""SpinCycle's keyword arguments, checked and resolved into an :class:`EnvSetup`.
+"""What SpinCycle is made with: its config and defaults files, the keyword arguments
+checked and resolved, where its loads come from, and its action space.
 
-The allowed names and their defaults come from ``SpinCycleConfig``'s fields (config.py)
+Light on purpose (no PyBullet, no numba): the command line reads the defaults here.
+
+What SpinCycle is made with: ``SpinCycleConfig``, the one source of the env's
+defaults, and the files of defaults in ``configs/env/``.
+
+Light on purpose (no PyBullet, no numba): the command line reads the defaults from here.
+
+SpinCycle's keyword arguments, checked and resolved into an :class:`EnvSetup`.
+
+The allowed names and their defaults come from ``SpinCycleConfig``'s fields
 plus ``step_loop`` and ``render_mode``, which are not part of what the env simulates.
 Every error starts with the argument's name (``history = 2.5: ...``), so that a bad
 value from an env config file is reported with the file's path.
+
+Where SpinCycle's loads come from: one fixed load, or a load set drawn at each reset.
+
+``reset(options={"load": spec})`` fixes the next load instead.
+
+SpinCycle's action: one damper level for both sides, or one per side (Table 1's
+levels, 0 = stiffest), and its checking.
 """
 
 from __future__ import annotations
 
 import difflib
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import MISSING, dataclass, field, fields
+from pathlib import Path
 from typing import Any
 
-from washenv.envs.spin_cycle.config import (
-    CONFIG_FIELDS,
-    TERMINATIONS,
-    SpinCycleConfig,
-    default_arguments,
-    env_config_path,
-)
-from washenv.envs.spin_cycle.load_source import LoadSource, resolve_load_source
-from washenv.loads import LoadSpec
-from washenv.params import MachineParams, read_yaml_mapping
-from washenv.plant.plant import resolve_step_loop
-from washenv.profiles import SpinProfile
+import numpy as np
+from gymnasium import spaces
+
+from washenv.loads import LoadSet, LoadSpec, load_set
+from washenv.params import CONFIG_DIR, N_LEVELS, MachineParams, config_file, read_yaml_mapping
 from washenv.rewards import resolve_weights
-from washenv.score import HeadlineScore
+from washenv.score import DEFAULT_SCORE, HeadlineScore
+from washenv.spin_profiles import SpinProfile
+
+#: What ``terminate_on`` may name: walking past ``max_walk``, a foot off the floor longer
+#: than ``max_lift_off``, and the first tub strike.
+TERMINATIONS = ("walked", "lift_off", "tub_strike")
+
+
+@dataclass(frozen=True)
+class SpinCycleConfig:
+    """Everything the env was made with, resolved (``env.unwrapped.config``)."""
+
+    preset: str = "realistic"
+    load: LoadSpec | str = "default"
+    profile: SpinProfile = field(default_factory=SpinProfile.ramp)
+    control_period: float = 0.6
+    imu_period: float = 0.3
+    reward: dict[str, float] = field(default_factory=lambda: {"j_v": 1.0})
+    per_side: bool = False
+    history: int = 2
+    raw_imu: bool = False
+    max_walk: float = 0.05  # m of cabinet drift
+    max_lift_off: float = 0.5  # s of continuous lift-off
+    overrides: Mapping[str, Any] = field(default_factory=dict)
+    terminate_on: tuple[str, ...] = ()
+    max_tilt_deg: float = 30.0
+    window_rms: bool = False
+    score: str | None = DEFAULT_SCORE
+
+
+#: The config's fields, in their order: the env's keyword arguments besides ``config``,
+#: ``step_loop`` and ``render_mode``.
+CONFIG_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(SpinCycleConfig))
+
+
+def default_arguments() -> dict[str, Any]:
+    """Each field's default, fresh (the mutable ones from their factories)."""
+    out: dict[str, Any] = {}
+    for f in fields(SpinCycleConfig):
+        if f.default_factory is not MISSING:
+            out[f.name] = f.default_factory()
+        else:
+            out[f.name] = f.default
+    return out
+
+
+ENV_CONFIG_DIR = CONFIG_DIR / "env"
+
+
+def env_config_path(name_or_path: str) -> Path:
+    """The file of ``configs/env/<name>.yaml`` (or a YAML path); ValueError if none."""
+    return config_file(name_or_path, ENV_CONFIG_DIR, "config")
+
+
+def load_env_config(name_or_path: str) -> dict[str, Any]:
+    """Keyword defaults from ``configs/env/<name>.yaml`` (or a YAML path)."""
+    return read_yaml_mapping(env_config_path(name_or_path), "env arguments")
+
 
 #: Arguments besides the config's fields: how to run the plant and how to show it.
 RUN_ARGUMENTS = ("step_loop", "render_mode")
@@ -124,6 +192,9 @@ def resolve(kwargs: Mapping[str, Any], render_modes: Sequence[str]) -> EnvSetup:
         if not isinstance(a[name], bool):
             raise ValueError(f"{name} = {a[name]!r}: must be true or false")
     score = None if a["score"] is None else HeadlineScore.load(a["score"])
+    # Imported here: the rest of this module stays free of PyBullet and numba.
+    from washenv.plant.plant import resolve_step_loop
+
     step_loop = resolve_step_loop(a["step_loop"])
     profile = SpinProfile.from_spec(a["profile"])
     load = a["load"]
@@ -141,3 +212,61 @@ def resolve(kwargs: Mapping[str, Any], render_modes: Sequence[str]) -> EnvSetup:
     if "headline" in config.reward and score is None:
         raise ValueError("reward 'headline' needs a score; score = None was given")
     return EnvSetup(config, params, score, load_source, step_loop, render_mode)
+
+
+LoadSource = LoadSpec | LoadSet
+
+
+def resolve_load_source(load: Any) -> LoadSource:
+    """The ``load`` argument: a LoadSpec, a mapping, "default" or a load set's name."""
+    if isinstance(load, LoadSpec):
+        return load
+    if isinstance(load, Mapping):
+        return LoadSpec.from_dict(load)
+    if isinstance(load, str):
+        if load == "default":
+            return LoadSpec()
+        return load_set(load)
+    raise ValueError(f"load = {load!r}: must be a LoadSpec, a mapping, 'default' or the "
+                     "name of a load set in configs/loads/")
+
+
+def draw_load(source: LoadSource, options: Mapping[str, Any] | None,
+              rng: np.random.Generator) -> LoadSpec:
+    """The load of the next episode: ``options["load"]``, else the source's (a set draws
+    one from ``rng``, the env's generator)."""
+    if options and set(options) - {"load"}:
+        raise ValueError(f"reset options {sorted(set(options) - {'load'})}: only 'load' "
+                         "is allowed")
+    if options and "load" in options:
+        spec = options["load"]
+        return spec if isinstance(spec, LoadSpec) else LoadSpec.from_dict(spec)
+    if isinstance(source, LoadSpec):
+        return source
+    seed = int(rng.integers(2**31))
+    return source.loads_for(1, seed)[0]
+
+
+def action_space(per_side: bool) -> spaces.Space:
+    return spaces.MultiDiscrete([N_LEVELS, N_LEVELS]) if per_side else spaces.Discrete(N_LEVELS)
+
+
+def validate_action(action: Any, per_side: bool) -> tuple[int, int]:
+    """The (left, right) levels of ``action``; ValueError naming what is allowed."""
+    if per_side:
+        arr = np.asarray(action)
+        if arr.shape != (2,) or not np.issubdtype(arr.dtype, np.integer):
+            raise ValueError(f"action = {action!r}: must be 2 integer levels (left, right) "
+                             f"in [0, {N_LEVELS - 1}]")
+        left, right = int(arr[0]), int(arr[1])
+    else:
+        arr = np.asarray(action)
+        if arr.shape not in ((), (1,)) or not np.issubdtype(arr.dtype, np.integer) \
+                or isinstance(action, bool):
+            raise ValueError(f"action = {action!r}: must be one integer level in "
+                             f"[0, {N_LEVELS - 1}] (got dtype {arr.dtype}, shape {arr.shape})")
+        left = right = int(arr.reshape(-1)[0])
+    for v in (left, right):
+        if not 0 <= v < N_LEVELS:
+            raise ValueError(f"action = {action!r}: levels must be in [0, {N_LEVELS - 1}]")
+    return left, right

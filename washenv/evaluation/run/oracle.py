@@ -8,9 +8,10 @@ score on the load is that mean. ``--policy oracle`` runs the grid; the summary d
 oracle from the plans' episodes (:func:`oracle_rows`) and reports it as the upper
 reference, marked privileged and never ranked. A plan is ``plan:K@R[/L@B]``:
 redistribute K times, then straight up to R rpm, the dampers at level L below B rpm and
-11 above (default: schedule:tuned's 2 below 270 rpm; washenv_agents.spin.SpinPlan); R = 93 never
-leaves the distribution plateau. Selecting on the same episodes it is scored on makes
-the oracle optimistic by the noise of a best-of-30 choice; the README reports its seeds.
+11 above (default: schedule:tuned's 2 below 270 rpm;
+washenv_agents.spin_baselines.SpinPlan); R = 93 never leaves the distribution plateau.
+Selecting on the same episodes it is scored on makes the oracle optimistic by the noise
+of a best-of-30 choice; the README reports its seeds.
 
 SpinCycle's oracle is the same over a band-profile grid (:func:`spin_cycle_plans`): a
 stiff level below a breakpoint and the softest above, 5 levels x 5 breakpoints around

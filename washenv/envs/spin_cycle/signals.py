@@ -1,18 +1,34 @@
-"""SpinCycle's observation: its layout and names, the scales, and the window of IMU
+"""What SpinCycle hands the agent each step: the observation and the ``info``.
+
+SpinCycle's observation: its layout and names, the scales, and the window of IMU
 samples it is built from.
 
 Physical value = observation * scale; values are clipped to +-OBS_CLIP.
+
+SpinCycle's ``info``: the physical values behind the observation, the paper's J and G
+(eq. 20-21), the walking indices, the damper and ground-truth readings.
 """
 
 from __future__ import annotations
 
+import math
+from typing import Any
+
 import numpy as np
 from gymnasium import spaces
 
-from washenv.envs.spin_cycle.config import SpinCycleConfig
+from washenv import metrics
+from washenv.envs.spin_cycle.cycle_config import SpinCycleConfig
+from washenv.loads import LoadSpec
 from washenv.params import N_LEVELS
-from washenv.plant import Plant
+from washenv.plant import Plant, PlantUnstable, kernel
+from washenv.plant.suspension import SuspensionOutput
 from washenv.sensors import ImuSample
+from washenv.spin_profiles import SpinProfile
+
+#: The info key of the end-of-episode summary (the last step's info). Not "episode":
+#: Gymnasium's RecordEpisodeStatistics and SB3's Monitor write their own record there.
+SUMMARY_KEY = "episode_summary"
 
 # Measured on the default machine's 60 s ramp at level 0: mean |theta| 0.02-0.8 deg
 # (gyro-bias drift dominates), mean |alpha| 0.03-0.15 deg/s^2, peaks about 4x the means;
@@ -101,3 +117,72 @@ class Observation:
         vals += [plant.drum_rpm() / 1000.0, lvl[0] / (N_LEVELS - 1), lvl[1] / (N_LEVELS - 1),
                  self._profile.phase(plant.t)]
         return finish(vals)
+
+
+def vibration_j_g(samples: list[ImuSample], imu_period: float) -> tuple[float, float]:
+    """J of the latest sample and G over one sampling period T_s (eq. 21): the last two
+    IMU samples, whatever the observation's history length."""
+    prev, latest = samples[-2], samples[-1]
+    j_now = metrics.vibration_j(latest.theta_deg, latest.alpha_dps2)
+    j_prev = metrics.vibration_j(prev.theta_deg, prev.alpha_dps2)
+    return j_now, metrics.gradient_g(j_now, j_prev, imu_period)
+
+
+def step_info(plant: Plant, profile: SpinProfile, load: LoadSpec | None, smp: ImuSample,
+              out: SuspensionOutput, *, j: float, g: float, omega_paper: float,
+              omega_measured: float) -> dict[str, Any]:
+    """The info of a step: ``smp`` is the latest IMU sample, ``out`` the suspension's
+    last output."""
+    truth = plant.truth
+    return {
+        "t": plant.t, "level": plant.levels, "drum_rpm": plant.drum_rpm(),
+        "target_rpm": profile.rpm_at(plant.t), "J": j, "G": g,
+        "omega_walk_paper_rpm": omega_paper, "omega_walk_measured_rpm": omega_measured,
+        "theta_deg": np.asarray(smp.theta_deg, dtype=float),
+        "alpha_dps2": np.asarray(smp.alpha_dps2, dtype=float),
+        "rate_dps": np.asarray(smp.rate_dps, dtype=float),
+        "accel_g": np.asarray(smp.accel_g, dtype=float),
+        "damper_force_n": out.damper_force, "damper_stroke_m": out.damper_stroke,
+        "slip_mm": 1e3 * truth.slip, "drift_mm": 1e3 * truth.drift,
+        "lift_off_s": truth.lift_off_time, "excursion_mm": 1e3 * truth.excursion,
+        "max_excursion_mm": 1e3 * truth.max_excursion, "strikes": truth.strikes,
+        "strike_impulse_ns": truth.strike_impulse,
+        "foot_normal_n": tuple(truth.foot_normal), "unstable": False,
+        "load": load.name if load is not None else None,
+    }
+
+
+def reset_info(plant: Plant, profile: SpinProfile, load: LoadSpec | None, smp: ImuSample,
+               out: SuspensionOutput) -> dict[str, Any]:
+    """The info of a reset: a step's, without G's history (0) or the walking indices."""
+    j0 = metrics.vibration_j(smp.theta_deg, smp.alpha_dps2)
+    info = step_info(plant, profile, load, smp, out, j=j0, g=0.0,
+                     omega_paper=float("nan"), omega_measured=float("nan"))
+    info.pop("omega_walk_paper_rpm")
+    info.pop("omega_walk_measured_rpm")
+    return info
+
+
+def unstable_info(plant: Plant, exc: PlantUnstable, summary: dict[str, Any]) -> dict[str, Any]:
+    """The info of the step a blow-up ended."""
+    return {"unstable": True, "unstable_reason": str(exc), "t": plant.t, SUMMARY_KEY: summary}
+
+
+class StepFloorForce:
+    """The RMS of the dynamic floor reaction over each control step's physics steps
+    (``info["floor_force_rms_step_n"]``), from the ground truth's running sums."""
+
+    def __init__(self) -> None:
+        self._sums = (0.0, 0.0)
+
+    def reset(self) -> None:
+        self._sums = (0.0, 0.0)
+
+    def step(self, plant: Plant) -> float:
+        a = plant.truth.acc
+        steps = float(a[kernel.STEPS])
+        square = float(a[kernel.SUM_FLOOR_V2] + a[kernel.SUM_FLOOR_H2])
+        prev_steps, prev_square = self._sums
+        self._sums = (steps, square)
+        n = steps - prev_steps
+        return math.sqrt(max(square - prev_square, 0.0) / n) if n > 0 else 0.0

@@ -12,7 +12,7 @@ else 0, so its mean is the percentage of episodes ended early. An episode's grou
 stops accumulating where it ends, so slip and lift-off compare fairly only beside it.
 
 Aggregates of the headline score (a cost: lower is better) come from rliable
-(:mod:`washenv.evaluation.stats`), with the replication unit of each kind of policy: a
+(:mod:`washenv.evaluation.stats.estimators`), with the replication unit of each kind of policy: a
 baseline's runs are its evaluation episodes (one per load), a group's runs its training
 seeds, its score matrix seeds x loads.
 
@@ -37,16 +37,16 @@ from typing import Any
 import numpy as np
 
 from washenv import metrics
-from washenv.evaluation.normalized import gap_closed, normalized_scores, per_load_scores
-from washenv.evaluation.oracle import is_plan, oracle_rows
-from washenv.evaluation.schema import BASELINES, METRIC_COLUMNS, metric_columns
-from washenv.evaluation.stats import (
+from washenv.evaluation.run.oracle import is_plan, oracle_rows
+from washenv.evaluation.run.schema import BASELINES, METRIC_COLUMNS, metric_columns
+from washenv.evaluation.stats.estimators import (
     iqm_interval,
     performance_profiles,
     probability_of_lower,
     summarize,
     t_interval,
 )
+from washenv.evaluation.stats.normalized import gap_closed, normalized_scores, per_load_scores
 from washenv.io import atomic_write_text
 
 BOOT_SEED = 12345  # the bootstrap's own stream: the same rows give the same CIs

@@ -17,7 +17,7 @@ unstable count and termination reasons when the summary lacks them) and writes
 Learned policies of one training config (``summary["groups"]``) are one column or row
 in every table of report.md, their interval a Student-t 95 % interval over the training
 seeds; the same tables with one column or row per policy (per model seed) go to
-``DIR/per_seed.md``. The tables themselves are :mod:`washenv.evaluation.tables`'s. Pure
+``DIR/per_seed.md``. The tables themselves are :mod:`washenv.evaluation.report.tables`'s. Pure
 standard library; no numpy, no matplotlib.
 """
 
@@ -27,10 +27,9 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from washenv.evaluation.markdown import NA
-from washenv.evaluation.schema import read_episodes
-from washenv.evaluation.summary_view import load_summary, policy_groups, policy_names
-from washenv.evaluation.tables import (
+from washenv.evaluation.report.markdown import NA
+from washenv.evaluation.report.summary_view import load_summary, policy_groups, policy_names
+from washenv.evaluation.report.tables import (
     format_gap_table,
     format_ground_truth_table,
     format_headline_table,
@@ -44,10 +43,11 @@ from washenv.evaluation.tables import (
     format_table,
     format_unstable_table,
 )
+from washenv.evaluation.run.schema import read_episodes
 from washenv.io import atomic_write_text
 from washenv.metrics import PAPER_J_OMEGA_RPM
 
-#: Figures written by :mod:`washenv.evaluation.figures`, in the order the report shows them.
+#: Figures written by :mod:`washenv.evaluation.report.figures`, in the order the report shows them.
 FIGURE_CAPTIONS: dict[str, str] = {
     "theta_x.png": "theta_x over time (cf. paper Fig. 7-8)",
     "theta_y.png": "theta_y over time (cf. paper Fig. 9-10)",
@@ -133,8 +133,9 @@ def render_report(out_dir: Path | str) -> str:
     md += ["## Configuration", ""] + _config_lines(summary) + [""]
     md += [
         "Every statistic is over stable episodes only, with seeds as the replication "
-        "unit (`washenv.evaluation.stats`: each seed's episodes are averaged first, then "
-        "the seeds' means are bootstrapped); `mean [low, high]` is the mean with its "
+        "unit (`washenv.evaluation.stats.estimators`: each seed's episodes are averaged "
+        "first, then the seeds' means are bootstrapped); `mean [low, high]` is the mean "
+        "with its "
         "95 % bootstrap confidence interval.",
         "",
     ]

@@ -9,7 +9,7 @@ import math
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
-from washenv.evaluation.schema import finite_number
+from washenv.evaluation.run.schema import finite_number
 
 #: A cell whose value is missing (e.g. every episode was unstable).
 NA = "n/a"

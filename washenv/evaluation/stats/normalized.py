@@ -27,8 +27,8 @@ from typing import Any
 
 import numpy as np
 
-from washenv.evaluation.schema import BASELINES, ZERO_BASELINES
-from washenv.evaluation.stats import iqm
+from washenv.evaluation.run.schema import BASELINES, ZERO_BASELINES
+from washenv.evaluation.stats.estimators import iqm
 
 HEADLINE = "headline"
 N_BOOT = 2000
@@ -124,7 +124,7 @@ def gap_closed(per_load: Mapping[str, Mapping[str, float]], policies: Mapping[st
                groups: Mapping[str, Any], stable: Mapping[str, list[dict[str, Any]]],
                oracle: str = "oracle") -> dict[str, Any] | None:
     """The gap closed (module docstring), or None without an oracle and a baseline."""
-    from washenv.evaluation.stats import t_interval
+    from washenv.evaluation.stats.estimators import t_interval
 
     base = best_baseline(policies)
     loads = [ld for ld, s in per_load.items() if oracle in s and base in s]

@@ -15,9 +15,8 @@ from collections import Counter
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from washenv.evaluation.markdown import NA, format_ci, md_table
-from washenv.evaluation.schema import BASELINES, finite_number, is_unstable
-from washenv.evaluation.summary_view import (
+from washenv.evaluation.report.markdown import NA, format_ci, md_table
+from washenv.evaluation.report.summary_view import (
     by_headline,
     entry_label,
     entry_stat,
@@ -26,6 +25,7 @@ from washenv.evaluation.summary_view import (
     policy_stat,
     table_entries,
 )
+from washenv.evaluation.run.schema import BASELINES, finite_number, is_unstable
 from washenv.metrics import PAPER_J_OMEGA_RPM, PAPER_TABLE3, PAPER_TABLE4, SIGNALS
 
 #: Units of the six J_v signals (the paper's IMU pipeline: deg and deg/s^2).

@@ -10,7 +10,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from washenv.evaluation.schema import finite_number
+from washenv.evaluation.run.schema import finite_number
 
 
 def load_summary(out_dir: Path | str) -> dict[str, Any]:

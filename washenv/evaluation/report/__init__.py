@@ -1,0 +1,2 @@
+"""What an evaluation reports: report.md's tables and markdown, the figures, and the
+leaderboard."""
