@@ -6,7 +6,9 @@ the SpinCycle choice, stiff through resonance and soft above) and command the dr
 
 - ``plan:K@CAP`` (:class:`SpinPlan`): redistribute K times at the start, then speed up
   to CAP rpm and hold it. ``full`` is ``plan:0@1400``; ``cap:CAP`` is ``plan:0@CAP``.
-  The per-load best of a grid of plans is the privileged oracle (washenv_agents.spin_tune).
+  ``plan:K<U@CAP`` is privileged: it redistributes while the *true* unbalance (the env's
+  ``info["privileged"]``) is above U kg m, at most K times. The per-load best of a grid
+  of plans is the privileged oracle (washenv.evaluation.run.oracle).
 - ``firmware`` (:class:`Firmware`): the industry's logic. Hold at the plateau and
   measure the unbalance from the drive's torque ripple (RMS over whole revolutions: a
   lump's gravity torque gives ``m g r / sqrt 2``, so ``U = sqrt 2 ripple / g`` kg m);
@@ -63,19 +65,29 @@ class _Dampers:
 
 
 class SpinPlan:
-    """Redistribute ``redistributions`` times, then speed up to ``cap_rpm`` and hold."""
+    """Redistribute ``redistributions`` times, then speed up to ``cap_rpm`` and hold.
+
+    With ``until_kgm`` the plan is privileged: it stops redistributing as soon as the
+    true unbalance (``info["privileged"]["unbalance_kgm"]``, what no washer measures) is
+    at most ``until_kgm``. It knows each redistribution's outcome once drawn, never
+    before: the oracle's knowledge."""
 
     def __init__(self, redistributions: int, cap_rpm: float,
-                 dampers: str = DEFAULT_DAMPERS) -> None:
+                 dampers: str = DEFAULT_DAMPERS, until_kgm: float | None = None) -> None:
         if isinstance(redistributions, bool) or not isinstance(redistributions, int) or \
                 not 0 <= redistributions <= 10:
             raise ValueError(f"plan redistributions = {redistributions!r}: must be an "
                              "integer in [0, 10]")
         if not 0 < cap_rpm <= 1400:
             raise ValueError(f"plan cap = {cap_rpm!r}: must be in (0, 1400] rpm")
+        if until_kgm is not None and not 0 < until_kgm <= 1.0:
+            raise ValueError(f"plan unbalance threshold = {until_kgm!r}: must be in "
+                             "(0, 1] kg m")
         self.redistributions, self.cap_rpm = redistributions, float(cap_rpm)
+        self.until_kgm = until_kgm
         self._dampers = _Dampers(dampers)
-        self.name = f"plan:{redistributions}@{cap_rpm:g}"
+        until = "" if until_kgm is None else f"<{until_kgm:g}"
+        self.name = f"plan:{redistributions}{until}@{cap_rpm:g}"
 
     def reset(self, seed: int | None, context: PolicyContext) -> None:
         self._dampers.reset(context)
@@ -85,11 +97,20 @@ class SpinPlan:
         level = d.level(obs, info)
         if d.read(obs, "redistributing") > 0.5:
             command = HOLD
-        elif d.read(obs, "redistributions") < self.redistributions:
+        elif d.read(obs, "redistributions") < self.redistributions and \
+                (self.until_kgm is None or _true_unbalance(info) > self.until_kgm):
             command = REDISTRIBUTE
         else:
             command = FASTER if d.read(obs, "target_rpm") < self.cap_rpm - 1e-6 else HOLD
         return np.array([level, command])
+
+
+def _true_unbalance(info: dict[str, Any]) -> float:
+    try:
+        return float(info["privileged"]["unbalance_kgm"])
+    except (KeyError, TypeError):
+        raise ValueError("a privileged plan (plan:K<U@R) needs the env's "
+                         "info['privileged']['unbalance_kgm']: SpinControl-v0 only") from None
 
 
 @dataclass(frozen=True)

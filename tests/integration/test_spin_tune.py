@@ -46,7 +46,8 @@ def test_tuning_picks_the_best_candidates_of_its_own_episodes(monkeypatch, tmp_p
 
 def test_the_oracle_takes_each_loads_best_plan_by_its_mean_over_seeds():
     grid = oracle_grid(wet=True)
-    assert len(grid) == 30 and "plan:0@1400" in grid and "plan:2@93/0@400" in grid
+    assert len(grid) == 42 and "plan:0@1400" in grid and "plan:2@93/0@400" in grid
+    assert "plan:3<0.12@1100" in grid and len(set(grid)) == len(grid)
     rows = []
     for plan, by_seed in (("plan:0@1400", (1.0, 9.0)), ("plan:1@800", (4.0, 4.0))):
         rows += [{"policy": plan, "load": "a", "seed": s, "headline": v, "unstable": False}
@@ -56,3 +57,51 @@ def test_the_oracle_takes_each_loads_best_plan_by_its_mean_over_seeds():
     # plan:0@1400 is best on seed 0 but worse on average: the oracle does not know the draw
     assert choices["a"]["plan"] == "plan:1@800" and choices["a"]["mean"] == 4.0
     assert [r["policy"] for r in oracle] == [ORACLE, ORACLE]
+
+
+def _drive(policy, load, seed=0, budget_s=12.0):
+    """One SpinControl episode of ``policy``; its redistributions and each step's true
+    unbalance."""
+    import gymnasium as gym
+
+    import washenv  # noqa: F401
+    from washenv.policy import PolicyContext
+
+    env = gym.make("washenv/SpinControl-v0", max_episode_steps=-1, budget_s=budget_s)
+    try:
+        obs, info = env.reset(seed=seed, options={"load": load})
+        policy.reset(seed, PolicyContext.from_env(env))
+        truths = [info["privileged"]["unbalance_kgm"]]
+        while True:
+            obs, _, term, trunc, info = env.step(policy.act(obs, info))
+            truths.append(info["privileged"]["unbalance_kgm"])
+            if term or trunc:
+                return info["episode_summary"]["redistributions"], truths
+    finally:
+        env.close()
+
+
+def test_a_privileged_plan_stops_redistributing_once_the_true_unbalance_is_low():
+    """plan:K<U@R: with U above the load's unbalance it never redistributes; with U
+    below anything reachable it redistributes K times, like plan:K@R."""
+    from washenv.loads.wet import WetLoad, WetLump
+    from washenv_agents.registry import make_policy
+
+    load = WetLoad(4.0, 1.1, (WetLump(0.4, 0.22, 0.5, 0.0),), 0.55, "one-lump")
+    u0 = load.unbalance_moment()
+    never, truths = _drive(make_policy(f"plan:2<{u0 * 1.5:.3f}@400"), load)
+    assert never == 0 and truths[0] == pytest.approx(u0, rel=1e-6)
+    always, _ = _drive(make_policy("plan:2<0.001@400"), load)
+    assert always == 2
+
+
+def test_a_privileged_plan_names_its_fields_and_its_env():
+    from washenv_agents.registry import make_policy
+    from washenv_agents.spin_baselines import _true_unbalance
+
+    for bad in ("plan:2<0@400", "plan:2<x@400", "plan:2<2@400"):
+        with pytest.raises(ValueError, match="true unbalance"):
+            make_policy(bad)
+    assert make_policy("plan:1<0.1@800").name == "plan:1<0.1@800"
+    with pytest.raises(ValueError, match="SpinControl-v0 only"):
+        _true_unbalance({})  # SpinCycle's info has no privileged block

@@ -1,4 +1,4 @@
-"""The privileged oracle of each task: per load, the best fixed plan of a grid.
+"""The privileged oracle of each task: per load, the best plan of a grid.
 
 It knows the true load but not the outcome of future random draws (the redistributions'
 new lumps, the sensors' noise): per load it takes the plan, from the grid of
@@ -10,8 +10,11 @@ reference, marked privileged and never ranked. A plan is ``plan:K@R[/L@B]``:
 redistribute K times, then straight up to R rpm, the dampers at level L below B rpm and
 11 above (default: schedule:tuned's 2 below 270 rpm;
 washenv_agents.spin_baselines.SpinPlan); R = 93 never leaves the distribution plateau.
-Selecting on the same episodes it is scored on makes the oracle optimistic by the noise
-of a best-of-30 choice; the README reports its seeds.
+``plan:K<U@R`` redistributes only while the true unbalance is above U (at most K times):
+a fixed K is blind to each redistribution's outcome, which the firmware measures, so
+without these the grid's best could lose to the firmware on a load (it did: 8.70
+against 6.88 on spin-validation-04). Selecting on the same episodes it is scored on makes
+the oracle optimistic by the noise of a best-of-42 choice; the README reports its seeds.
 
 SpinCycle's oracle is the same over a band-profile grid (:func:`spin_cycle_plans`): a
 stiff level below a breakpoint and the softest above, 5 levels x 5 breakpoints around
@@ -32,6 +35,11 @@ ORACLE_REDISTRIBUTIONS = (0, 1, 2)
 #: The dampers of a plan: schedule:tuned's (level 2 below 270 rpm, 11 above), or stiff
 #: (level 0) through the whole resonance band, to 400 rpm.
 ORACLE_DAMPERS = ("", "0@400")
+#: The adaptive plans: at most 3 redistributions while the true unbalance is above U
+#: (kg m; the firmware's tuned threshold is 0.16), then straight to a cap that leaves the
+#: plateau.
+ORACLE_UNTIL_KGM = (0.08, 0.12, 0.16)
+ORACLE_UNTIL_ATTEMPTS = 3
 PLAN_PREFIX = "plan:"
 
 
@@ -41,9 +49,13 @@ SPIN_CYCLE_BREAKPOINTS = (230, 250, 270, 290, 310)
 
 def oracle_plans() -> list[str]:
     """SpinControl's grid: redistribute K times, then straight to a cap, with one of two
-    damper schedules (30 plans)."""
-    return [f"{PLAN_PREFIX}{k}@{cap:g}" + (f"/{d}" if d else "") for d in ORACLE_DAMPERS
-            for k in ORACLE_REDISTRIBUTIONS for cap in ORACLE_CAPS]
+    damper schedules (30 plans); then redistribute while the true unbalance is above U,
+    then straight to a cap above the plateau (12 plans)."""
+    fixed = [f"{PLAN_PREFIX}{k}@{cap:g}" + (f"/{d}" if d else "") for d in ORACLE_DAMPERS
+             for k in ORACLE_REDISTRIBUTIONS for cap in ORACLE_CAPS]
+    adaptive = [f"{PLAN_PREFIX}{ORACLE_UNTIL_ATTEMPTS}<{u:g}@{cap:g}" for u in ORACLE_UNTIL_KGM
+                for cap in ORACLE_CAPS if cap > ORACLE_CAPS[0]]
+    return fixed + adaptive
 
 
 def spin_cycle_plans() -> list[str]:
