@@ -110,10 +110,7 @@ def _spin_baseline(spec: str, kind: str, arg: str) -> Policy:
         return _named(Firmware(), spec)
     if kind == "firmware":  # firmware:key=value,... (a tuning candidate)
         try:
-            pairs = dict(item.split("=", 1) for item in arg.split(","))
-            values = {k: (int(v) if k in ("measure_steps", "settle_steps", "attempts")
-                          else float(v)) for k, v in pairs.items()}
-            return _named(Firmware(FirmwareParams.from_mapping(values)), spec)
+            return _named(Firmware(FirmwareParams.from_pairs(arg)), spec)
         except ValueError as exc:
             raise ValueError(f"policy {spec!r}: firmware:KEY=VALUE,... needs keys of "
                              f"FirmwareParams ({exc})") from None

@@ -22,7 +22,7 @@ the SpinCycle choice, stiff through resonance and soft above) and command the dr
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -147,6 +147,24 @@ class FirmwareParams:
         if unknown:
             raise ValueError(f"firmware: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
         return replace(cls(), **data)
+
+    @classmethod
+    def from_pairs(cls, text: str) -> FirmwareParams:
+        """``KEY=VALUE,...`` (a tuning candidate's spec after ``firmware:``)."""
+        try:
+            pairs = dict(item.split("=", 1) for item in text.split(","))
+        except ValueError:
+            raise ValueError(f"firmware: {text!r} is not KEY=VALUE,...") from None
+        counts = ("measure_steps", "settle_steps", "attempts")
+        try:
+            values = {k: (int(v) if k in counts else float(v)) for k, v in pairs.items()}
+        except ValueError as exc:
+            raise ValueError(f"firmware: {text!r}: {exc}") from None
+        return cls.from_mapping(values)
+
+    def spec(self) -> str:
+        """The policy spec that builds this firmware (``firmware:KEY=VALUE,...``)."""
+        return "firmware:" + ",".join(f"{k}={v:g}" for k, v in asdict(self).items())
 
 
 class Firmware:

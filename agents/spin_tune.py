@@ -69,7 +69,7 @@ def firmware_tables(rule: FirmwareParams) -> list[FirmwareParams]:
 
 def _firmware_spec(p: FirmwareParams) -> str:
     """A candidate as a policy spec the registry builds (washenv_agents.registry)."""
-    return "firmware:" + ",".join(f"{k}={v:g}" for k, v in asdict(p).items())
+    return p.spec()
 
 
 def _evaluate(policies: Sequence[str], split: str, seed: int, workers: int,

@@ -82,9 +82,12 @@ def read_metadata(path: Path) -> dict[str, Any]:
             spec = ResidualSpec.from_mapping(residual)
         except ValueError as exc:
             raise ValueError(f"{path}: {exc}") from None
-        if action != {"type": "Discrete", "n": spec.n_actions}:
+        space = spec.action_space()
+        want = ({"type": "Discrete", "n": spec.n_actions} if spec.kind == "schedule" else
+                {"type": "MultiDiscrete", "nvec": [int(n) for n in space.nvec]})
+        if action != want:
             raise ValueError(f"{path}: residual.span = {spec.span} needs action_space "
-                             f"Discrete(n={spec.n_actions}), not {action!r}")
+                             f"{space}, not {action!r}")
         env = meta.get("env")
         if isinstance(env, Mapping) and env.get("per_side"):
             raise ValueError(f"{path}: residual with env.per_side: the base schedule "

@@ -74,7 +74,7 @@ class PPOPolicy:
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> Any:
         action, _ = self.policy.predict(self.normalize(obs), deterministic=True)
         if self.residual is not None:
-            return self.residual.level(obs, action)
+            return self.residual.env_action(obs, action)
         return int(action) if np.ndim(action) == 0 else np.asarray(action)
 
 

@@ -53,7 +53,8 @@ class TrainConfig:
     # episode return, higher is better), "j_v" (J_v summed) or "headline" (the headline
     # score), both lower is better; see SELECTION.
     select_on: str = "return"
-    # Residual PPO (washenv_agents.ppo.residual): {base: a schedule spec, span: K, zero_logit: B};
+    # Residual PPO (washenv_agents.ppo.residual): {base: a schedule spec (SpinCycle) or an
+    # explicit firmware:KEY=VALUE,... (SpinControl), span: K, zero_logit: B};
     # the network then picks an offset in -K..K from the base schedule's level, the zero
     # offset favoured by B at the start. None: the network picks the level itself.
     residual: Mapping[str, Any] | None = None
@@ -84,7 +85,10 @@ class TrainConfig:
             raise ValueError(f"select_on = {self.select_on!r}: allowed "
                              f"{', '.join(repr(k) for k in SELECTION)}")
         if self.residual is not None:
-            ResidualSpec.from_mapping(self.residual)  # raises naming residual.<field>
+            spec = ResidualSpec.from_mapping(self.residual)  # raises naming residual.<field>
+            if spec.env_id != self.env_id:
+                raise ValueError(f"residual.base = {spec.base!r} is a base for {spec.env_id}, "
+                                 f"but env_id = {self.env_id!r}")
             if self.env.get("per_side"):
                 raise ValueError("residual with env.per_side: the base schedule commands "
                                  "one level for both dampers")

@@ -43,7 +43,7 @@ class TrainingModelPolicy:
         norm = self.venv.normalize_obs(obs) if self.venv is not None else obs
         action, _ = self.model.predict(norm, deterministic=True)
         if self.residual is not None:
-            return self.residual.level(obs, action)
+            return self.residual.env_action(obs, action)
         return int(action) if np.ndim(action) == 0 else np.asarray(action)
 
 

@@ -86,7 +86,7 @@ def test_offsets_move_the_level_and_clip_at_the_table_ends():
             mapping.reset(context)  # no speed history: no latency lead
             obs = np.zeros(len(context.observation_names), dtype=np.float32)
             obs[rpm] = speed / 1000.0
-            out.append(mapping.level(obs, np.int64(action)))
+            out.append(mapping.env_action(obs, np.int64(action)))
         return out
 
     assert levels(220.0) == [1, 2, 3, 4, 5, 6, 7]
@@ -120,7 +120,7 @@ def test_a_residual_run_exports_a_policy_that_acts_as_in_training(tmp_path: Path
     got, expected, done = [], [], False
     while not done:
         offset, _ = model.predict(venv.normalize_obs(obs), deterministic=True)
-        expected.append(mapping.level(obs, offset))
+        expected.append(mapping.env_action(obs, offset))
         got.append(policy.act(obs, {}))
         obs, _, term, trunc, _ = env.step(got[-1])
         done = term or trunc
@@ -138,7 +138,7 @@ def test_a_residual_run_exports_a_policy_that_acts_as_in_training(tmp_path: Path
             load_ppo_policy(bad, trust_model=False, name="ppo:bad")
 
     refused({"residual": {"base": BASE, "span": 3}},
-            r"residual.span = 3 needs action_space Discrete\(n=7\)")
+            r"residual.span = 3 needs action_space Discrete\(7\)")
     # A reader of format /1 would take the offsets for levels: /1 with a residual, or /2
     # without one, is refused.
     refused({"format": FORMAT}, "a residual export is 'washenv-ppo-weights/2'")
@@ -181,4 +181,112 @@ def test_the_zero_logit_makes_the_base_the_untrained_policys_choice():
         p0 = model.policy.get_distribution(torch.as_tensor(obs)).distribution.probs[:, 3]
     # e^2 / (e^2 + 6) = 0.552 with the head's other logits near zero
     assert 0.50 < float(p0.min()) and float(p0.max()) < 0.60
+    env.close()
+
+
+# ------------------------------------------------------------ around SpinControl's firmware
+FIRMWARE = ("firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.05,attempts=1,"
+            "low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=93")
+SPIN_SHORT = {"budget_s": 9.0}  # 30 decisions: measure, redistribute, measure, speed up
+
+
+def _spin_env(**kwargs):
+    import gymnasium as gym
+
+    import washenv  # noqa: F401
+
+    return gym.make("washenv/SpinControl-v0", max_episode_steps=-1,
+                    **{**SPIN_SHORT, **kwargs})
+
+
+def _spin_load():
+    from washenv.loads.wet import WetLoad, WetLump
+
+    return WetLoad(4.0, 1.1, (WetLump(0.4, 0.22, 0.5, 0.0),), 0.55, "one-lump")
+
+
+@pytest.mark.parametrize("data, field", [
+    ({"base": "firmware", "span": 0}, "residual.base"),
+    ({"base": "firmware:attempts=x", "span": 0}, "residual.base"),
+    ({"base": "firmware:speed=3", "span": 0}, "unknown key"),
+    ({"base": FIRMWARE, "span": -1}, r"residual.span = -1: must be an integer in \[0, 11\]"),
+])
+def test_a_bad_firmware_residual_is_refused_naming_the_field(data, field):
+    with pytest.raises(ValueError, match=field):
+        ResidualSpec.from_mapping(data)
+
+
+def test_a_residual_base_must_match_the_env():
+    with pytest.raises(ValueError, match="is a base for washenv/SpinControl-v0"):
+        TrainConfig(name="x", residual={"base": FIRMWARE, "span": 0})
+    with pytest.raises(ValueError, match="is a base for washenv/SpinCycle-v0"):
+        TrainConfig(name="x", env_id="washenv/SpinControl-v0",
+                    residual={"base": BASE, "span": 2})
+
+
+def test_choice_zero_is_the_firmware_bit_for_bit_and_other_choices_override_the_drum():
+    """Drum choice 0 and offset 0 reproduce the firmware's episode exactly (its
+    redistribution included); choice 1 + c sends drum command c instead."""
+    from washenv_agents.spin_baselines import Firmware, FirmwareParams
+
+    spec = ResidualSpec(FIRMWARE, 1)
+    assert str(spec.action_space()) == "MultiDiscrete([3 5])"
+    wrapped = residual_actions(_spin_env(), spec)
+    plain = _spin_env()
+    firmware = Firmware(FirmwareParams.from_pairs(FIRMWARE.partition(":")[2]))
+    a, _ = wrapped.reset(seed=3, options={"load": _spin_load()})
+    b, info = plain.reset(seed=3, options={"load": _spin_load()})
+    firmware.reset(None, PolicyContext.from_env(plain))
+    done = False
+    while not done:
+        np.testing.assert_array_equal(a, b)
+        a, ra, term, _, _ = wrapped.step(np.array([1, 0]))
+        b, rb, term_b, _, info = plain.step(firmware.act(b, info))
+        assert ra == rb and term == term_b
+        done = term
+    assert info["episode_summary"]["redistributions"] == 1  # the firmware redistributed
+    # Choice 4 (= 1 + REDISTRIBUTE) at the start redistributes whatever the firmware says;
+    # offset 2 is the firmware's level + 1.
+    wrapped.reset(seed=3, options={"load": _spin_load()})
+    at = PolicyContext.from_env(plain).index("redistributing")
+    obs, *_ = wrapped.step(np.array([2, 4]))
+    assert obs[at] > 0.5
+    with pytest.raises(ValueError, match=r"drum choice in \[0, 4\]"):
+        wrapped.step(np.array([1, 5]))
+    wrapped.close()
+    plain.close()
+
+
+def test_a_firmware_residual_run_exports_a_policy_that_loads_and_acts(tmp_path: Path):
+    tiny = TrainConfig.from_yaml(TINY_PPO)
+    config = TrainConfig(**{**tiny.__dict__, "name": "fw", "env_id": "washenv/SpinControl-v0",
+                            "env": {"load": "spin-train", **SPIN_SHORT},
+                            "total_timesteps": 64, "n_envs": 1,
+                            "ppo": {**tiny.ppo, "n_steps": 32, "batch_size": 32},
+                            "validation_loads": "spin-validation", "validation_episodes": 1,
+                            "validation_every": 64, "checkpoint_every": 64,
+                            "select_on": "headline",
+                            "residual": {"base": FIRMWARE, "span": 0, "zero_logit": 20.0}})
+    out = tmp_path / "run"
+    assert train(config, 0, out, progress=False)["finished"]
+    meta = json.loads((out / "final" / "model.json").read_text())
+    assert meta["format"] == FORMAT_RESIDUAL
+    assert meta["action_space"] == {"type": "MultiDiscrete", "nvec": [1, 5]}
+    # zero_logit 20 keeps the briefly trained policy on the firmware's choices: its
+    # episode is the firmware's, step for step.
+    from washenv_agents.spin_baselines import Firmware, FirmwareParams
+
+    policy = load_ppo_policy(out / "final", trust_model=False, name="ppo:fw")
+    firmware = Firmware(FirmwareParams.from_pairs(FIRMWARE.partition(":")[2]))
+    env = _spin_env()
+    for who in (policy, firmware):
+        obs, info = env.reset(seed=0, options={"load": _spin_load()})
+        who.reset(0, PolicyContext.from_env(env))
+        actions, done = [], False
+        while not done:
+            actions.append(who.act(obs, info).tolist())
+            obs, _, done, _, info = env.step(np.array(actions[-1]))
+        if who is policy:
+            mine = actions
+    assert mine == actions
     env.close()
