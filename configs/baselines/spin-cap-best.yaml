@@ -1,6 +1,6 @@
 # cap:best: written by `washenv tune --task spin --split spin-validation --seed 0` (agents/spin_tune.py) on 2026-12-17.
 # Selected on the spin-validation split only; rerun the command rather than editing by hand.
-cap_rpm: 1400.0
+cap_rpm: 93.0
 selected_on: spin-validation
 loads:
 - spin-validation-00
@@ -43,8 +43,8 @@ criterion: lowest mean of column 'headline' (the spin-v1 score, lower is better)
   the candidate's episodes on split 'spin-validation'; a candidate with an unstable
   episode is disqualified; ties go to the earlier candidate
 scores:
-  cap:93: 8.00281672686242
-  cap:400: 29.662646592977712
-  cap:800: 8.728308825786204
-  cap:1100: 7.713720395731727
-  cap:1400: 7.015020129764246
+  cap:93: 8.519818833416302
+  cap:400: 152.99924792708512
+  cap:800: 23.40371060194894
+  cap:1100: 22.596257334328982
+  cap:1400: 22.401837476440523

@@ -3,7 +3,7 @@
 params:
   measure_steps: 8
   settle_steps: 2
-  redistribute_kgm: 0.12
+  redistribute_kgm: 0.16
   attempts: 3
   low_kgm: 0.08
   high_kgm: 0.25
@@ -53,80 +53,80 @@ criterion: lowest mean of column 'headline' (the spin-v1 score, lower is better)
   episode is disqualified; ties go to the earlier candidate
 stage_1_rule_scores:
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=0,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 26.84750598455322
+  : 141.78380732102661
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.06,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 6.9442871921885905
+  : 53.4133835201222
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.09,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 6.9442871921885905
+  : 53.4133835201222
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 6.9442871921885905
+  : 53.4133835201222
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 7.512542902622603
+  : 53.4133835201222
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.06,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 31.110933886239152
+  : 42.635282826621484
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.09,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 31.020278103513476
+  : 42.49953737082913
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 31.002330651263602
+  : 42.427969792253585
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 31.859715914258363
+  : 42.44484826329081
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.06,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 4.391147821875841
+  : 6.948295628700447
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.09,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 4.310126722090074
+  : 6.719194743172831
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 4.285103814298771
+  : 6.561267295821136
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 5.200113211217261
+  : 6.554209361691467
 stage_2_table_scores:
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 4.739744088697503
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
-  : 4.39297846777188
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
-  : 4.165588340569129
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 4.739744088697503
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
-  : 4.39297846777188
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
-  : 4.165588340569129
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 4.285103814298771
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
-  : 4.211762820487008
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
-  : 4.165588340569129
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 4.285103814298771
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
-  : 4.211762820487008
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
-  : 4.165588340569129
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 4.217773516582887
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
-  : 4.184695985298986
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
-  : 4.165588340569129
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 4.217773516582887
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
-  : 4.184695985298986
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
-  : 4.165588340569129
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 4.165588340569129
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
-  : 4.165588340569129
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
-  : 4.165588340569129
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 4.165588340569129
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
-  : 4.165588340569129
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
-  : 4.165588340569129
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.808170605329043
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 6.468071028387288
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.333747942490466
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.808170605329043
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 6.468071028387288
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.333747942490466
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.115,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.554209361691467
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.115,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 6.399147332535549
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.115,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.333747942490466
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.115,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.554209361691467
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.115,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 6.399147332535549
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.115,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.333747942490466
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.16,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.336059216109157
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.16,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 6.333747942490466
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.16,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.333747942490466
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.16,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.336059216109157
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.16,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 6.333747942490466
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.16,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.333747942490466
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.25,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.333747942490466
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.25,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 6.333747942490466
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.25,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.333747942490466
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.25,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.333747942490466
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.25,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 6.333747942490466
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.25,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.333747942490466
 manual:
   measure_steps: 8
   settle_steps: 2

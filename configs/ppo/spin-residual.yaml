@@ -1,0 +1,37 @@
+# PPO on SpinControl-v0 as a residual around the tuned firmware (agents/ppo/residual.py):
+# each step the network keeps the firmware's drum command (choice 0) or sends hold,
+# faster, slower or redistribute instead; the dampers stay the firmware's
+# (schedule:2@270,11; span 0). The firmware keeps measuring whatever was chosen.
+# The base is the firmware tuned on spin-validation (configs/baselines/spin-firmware.yaml,
+# written 2026-12-17), copied here explicitly so the model keeps its base if that file
+# is retuned.
+# zero_logit 5 adds 5 to the firmware choice's initial logit: the untrained policy is the
+# firmware and samples another command on 2.6 % of steps (about 5 of an episode's 200;
+# a random redistribution at speed costs a whole re-plastering).
+env_id: washenv/SpinControl-v0
+env:
+  load: spin-train
+total_timesteps: 307200   # 1,536 whole episodes, 150 rollouts
+n_envs: 2
+normalize_obs: true
+normalize_reward: true
+net_arch: [128, 128]
+activation: tanh
+ppo:
+  learning_rate: 0.0003
+  n_steps: 1024           # per env: 2,048 samples (about 10 episodes) per update
+  batch_size: 256
+  n_epochs: 10
+  gamma: 0.995            # the choices that matter come early and pay at the end
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.001         # exploration comes from the zero logit's 2.6 %, not entropy
+validation_loads: spin-validation
+validation_episodes: 8    # all of them
+validation_every: 30720   # every 15 rollouts
+checkpoint_every: 10240
+select_on: headline       # best/ = the lowest validation spin-v1 score
+residual:
+  base: "firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93"
+  span: 0
+  zero_logit: 5.0

@@ -1,0 +1,49 @@
+"""No choice uses a test load: every shipped PPO config trains and selects on training
+and validation splits only, and a residual's base is a baseline tuned on validation."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from washenv.loads import is_test_split, load_set
+
+pytest.importorskip("stable_baselines3")
+
+from washenv_agents.training.train_config import TrainConfig  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+CONFIGS = sorted((ROOT / "configs" / "ppo").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", CONFIGS, ids=lambda p: p.stem)
+def test_a_ppo_config_trains_and_selects_on_no_test_split(path: Path):
+    config = TrainConfig.from_yaml(path)
+    for key, split in (("env.load", config.env.get("load", "train")),
+                       ("validation_loads", config.validation_loads)):
+        assert not is_test_split(split), f"{path.name}: {key} = {split}"
+        assert not any(is_test_split(ld.name) for ld in load_set(split).loads), key
+
+
+@pytest.mark.parametrize("path", [p for p in CONFIGS if "residual" in yaml.safe_load(
+    p.read_text())], ids=lambda p: p.stem)
+def test_a_residual_base_is_a_baseline_tuned_on_validation(path: Path):
+    """The base is copied into the config (a model keeps its base when the tuned file is
+    rewritten), so it must equal what the validation-only tuner wrote."""
+    from washenv_agents.spin_baselines import FirmwareParams
+
+    spec = TrainConfig.from_yaml(path).residual_spec
+    assert spec is not None
+    baselines = ROOT / "configs" / "baselines"
+    if spec.kind == "firmware":
+        tuned = yaml.safe_load((baselines / "spin-firmware.yaml").read_text())
+        assert FirmwareParams.from_pairs(spec.base.partition(":")[2]) == \
+            FirmwareParams.from_mapping(tuned["params"])
+    else:
+        tuned = yaml.safe_load((baselines / "schedule-tuned.yaml").read_text())
+        # a candidate the tuner scored on validation (headline-residual's: the coarse
+        # grid's winner, as its header says)
+        assert spec.base in tuned["scores"]
+    assert tuned["selected_on"] in ("validation", "spin-validation")
