@@ -8,7 +8,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: evaluate test setup lint typecheck ci wheel-smoke bench train-all clean
+.PHONY: evaluate test setup lint typecheck ci wheel-smoke bench train-all train-spin clean
 
 $(STAMP): pyproject.toml constraints.txt
 	@if [ -z "$(PYTHON)" ]; then echo "washenv needs Python 3.11 or newer and found none on" \
@@ -53,6 +53,19 @@ RUNS ?= runs/honest
 train-all: $(STAMP)
 	set -e; for spec in headline:0,1,2,3,4 j_v:0,1,2,3,4 j_omega:0,1,2 \
 	    headline-residual:0,1,2,3,4; do \
+	  config=$${spec%%:*}; \
+	  for seed in $$(echo $${spec#*:} | tr , ' '); do \
+	    dir=$(RUNS)/$$config/seed$$seed; \
+	    if [ -f $$dir/checkpoint.zip ]; then resume=--resume; else rm -rf $$dir; resume=; fi; \
+	    $(BIN)/washenv train --config $$config --seed $$seed --out $(RUNS) $$resume; \
+	  done; \
+	done
+
+# SpinControl's PPO runs: 5 seeds of spin-residual (around the tuned firmware), then
+# spin (plain PPO), into $(RUNS)/CONFIG/seedN, resumable like train-all:
+#   nohup make train-spin > train-spin.log 2>&1 &
+train-spin: $(STAMP)
+	set -e; for spec in spin-residual:0,1,2,3,4 spin:0; do \
 	  config=$${spec%%:*}; \
 	  for seed in $$(echo $${spec#*:} | tr , ' '); do \
 	    dir=$(RUNS)/$$config/seed$$seed; \
