@@ -97,6 +97,8 @@ def build_parser() -> argparse.ArgumentParser:
                                             "results (docs/results/<split>/summary.json)")
     lb.add_argument("--results", default="docs/results")
     lb.add_argument("--out", default="docs/leaderboard.md")
+    lb.add_argument("--readme", default="README.md",
+                    help="also rewrite this file's <!-- results:TASK --> blocks ('' : none)")
     lb.set_defaults(func=leaderboard_command)
 
     be = sub.add_parser("bench", help="measure env throughput against bare PyBullet stepping")

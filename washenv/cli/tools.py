@@ -86,5 +86,7 @@ def leaderboard_command(args: argparse.Namespace) -> int:
 
     from washenv.evaluation.report.leaderboard import write
 
-    print(f"wrote {write(Path(args.results), Path(args.out))}")
+    readme = Path(args.readme) if args.readme else None
+    print(f"wrote {write(Path(args.results), Path(args.out), readme)}"
+          + (f" and the results blocks of {readme}" if readme else ""))
     return 0

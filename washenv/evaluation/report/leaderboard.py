@@ -76,6 +76,70 @@ def _gap(entry: Mapping[str, Any] | None) -> str:
     return f"{float(entry['gap_closed']):.2f}"
 
 
+def _task_rows(results: Path, task: str) -> tuple[dict[str, Any], dict[str, dict[str, Any]],
+                                                 Any] | None:
+    """A task's summaries by split, its rows by label and their sort key (the first
+    split's mean score), or None without results."""
+    splits = TASKS[task][1]
+    summaries = {s: json.loads((results / s / "summary.json").read_text())
+                 for s in splits if (results / s / "summary.json").is_file()}
+    if not summaries:
+        return None
+    rows: dict[str, dict[str, Any]] = {}
+    for split, summary in summaries.items():
+        for label, entry in _entries(summary).items():
+            row = rows.setdefault(label, {"env": entry["env"], "budget": entry["budget"],
+                                          "seeds": entry["seeds"]})
+            row[split] = entry
+    first = splits[0] if splits[0] in summaries else next(iter(summaries))
+
+    def key(label: str) -> float:
+        v = ((rows[label].get(first) or {}).get("score") or {}).get("mean")
+        return float(v) if isinstance(v, int | float) and math.isfinite(v) else math.inf
+
+    return summaries, rows, key
+
+
+def compact(results: Path, task: str) -> str:
+    """The README's table of a task: each policy's score on both splits and the gap it
+    closes on the in-distribution one."""
+    table = _task_rows(results, task)
+    if table is None:
+        raise ValueError(f"leaderboard: no committed results for {task} under {results}")
+    summaries, rows, key = table
+    first = next(iter(summaries))
+    gap = bool(summaries[first].get("gap_closed"))
+    head = ["policy", *(f"{s}" for s in summaries)] + ([f"gap closed ({first})"] if gap else [])
+    lines = ["| " + " | ".join(head) + " |", "|" + "|".join([":--"] + ["--:"] * (len(head) - 1))
+             + "|"]
+    for label in sorted(rows, key=key):
+        r = rows[label]
+        name = f"{label} ({r['seeds']} seeds)" if r["seeds"] else label
+        cells = [name, *(_ci((r.get(s) or {}).get("score")) for s in summaries)]
+        if gap:
+            cells.append(_gap((r.get(first) or {}).get("gap")))
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+#: The README's generated blocks: ``<!-- results:TASK -->`` ... ``<!-- /results -->``.
+BLOCK_START, BLOCK_END = "<!-- results:{task} -->", "<!-- /results -->"
+
+
+def readme_with_results(text: str, results: Path) -> str:
+    """``text`` (a README) with each results block rewritten from the committed results."""
+    for task in TASKS:
+        start = BLOCK_START.format(task=task)
+        if start not in text:
+            continue
+        head, _, rest = text.partition(start)
+        _, end, tail = rest.partition(BLOCK_END)
+        if not end:
+            raise ValueError(f"README: {start} has no {BLOCK_END}")
+        text = head + start + "\n" + compact(results, task) + BLOCK_END + tail
+    return text
+
+
 def render(results: Path) -> str:
     """The page for the results under ``results`` (``docs/results``)."""
     lines = ["# Leaderboard", "",
@@ -85,26 +149,13 @@ def render(results: Path) -> str:
              "headline score (lower is better): a baseline's interval is a 95 % bootstrap "
              "over the split's episodes, a learned config's a Student-t 95 % interval over "
              "its training seeds. Gap closed is (B - X) / (B - oracle) on the split, B the "
-             "best baseline: 0 ties it, 1 reaches the privileged oracle (SpinControl only; "
-             "the oracle is an upper reference, not a competitor).", ""]
-    for task, (_, splits) in TASKS.items():
-        summaries = {s: json.loads((results / s / "summary.json").read_text())
-                     for s in splits if (results / s / "summary.json").is_file()}
-        if not summaries:
+             "best baseline: 0 ties it, 1 reaches the privileged oracle (an upper "
+             "reference, not a competitor).", ""]
+    for task in TASKS:
+        table = _task_rows(results, task)
+        if table is None:
             continue
-        rows: dict[str, dict[str, Any]] = {}
-        for split, summary in summaries.items():
-            for label, entry in _entries(summary).items():
-                row = rows.setdefault(label, {"env": entry["env"], "budget": entry["budget"],
-                                              "seeds": entry["seeds"]})
-                row[split] = entry
-        first = splits[0] if splits[0] in summaries else next(iter(summaries))
-
-        def key(label: str, first: str = first, rows: dict = rows) -> float:
-            s = (rows[label].get(first) or {}).get("score") or {}
-            v = s.get("mean")
-            return float(v) if isinstance(v, int | float) and math.isfinite(v) else math.inf
-
+        summaries, rows, key = table
         head = ["policy", "env (timing)", "training steps", "seeds",
                 *(f"{s} score" for s in summaries), *(f"{s} gap closed" for s in summaries
                                                      if summaries[s].get("gap_closed"))]
@@ -136,8 +187,11 @@ def render(results: Path) -> str:
     return "\n".join(lines).rstrip("\n") + "\n"
 
 
-def write(results: Path, out: Path) -> Path:
+def write(results: Path, out: Path, readme: Path | None = None) -> Path:
+    """Rewrite the leaderboard page and, with ``readme``, that file's results blocks."""
     from washenv.io import atomic_write_text
 
     atomic_write_text(out, render(results))
+    if readme is not None:
+        atomic_write_text(readme, readme_with_results(readme.read_text(), results))
     return out
