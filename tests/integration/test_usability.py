@@ -83,8 +83,8 @@ def test_rollout_reproduces_evaluates_episode_and_finds_a_load_in_any_set(tmp_pa
     assert (job.load["name"], job.seed) == ("test-id-04", 4) == (rows[0]["load"],
                                                                    rows[0]["seed"])
     row, _ = run_episode(job)
-    assert {k: v for k, v in row.items() if k not in ("wall_s", "detail")} == {
-        k: v for k, v in rows[0].items() if k not in ("wall_s", "detail")}
+    assert {k: v for k, v in row.columns().items() if k != "wall_s"} == {
+        k: v for k, v in rows[0].items() if k != "wall_s"}
     draw = rollout_job(build_parser().parse_args(["rollout", "--load", "train-s5-2", *SHORT,
                                                   "--seed", "5"]))
     assert (draw.load["name"], draw.seed) == ("train-s5-2", 7)

@@ -58,6 +58,6 @@ def test_evaluate_runs_an_episode_that_walks_away_to_the_end():
     whole, _ = run_episode(job)
     early, _ = run_episode(Job("uncontrolled", load.to_dict(), 0, False,
                                {**kwargs, "terminate_on": ["walked"]}))
-    assert early["termination"] == "walked" and early["steps"] < 60
-    assert whole["termination"] == "" and whole["steps"] == 100
-    assert whole["slip_mm"] > 5 * early["slip_mm"]
+    assert early.termination == "walked" and early.steps < 60
+    assert whole.termination == "" and whole.steps == 100
+    assert whole.metrics["slip_mm"] > 5 * early.metrics["slip_mm"]

@@ -3,19 +3,23 @@
 from __future__ import annotations
 
 from washenv.cli import episode_end, main
+from washenv.evaluation.run.schema import EpisodeRow
+
+
+def _row(steps: int, termination: str, unstable: bool, **detail: object) -> EpisodeRow:
+    return EpisodeRow(policy="rule", load="x", seed=0, metrics={}, unstable=unstable,
+                      termination=termination, steps=steps, wall_s=0.0,
+                      detail={"t_end_s": 19.8, "profile_s": 60.0, "unstable_reason": "",
+                              **detail})
 
 
 def test_episode_end_says_whether_and_why_an_episode_ended_early():
-    detail = {"t_end_s": 19.8, "profile_s": 60.0, "unstable_reason": ""}
-    whole = episode_end({"steps": 100, "termination": "", "unstable": False,
-                         "detail": {**detail, "t_end_s": 60.0}})
+    whole = episode_end(_row(100, "", False, t_end_s=60.0))
     assert whole.startswith("ran the whole profile (100 steps")
-    walked = episode_end({"steps": 33, "termination": "walked;lift_off", "unstable": False,
-                          "detail": detail})
+    walked = episode_end(_row(33, "walked;lift_off", False))
     assert walked.startswith("ENDED EARLY at t = 19.80 s of 60.00 s, after 33 steps")
     assert "walked (the cabinet walked beyond max_walk)" in walked and "lift_off" in walked
-    boom = episode_end({"steps": 1, "termination": "unstable", "unstable": True,
-                        "detail": {**detail, "unstable_reason": "tub speed 1e9 m/s"}})
+    boom = episode_end(_row(1, "unstable", True, unstable_reason="tub speed 1e9 m/s"))
     assert "became unstable (tub speed 1e9 m/s)" in boom
 
 

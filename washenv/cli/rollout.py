@@ -6,9 +6,13 @@ from __future__ import annotations
 import argparse
 import difflib
 import re
-from typing import Any
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any
 
 from washenv.cli.arguments import env_kwargs, policy_env_bindings
+
+if TYPE_CHECKING:
+    from washenv.evaluation.run.schema import EpisodeRow
 
 #: What each termination reason of the env means (info["termination"]).
 END_REASONS = {
@@ -19,18 +23,18 @@ END_REASONS = {
 }
 
 
-def episode_end(row: dict) -> str:
+def episode_end(row: EpisodeRow) -> str:
     """One line on how an episode ended: the whole profile, or early, and why."""
-    detail = row.get("detail") or {}
+    detail: Mapping[str, Any] = row.detail or {}
     t_end, total = detail.get("t_end_s"), detail.get("profile_s")
     at = (f" at t = {t_end:.2f} s of {total:.2f} s" if isinstance(t_end, float)
           and isinstance(total, float) and t_end == t_end and total == total else "")
-    steps = f"{row['steps']} step{'' if row['steps'] == 1 else 's'}"
-    if row.get("unstable"):
+    steps = f"{row.steps} step{'' if row.steps == 1 else 's'}"
+    if row.unstable:
         why = detail.get("unstable_reason") or "no reason given"
         return (f"ENDED EARLY{at}, after {steps}: the simulation became unstable ({why}); "
                 "no metrics")
-    reasons = [r for r in str(row.get("termination") or "").split(";") if r]
+    reasons = [r for r in row.termination.split(";") if r]
     if reasons:
         why = "; ".join(f"{r} ({END_REASONS.get(r, 'see the env docstring')})"
                         for r in reasons)
@@ -107,18 +111,20 @@ def rollout_command(args: argparse.Namespace) -> int:
     job = rollout_job(args)
     row, trace = run_episode(job)
     args.seed = job.seed  # the episode's own seed, for the messages and file names
-    print(f"{args.policy} on load {row['load']}, seed {args.seed}: {episode_end(row)}")
+    print(f"{args.policy} on load {row.load}, seed {args.seed}: {episode_end(row)}")
+    m = row.metrics
     for k in ("headline", "J_omega_paper_rpm", "J_omega_measured_rpm", "slip_mm",
               "lift_off_s", "max_excursion_mm", "strikes",
-              *(c for c in row if c.startswith("J_v_"))):
-        print(f"  {k:22s} {row[k]}")
+              *(c for c in m if c.startswith("J_v_"))):
+        if k in m:
+            print(f"  {k:22s} {m[k]}")
     if args.plot and trace is not None:
         from washenv.evaluation.report.trace_figures import plot_trace
 
         out = Path(args.out)
-        npz = out / f"{trace_stem(args.policy, row['load'], args.seed)}.npz"
+        npz = out / f"{trace_stem(args.policy, row.load, args.seed)}.npz"
         atomic_write_npz(npz, trace)
-        png = out / f"{trace_stem(args.policy, row['load'], args.seed)}.png"
+        png = out / f"{trace_stem(args.policy, row.load, args.seed)}.png"
         plot_trace([npz], png)
         print(f"  plot: {png}")
     if args.video:
@@ -127,7 +133,7 @@ def rollout_command(args: argparse.Namespace) -> int:
         frames, captions = episode_frames(job, trust_model=args.trust_model,
                                           scale=args.video_scale,
                                           exposure_s=args.video_exposure)
-        gif = Path(args.out) / f"{trace_stem(args.policy, row['load'], args.seed)}.gif"
+        gif = Path(args.out) / f"{trace_stem(args.policy, row.load, args.seed)}.gif"
         write_episode_gif(frames, gif, 10, captions=captions)
         print(f"  video: {gif} ({len(frames)} frames)")
     return 0

@@ -38,7 +38,7 @@ from washenv.evaluation.run.episodes import run_episode
 from washenv.evaluation.run.execution import EpisodeFn, run_jobs
 from washenv.evaluation.run.jobs import EvalConfig, Job, Plan, config_dict, make_plan
 from washenv.evaluation.run.outdir import check_summary_file, output_lock, prepare_out_dir
-from washenv.evaluation.run.schema import episode_columns, read_episodes, trace_stem
+from washenv.evaluation.run.schema import EpisodeRow, episode_columns, read_episodes, trace_stem
 from washenv.evaluation.stats.summary import write_summary
 from washenv.io import atomic_write_npz, atomic_write_text, rows_to_csv
 
@@ -81,11 +81,11 @@ def _evaluate_locked(config: EvalConfig, out: Path, plan: Plan, overwrite: bool,
 
     order = {j.key: i for i, j in enumerate(jobs)}
 
-    def finish(job: Job, row: dict[str, Any], trace: dict[str, np.ndarray] | None) -> None:
+    def finish(job: Job, row: EpisodeRow, trace: dict[str, np.ndarray] | None) -> None:
         if trace is not None:
-            name = f"{trace_stem(job.policy, row['load'], job.seed)}.npz"
+            name = f"{trace_stem(job.policy, row.load, job.seed)}.npz"
             atomic_write_npz(out / "traces" / name, trace)
-        rows.append(row)
+        rows.append(row.columns())
         rows.sort(key=lambda r: order.get((r["policy"], r["load"], r["seed"]), len(order)))
         atomic_write_text(csv_path, rows_to_csv(rows, episode_columns(plan.env_id)))
         if progress is not None:

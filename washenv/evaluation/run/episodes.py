@@ -15,12 +15,17 @@ import numpy as np
 
 from washenv.evaluation.run.jobs import Job
 from washenv.evaluation.run.rollout_loop import run_policy_episode
-from washenv.evaluation.run.schema import TRACE_KEYS, metric_columns
+from washenv.evaluation.run.schema import (
+    TRACE_KEYS,
+    EpisodeDetail,
+    EpisodeRow,
+    metric_columns,
+)
 
 
-def run_episode(job: Job) -> tuple[dict[str, Any], dict[str, np.ndarray] | None]:
-    """Run one episode and return its CSV row (and its trace, if asked for): the job
-    says everything, its env (``job.env``, ``job.env_id``) included."""
+def run_episode(job: Job) -> tuple[EpisodeRow, dict[str, np.ndarray] | None]:
+    """Run one episode and return its row (and its trace, if asked for): the job says
+    everything, its env (``job.env``, ``job.env_id``) included."""
     import gymnasium as gym
 
     from washenv.loads import LoadSpec
@@ -44,18 +49,18 @@ def run_episode(job: Job) -> tuple[dict[str, Any], dict[str, np.ndarray] | None]
     info, steps = outcome.info, outcome.steps
     env.close()
     ep = info["episode_summary"]
-    row: dict[str, Any] = {"policy": job.policy, "load": load.name, "seed": job.seed}
-    for col in metric_columns(ep if "rmc_end" in ep else ()):  # no headline if score=None
-        row[col] = "" if ep["unstable"] else ep.get(col, float("nan"))
-    row.update(unstable=bool(ep["unstable"]), termination=";".join(info.get("termination", [])),
-               steps=steps, wall_s=round(time.perf_counter() - t0, 3))
-    if ep["unstable"]:
-        row["termination"] = "unstable"
-    # Not a column of episodes.csv: how and when the episode ended, for the console.
-    row["detail"] = {"unstable_reason": str(info.get("unstable_reason") or ""),
-                     "t_end_s": float(info.get("t", float("nan"))),
-                     "profile_s": float(getattr(getattr(env.unwrapped, "profile", None),
-                                                "duration", float("nan")))}
+    unstable = bool(ep["unstable"])
+    metrics = {col: "" if unstable else ep.get(col, float("nan"))  # no headline if score=None
+               for col in metric_columns(ep if "rmc_end" in ep else ())}
+    detail = EpisodeDetail(unstable_reason=str(info.get("unstable_reason") or ""),
+                           t_end_s=float(info.get("t", float("nan"))),
+                           profile_s=float(getattr(getattr(env.unwrapped, "profile", None),
+                                                   "duration", float("nan"))))
+    row = EpisodeRow(policy=job.policy, load=load.name, seed=job.seed, metrics=metrics,
+                     unstable=unstable,
+                     termination="unstable" if unstable else ";".join(info.get("termination",
+                                                                               [])),
+                     steps=steps, wall_s=round(time.perf_counter() - t0, 3), detail=detail)
     out = None
     if job.record_trace:
         out = {k: np.asarray(v, dtype=float) for k, v in trace.items()}

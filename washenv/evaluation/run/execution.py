@@ -27,6 +27,7 @@ import numpy as np
 
 from washenv.evaluation.run.episodes import run_episode
 from washenv.evaluation.run.jobs import EvalConfig, Job
+from washenv.evaluation.run.schema import EpisodeRow
 
 
 class EpisodeLost(RuntimeError):
@@ -34,7 +35,7 @@ class EpisodeLost(RuntimeError):
 
 
 #: An episode's row of episodes.csv and its trace (None unless the job records one).
-Result = tuple[dict[str, Any], dict[str, np.ndarray] | None]
+Result = tuple[EpisodeRow, dict[str, np.ndarray] | None]
 #: :func:`~washenv.evaluation.run.episodes.run_episode` or a stand-in: a job in, its result out.
 EpisodeFn = Callable[[Job], Result]
 

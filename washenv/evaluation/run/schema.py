@@ -10,8 +10,9 @@ from __future__ import annotations
 import csv
 import math
 from collections.abc import Collection, Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypedDict
 
 from washenv import metrics
 
@@ -35,6 +36,39 @@ SPIN_COLUMNS = ("rmc0", "rmc_end", "water_removed_kg", "top_rpm", "redistributio
 SPIN_EPISODE_COLUMNS = (*EPISODE_COLUMNS[:-4], *SPIN_COLUMNS, *EPISODE_COLUMNS[-4:])
 SPIN_METRIC_COLUMNS = SPIN_EPISODE_COLUMNS[3:-4]
 SPIN_CONTROL_ID = "washenv/SpinControl-v0"
+
+
+class EpisodeDetail(TypedDict):
+    """How and when an episode ended, for the console (not a column of episodes.csv)."""
+
+    unstable_reason: str
+    t_end_s: float
+    profile_s: float
+
+
+@dataclass(frozen=True)
+class EpisodeRow:
+    """One episode as the harness records it: a row of episodes.csv
+    (:meth:`columns`, in :func:`episode_columns`' order) and its :class:`EpisodeDetail`.
+
+    ``metrics`` holds :func:`metric_columns`' values: numbers, or "" for every metric of
+    an unstable episode (the statistics exclude it and count it)."""
+
+    policy: str
+    load: str
+    seed: int
+    metrics: Mapping[str, float | str]
+    unstable: bool
+    termination: str  # the env's reasons, ";"-joined; "unstable" for an unstable episode
+    steps: int
+    wall_s: float
+    detail: EpisodeDetail | None = field(default=None, compare=False)
+
+    def columns(self) -> dict[str, Any]:
+        """The row's columns of episodes.csv."""
+        return {"policy": self.policy, "load": self.load, "seed": self.seed, **self.metrics,
+                "unstable": self.unstable, "termination": self.termination,
+                "steps": self.steps, "wall_s": self.wall_s}
 
 
 def episode_columns(env_id: str) -> tuple[str, ...]:
