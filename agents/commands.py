@@ -1,4 +1,5 @@
-"""The training commands of the ``washenv`` CLI: ``train``, ``ship`` and ``tune``.
+"""The training commands of the ``washenv`` CLI: ``train``, ``ship``, ``tune`` and
+``probe``.
 
 :func:`register_commands` is this package's ``washenv.commands`` entry point
 (pyproject.toml): washenv's CLI calls it with its subparsers and never imports agents
@@ -90,8 +91,33 @@ def _tune(args: argparse.Namespace) -> int:
     return 0
 
 
+def _probe(args: argparse.Namespace) -> int:
+    import json
+    from pathlib import Path
+
+    from washenv.io import atomic_write_text
+    from washenv.policy import make_policy
+    from washenv_agents.ppo.probe import probe, probe_figure
+
+    results = []
+    for spec in args.model:
+        policy = make_policy(spec if spec.startswith("ppo:") else f"ppo:{spec}")
+        r = probe(policy, args.fit, args.test, per_load=args.per_load, seed=args.seed)
+        print(f"{r['policy']}: R^2 of the unbalance on {args.test}: hidden layer "
+              f"{r['r2_hidden']:.3f}, observation {r['r2_observed']:.3f} "
+              f"({r['samples']['test']} steps; fitted on {args.fit}, "
+              f"{r['samples']['fit']} steps)")
+        results.append(r)
+    if args.out:
+        print(f"figure: {probe_figure(results, Path(args.out))}")
+    if args.json:
+        slim = [{k: v for k, v in r.items() if k != "test_points"} for r in results]
+        atomic_write_text(Path(args.json), json.dumps(slim, indent=2) + "\n")
+    return 0
+
+
 def register_commands(sub: Any) -> None:
-    """Add ``train``, ``ship`` and ``tune`` to the ``washenv`` subparsers ``sub`` (the
+    """Add ``train``, ``ship``, ``tune`` and ``probe`` to the ``washenv`` subparsers ``sub`` (the
     object ``ArgumentParser.add_subparsers`` returns); each sets ``func``."""
     tr = sub.add_parser("train", help="train PPO agents (stable-baselines3) from configs/ppo/",
                         description="Exit status: 0 finished; 2 bad input (a config, or a "
@@ -133,3 +159,16 @@ def register_commands(sub: Any) -> None:
     tu.add_argument("--results", default=None,
                     help="keep the candidates' episodes here (default: a temporary folder)")
     tu.set_defaults(func=_tune)
+
+    pr = sub.add_parser("probe", help="SpinControl: a linear read-out of the true unbalance "
+                                      "from a PPO model's hidden layer, and its R^2")
+    pr.add_argument("--model", action="append", required=True,
+                    help="repeatable: an exported model directory (ppo:DIR or DIR)")
+    pr.add_argument("--fit", default="spin-validation", help="the load set the read-out is "
+                                                             "fitted on")
+    pr.add_argument("--test", default="spin-test-id", help="the load set it is scored on")
+    pr.add_argument("--per-load", type=int, default=1, help="seeds per load")
+    pr.add_argument("--seed", type=int, default=0)
+    pr.add_argument("--out", default=None, help="write the read-out figure (PNG) here")
+    pr.add_argument("--json", default=None, help="write the R^2 values (JSON) here")
+    pr.set_defaults(func=_probe)

@@ -290,3 +290,12 @@ def test_a_firmware_residual_run_exports_a_policy_that_loads_and_acts(tmp_path: 
             mine = actions
     assert mine == actions
     env.close()
+    # The probe reads the unbalance out of this model's hidden layer on other loads: the
+    # samples are the steps outside redistributions, the R^2 values finite.
+    from washenv_agents.ppo.probe import probe, probe_figure
+
+    r = probe(policy, "spin-validation", "spin-test-id")
+    assert r["samples"]["test"] > 12 and all(np.isfinite(r[k]) for k in ("r2_hidden",
+                                                                          "r2_observed"))
+    assert r["fit_r2_hidden"] <= 1.0 and len(r["test_points"]["true"]) == r["samples"]["test"]
+    assert probe_figure([r], tmp_path / "probe.png").stat().st_size > 1000
