@@ -297,21 +297,23 @@ def test_the_pipeline_points_down_from_training_to_ppo():
     assert "washenv_agents.ppo.network" in training["washenv_agents.training.train_config"]
 
 
-def test_register_commands_adds_train_ship_and_tune():
+def test_register_commands_adds_train_ship_tune_and_probe():
     import argparse
 
-    from washenv_agents.commands import _ship, _train, _tune, register_commands
+    from washenv_agents.commands import _probe, _ship, _train, _tune, register_commands
 
     parser = argparse.ArgumentParser(prog="washenv")
     sub = parser.add_subparsers(dest="command", required=True)
     register_commands(sub)
-    assert set(sub.choices) == {"train", "ship", "tune"}
+    assert set(sub.choices) == {"train", "ship", "tune", "probe"}
     args = parser.parse_args(["train", "--seed", "1", "--seed", "2", "--timesteps", "640"])
     assert args.func is _train and args.seed == [1, 2] and args.timesteps == 640
     assert args.config == "j_v" and args.out == "runs" and args.backend == "process"
     assert parser.parse_args(["ship", "runs/x"]).func is _ship
     tune = parser.parse_args(["tune"])
     assert tune.func is _tune and tune.split == "validation" and tune.workers == 2
+    probe = parser.parse_args(["probe", "--model", "models/x"])
+    assert probe.func is _probe and probe.fit == "spin-validation" and probe.test == "spin-test-id"
 
 
 def _subcommands(parser) -> set[str]:
