@@ -61,11 +61,13 @@ train-all: $(STAMP)
 	  done; \
 	done
 
-# SpinControl's PPO runs: 5 seeds of spin-residual (around the tuned firmware), then
-# spin (plain PPO), into $(RUNS)/CONFIG/seedN, resumable like train-all:
+# SpinControl's PPO runs: the 5 seeds of spin-residual (around the tuned firmware) the
+# README reports, into $(RUNS)/spin-residual/seedN, resumable like train-all:
 #   nohup make train-spin > train-spin.log 2>&1 &
+# (configs/ppo/spin.yaml, plain PPO without the firmware, trains the same way:
+#  washenv train --config spin --seed 0)
 train-spin: $(STAMP)
-	set -e; for spec in spin-residual:0,1,2,3,4 spin:0; do \
+	set -e; for spec in spin-residual:0,1,2,3,4; do \
 	  config=$${spec%%:*}; \
 	  for seed in $$(echo $${spec#*:} | tr , ' '); do \
 	    dir=$(RUNS)/$$config/seed$$seed; \

@@ -11,7 +11,12 @@
 env_id: washenv/SpinControl-v0
 env:
   load: spin-train
-total_timesteps: 307200   # 1,536 whole episodes, 150 rollouts
+# 122,880 steps: about 15 min a seed here (2 cores, ~136 steps/s), so the 5 seeds fit one
+# session beside the test evaluations. The validation score was flat from 30,720 steps on
+# (seed 0: 6.13, 6.35, 6.33 at 30,720, 61,440, 92,160 in a longer run), so a longer budget
+# was not the lever. PPO's schedules here are constant: the first 122,880 steps of a
+# longer run are this run.
+total_timesteps: 122880   # 614 whole episodes, 60 rollouts
 n_envs: 2
 normalize_obs: true
 normalize_reward: true
