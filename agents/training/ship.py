@@ -13,7 +13,8 @@ from washenv_agents.ppo.export import replace_dir
 def ship(run: Path, models: Path, name: str | None = None, *, force: bool = False) -> Path:
     """Copy a finished run's best export to ``models/NAME`` with its curves.
 
-    model.json gains the run's totals (timesteps, training wall time); the result loads
+    model.json gains the run's totals (timesteps, training wall time) and records the run's
+    training budget as its config's total_timesteps; the result loads
     as ``ppo:models/NAME``. A shipped model already at ``models/NAME`` is refused unless
     ``force`` (its results were published: replacing it silently would change them).
     """
@@ -37,6 +38,12 @@ def ship(run: Path, models: Path, name: str | None = None, *, force: bool = Fals
     for extra in ("curves.png", "validation.csv"):
         shutil.copy2(run / extra, tmp / extra)
     meta = json.loads((tmp / "model.json").read_text())
+    total = summary["config"].get("total_timesteps")
+    if isinstance(meta.get("config"), dict) and total is not None:
+        # A run resumed under a changed total (its only key that may change) keeps a best/
+        # exported before the change, stamped with the old total; the budget the model is
+        # grouped and reported by is the run's, the one it finished under.
+        meta["config"]["total_timesteps"] = total
     meta["run"] = {"timesteps": summary["timesteps"], "train_wall_s": summary["wall_s"],
                    "selected": f"best validation {summary['config'].get('select_on', 'return')}"}
     (tmp / "model.json").write_text(json.dumps(meta, indent=2) + "\n")

@@ -110,3 +110,21 @@ def test_ship_refuses_to_overwrite_a_shipped_model_without_force(tmp_path, capsy
     err = _one_line_error(capsys, argv)
     assert "--force" in err and shipped.read_bytes() == b"weights"
     assert main([*argv, "--force"]) == 0 and shipped.read_bytes() == b"retrained"
+
+
+def test_ship_records_the_budget_the_run_finished_under(tmp_path):
+    """A run resumed with a lower total keeps a best/ exported under the old one; the
+    shipped model is grouped by the run's budget, so it must carry the run's total."""
+    run = tmp_path / "run"
+    (run / "best").mkdir(parents=True)
+    (run / "best" / "model.json").write_text(json.dumps(
+        {"format": "x", "config": {"name": "c", "total_timesteps": 300}}))
+    (run / "best" / "policy.pt").write_bytes(b"weights")
+    for extra in ("curves.png", "validation.csv"):
+        (run / extra).write_text("x")
+    (run / "run.json").write_text(json.dumps({
+        "finished": True, "config": {"name": "c", "total_timesteps": 100}, "seed": 3,
+        "timesteps": 100, "wall_s": 2.0}))
+    assert main(["ship", str(run), "--models", str(tmp_path / "models")]) == 0
+    meta = json.loads((tmp_path / "models" / "ppo-c-seed3" / "model.json").read_text())
+    assert meta["config"]["total_timesteps"] == 100 and meta["run"]["timesteps"] == 100

@@ -25,10 +25,20 @@ def test_shipped_expands_to_every_exported_model(tmp_path):
 def test_shipped_resolves_from_package_data_in_any_directory(tmp_path, monkeypatch):
     """The default models folder is package data (washenv.models), not ./models: short
     ``ppo:models/NAME`` specs in the checkout, absolute ones elsewhere, found either way."""
-    names = sorted(d.name for d in MODELS_DIR.iterdir() if (d / "model.json").is_file())
-    assert len(names) >= 1
+    import json
+
+    def env_id(d: Path) -> str:
+        config = json.loads((d / "model.json").read_text()).get("config") or {}
+        return config.get("env_id", "washenv/SpinCycle-v0")
+
+    models = [d for d in sorted(MODELS_DIR.iterdir()) if (d / "model.json").is_file()]
+    names = [d.name for d in models if env_id(d) == "washenv/SpinCycle-v0"]
+    spin = [d.name for d in models if env_id(d) == "washenv/SpinControl-v0"]
+    assert len(names) >= 1 and len(spin) >= 1 and len(names) + len(spin) == len(models)
     monkeypatch.chdir(MODELS_DIR.parent)
     assert expand_policies(["shipped"]) == tuple(f"ppo:models/{n}" for n in names)
+    # on SpinControl's wet loads, only the models trained on it
+    assert expand_policies(["shipped"], wet=True) == tuple(f"ppo:models/{n}" for n in spin)
     monkeypatch.chdir(tmp_path)
     got = expand_policies(["shipped"])
     assert got == tuple(f"ppo:{(MODELS_DIR / n).as_posix()}" for n in names)
