@@ -9,6 +9,7 @@ from pathlib import Path
 from washenv.evaluation.report.leaderboard import (
     BLOCK_END,
     BLOCK_START,
+    detail,
     readme_with_results,
     render,
 )
@@ -51,3 +52,35 @@ def test_a_results_block_is_rewritten_and_the_rest_kept(tmp_path: Path) -> None:
     assert new.startswith(f"intro\n{start}\n| policy | test-id |")
     assert "| rule | 1.18 [1.07, 1.35] |" in new and "stale" not in new
     assert new.endswith(f"{BLOCK_END}\noutro\n")
+
+
+def test_the_detail_table_reads_iqm_worst_load_gap_and_paired_differences(tmp_path: Path):
+    split = tmp_path / "spin-test-id"
+    split.mkdir()
+    summary = {
+        "config": {"env_id": "washenv/SpinControl-v0"},
+        "policies": {"firmware": {"headline": {"mean": 6.3, "ci_low": 5.8, "ci_high": 7.1,
+                                               "iqm": 6.0, "iqm_ci_low": 5.7,
+                                               "iqm_ci_high": 6.3}},
+                     "oracle": {"headline": {"mean": 5.6}}},
+        "groups": {"PPO-x": {"policies": ["ppo:a", "ppo:b"], "training_seeds": [0, 1],
+                             "metrics": {"headline": {"mean": 6.0, "ci_low": 5.9,
+                                                      "ci_high": 6.1}},
+                             "headline_iqm": {"iqm": 5.9, "iqm_ci_low": 5.8,
+                                              "iqm_ci_high": 6.0},
+                             "headline_minus": {"firmware": {"mean": -0.3, "ci_low": -0.5,
+                                                             "ci_high": -0.1}}}},
+        "per_load": {"l0": {"firmware": 8.4, "PPO-x": 6.5, "oracle": 6.2},
+                     "l1": {"firmware": 4.2, "PPO-x": 6.6, "oracle": 5.0}},
+        "probability_of_improvement": {"PPO-x": {"firmware": {"p": 0.75}}},
+        "gap_closed": {"entries": {"firmware": {"gap_closed": 0.0},
+                                   "oracle": {"gap_closed": 1.0},
+                                   "PPO-x": {"gap_closed": 0.43, "ci_low": 0.2,
+                                             "ci_high": 0.6, "n_seeds": 2}}}}
+    (split / "summary.json").write_text(json.dumps(summary))
+    text = detail(tmp_path, "SpinControl-v0")
+    assert "| PPO-x (2 seeds) | 6.00 [5.90, 6.10] | 5.90 [5.80, 6.00] | l1: 6.60 | " \
+           "0.43 [0.20, 0.60] |" in text
+    assert "| firmware | 6.30 [5.80, 7.10] | 6.00 [5.70, 6.30] | l0: 8.40 | 0.00 |" in text
+    assert "| spin-test-id | -0.30 [-0.50, -0.10]; P 0.75 |" in text
+    assert text.index("| oracle |") < text.index("| PPO-x") < text.index("| firmware |")

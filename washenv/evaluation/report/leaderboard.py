@@ -15,6 +15,9 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from washenv.evaluation.report.markdown import format_ci
+from washenv.evaluation.run.schema import BASELINES
+
 #: task -> (its env id, its splits in the order shown: in-distribution, then extrapolation)
 TASKS: dict[str, tuple[str, tuple[str, ...]]] = {
     "SpinCycle-v0": ("washenv/SpinCycle-v0", ("test-id", "test")),
@@ -122,21 +125,95 @@ def compact(results: Path, task: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-#: The README's generated blocks: ``<!-- results:TASK -->`` ... ``<!-- /results -->``.
+def _worst(summary: Mapping[str, Any], label: str) -> str:
+    """The load a row scores worst on (its mean over the load's episodes and, for a learned
+    config, its seeds), from the summary's per-load table."""
+    per_load = summary.get("per_load") or {}
+    scores = {load: float(v[label]) for load, v in per_load.items()
+              if isinstance(v, Mapping) and isinstance(v.get(label), int | float)}
+    if not scores:
+        return ""
+    load = max(scores, key=lambda k: scores[k])
+    return f"{load}: {scores[load]:.2f}"
+
+
+def _iqm(summary: Mapping[str, Any], label: str) -> str:
+    group = (summary.get("groups") or {}).get(label)
+    if isinstance(group, Mapping):
+        s = group.get("headline_iqm") or {}
+    else:
+        s = (((summary.get("policies") or {}).get(label) or {}).get("headline")) or {}
+    return _ci({"mean": s.get("iqm"), "ci_low": s.get("iqm_ci_low"),
+                "ci_high": s.get("iqm_ci_high")})
+
+
+def detail(results: Path, task: str) -> str:
+    """The README's full table of a task, one per split: each row's mean and IQM over
+    the split's loads with their 95 % intervals, its worst load and the gap it closes;
+    then each learned config against every baseline: the paired difference (its score
+    minus the baseline's on the same episodes; a t-interval over training seeds) and
+    rliable's probability of improvement P(config < baseline)."""
+    table = _task_rows(results, task)
+    if table is None:
+        raise ValueError(f"leaderboard: no committed results for {task} under {results}")
+    summaries, rows, key = table
+    lines: list[str] = []
+    for split, summary in summaries.items():
+        gap = bool(summary.get("gap_closed"))
+        head = ["policy", "mean", "IQM", "worst load"] + (["gap closed"] if gap else [])
+        lines += [f"`{split}`:", "", "| " + " | ".join(head) + " |",
+                  "|" + "|".join([":--"] + ["--:"] * (len(head) - 1)) + "|"]
+        for label in sorted(rows, key=key):
+            entry = rows[label].get(split)
+            if entry is None:
+                continue
+            name = f"{label} ({rows[label]['seeds']} seeds)" if rows[label]["seeds"] else label
+            cells = [name, _ci(entry.get("score")), _iqm(summary, label),
+                     _worst(summary, label)] + ([_gap(entry.get("gap"))] if gap else [])
+            lines.append("| " + " | ".join(cells) + " |")
+        lines.append("")
+    learned = sorted({g for s in summaries.values() for g in (s.get("groups") or {})})
+    for label in learned:
+        bases = [b for b in BASELINES if any(
+            b in ((s.get("groups") or {}).get(label, {}).get("headline_minus") or {})
+            for s in summaries.values())]
+        lines += [f"{label} minus each baseline (paired, 95 % CI over training seeds; "
+                  "P = probability of improvement):", "",
+                  "| split | " + " | ".join(bases) + " |",
+                  "|:--|" + "--:|" * len(bases)]
+        for split, summary in summaries.items():
+            group = (summary.get("groups") or {}).get(label) or {}
+            poi = (summary.get("probability_of_improvement") or {}).get(label) or {}
+            cells = []
+            for b in bases:
+                d = (group.get("headline_minus") or {}).get(b)
+                p = (poi.get(b) or {}).get("p")
+                cells.append(format_ci(d) + (f"; P {float(p):.2f}" if isinstance(p, int | float)
+                                       else ""))
+            lines.append(f"| {split} | " + " | ".join(cells) + " |")
+        lines.append("")
+    return "\n".join(lines).rstrip("\n") + "\n"
+
+
+#: The README's generated blocks: ``<!-- results:TASK -->`` (the compact table of both
+#: splits) and ``<!-- results:TASK:detail -->`` (:func:`detail`), each closed by
+#: ``<!-- /results -->``.
 BLOCK_START, BLOCK_END = "<!-- results:{task} -->", "<!-- /results -->"
+BLOCKS = {"": compact, ":detail": detail}
 
 
 def readme_with_results(text: str, results: Path) -> str:
     """``text`` (a README) with each results block rewritten from the committed results."""
     for task in TASKS:
-        start = BLOCK_START.format(task=task)
-        if start not in text:
-            continue
-        head, _, rest = text.partition(start)
-        _, end, tail = rest.partition(BLOCK_END)
-        if not end:
-            raise ValueError(f"README: {start} has no {BLOCK_END}")
-        text = head + start + "\n" + compact(results, task) + BLOCK_END + tail
+        for suffix, table in BLOCKS.items():
+            start = BLOCK_START.format(task=task + suffix)
+            if start not in text:
+                continue
+            head, _, rest = text.partition(start)
+            _, end, tail = rest.partition(BLOCK_END)
+            if not end:
+                raise ValueError(f"README: {start} has no {BLOCK_END}")
+            text = head + start + "\n" + table(results, task) + BLOCK_END + tail
     return text
 
 
