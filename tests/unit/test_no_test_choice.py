@@ -47,3 +47,22 @@ def test_a_residual_base_is_a_baseline_tuned_on_validation(path: Path):
         # grid's winner, as its header says)
         assert spec.base in tuned["scores"]
     assert tuned["selected_on"] in ("validation", "spin-validation")
+
+
+MODELS = sorted(p.parent for p in (ROOT / "models").glob("*/model.json"))
+
+
+@pytest.mark.parametrize("model", MODELS, ids=lambda p: p.name)
+def test_a_shipped_model_was_trained_and_its_checkpoint_chosen_off_the_test_splits(
+        model: Path):
+    """Its training loads and the loads its best/ checkpoint was selected on, as its
+    model.json records them."""
+    import json
+
+    meta = json.loads((model / "model.json").read_text())
+    config = meta["config"]
+    train = (config.get("env") or {}).get("load", "train")
+    selected = meta.get("validation_loads", config.get("validation_loads"))
+    for key, split in (("config.env.load", train), ("validation_loads", selected)):
+        assert isinstance(split, str) and not is_test_split(split), f"{model.name}: {key}"
+        assert not any(is_test_split(ld.name) for ld in load_set(split).loads), key
