@@ -36,7 +36,8 @@ def test_every_row_reads_its_summary(tmp_path: Path) -> None:
 def test_the_readmes_results_blocks_are_up_to_date() -> None:
     """Every number of the README's results tables comes from a committed summary.json."""
     text = (ROOT / "README.md").read_text()
-    assert BLOCK_START.format(task="SpinCycle-v0") in text
+    for block in ("SpinCycle-v0", "SpinControl-v0", "SpinControl-v0:detail"):
+        assert BLOCK_START.format(task=block) in text
     assert readme_with_results(text, ROOT / "docs" / "results") == text
 
 
