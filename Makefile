@@ -50,24 +50,19 @@ wheel-smoke:
 #   nohup make train-all > train-all.log 2>&1 &
 # then `washenv ship` each run's best export into models/.
 RUNS ?= runs/honest
-train-all: $(STAMP)
-	set -e; for spec in headline:0,1,2,3,4 j_v:0,1,2,3,4 j_omega:0,1,2 \
-	    headline-residual:0,1,2,3,4; do \
-	  config=$${spec%%:*}; \
-	  for seed in $$(echo $${spec#*:} | tr , ' '); do \
-	    dir=$(RUNS)/$$config/seed$$seed; \
-	    if [ -f $$dir/checkpoint.zip ]; then resume=--resume; else rm -rf $$dir; resume=; fi; \
-	    $(BIN)/washenv train --config $$config --seed $$seed --out $(RUNS) $$resume; \
-	  done; \
-	done
+train-all: TRAIN_SPECS = headline:0,1,2,3,4 j_v:0,1,2,3,4 j_omega:0,1,2 \
+    headline-residual:0,1,2,3,4
 
 # SpinControl's PPO runs: the 5 seeds of spin-residual (around the tuned firmware) the
 # README reports, into $(RUNS)/spin-residual/seedN, resumable like train-all:
 #   nohup make train-spin > train-spin.log 2>&1 &
 # (configs/ppo/spin.yaml, plain PPO without the firmware, trains the same way:
 #  washenv train --config spin --seed 0)
-train-spin: $(STAMP)
-	set -e; for spec in spin-residual:0,1,2,3,4; do \
+train-spin: TRAIN_SPECS = spin-residual:0,1,2,3,4
+
+# Each CONFIG:SEEDS of TRAIN_SPECS in turn; the two targets above set it.
+train-all train-spin: $(STAMP)
+	set -e; for spec in $(TRAIN_SPECS); do \
 	  config=$${spec%%:*}; \
 	  for seed in $$(echo $${spec#*:} | tr , ' '); do \
 	    dir=$(RUNS)/$$config/seed$$seed; \

@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from washenv.params import check_range
 from washenv.policy import PolicyContext
 from washenv_agents.baselines import ScheduleLevel
 
@@ -136,9 +137,8 @@ class FirmwareParams:
             raise ValueError(f"firmware thresholds low_kgm = {self.low_kgm}, high_kgm = "
                              f"{self.high_kgm}: must satisfy 0 <= low <= high")
         for name in ("max_rpm", "mid_rpm", "low_rpm"):
-            if not 0 < getattr(self, name) <= 1400:
-                raise ValueError(f"firmware {name} = {getattr(self, name)!r}: must be in "
-                                 "(0, 1400] rpm")
+            check_range(f"firmware {name}", getattr(self, name), 0, 1400, lo_open=True,
+                        unit="rpm")
 
     @classmethod
     def from_mapping(cls, data: dict[str, Any]) -> FirmwareParams:

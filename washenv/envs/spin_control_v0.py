@@ -21,6 +21,7 @@ from washenv.envs.spin_control.control_config import (
 )
 from washenv.envs.spin_control.drum import RUN, DrumCommand
 from washenv.envs.spin_control.observation import SpinObservation
+from washenv.envs.spin_cycle.cycle_config import draw_load
 from washenv.envs.spin_cycle.signals import SUMMARY_KEY, StepFloorForce, step_info, vibration_j_g
 from washenv.envs.spin_cycle.stepping import TIPPED, Episode, WalkingIndex, simulate
 from washenv.envs.time_limit import check_time_limit
@@ -161,7 +162,7 @@ class SpinControlEnv(PlantEnv):
         limit, registered = self.time_limit, self.time_limit_registered
         check_time_limit(limit, self.episode_steps, self.config.budget_s,
                          self.config.control_period, registered=registered)
-        load = self._draw_load(options)
+        load = draw_load(self._load_source, options, self.np_random, WetLoad)
         laundry = Laundry(load, self.config.water, self.config.redistribution)
         plant_load = laundry.plant_load(load.foot_mu)
         if self.plant is None or load != self.load:
@@ -238,18 +239,6 @@ class SpinControlEnv(PlantEnv):
 
 
     # ------------------------------------------------------------------ internals
-    def _draw_load(self, options: dict[str, Any] | None) -> WetLoad:
-        if options and set(options) - {"load"}:
-            raise ValueError(f"reset options {sorted(set(options) - {'load'})}: only 'load' "
-                             "is allowed")
-        if options and "load" in options:
-            spec = options["load"]
-            return spec if isinstance(spec, WetLoad) else WetLoad.from_dict(spec)
-        source = self._load_source
-        if isinstance(source, WetLoad):
-            return source
-        return source.loads_for(1, int(self.np_random.integers(2**31)))[0]
-
     def _validate(self, action: Any) -> tuple[int, int]:
         arr = np.asarray(action)
         if arr.shape != (2,) or not np.issubdtype(arr.dtype, np.integer):

@@ -234,7 +234,7 @@ class SpinCycleEnv(PlantEnv):
             limit, registered = self.spec.max_episode_steps, True
         check_time_limit(limit, self.episode_steps, self.profile.duration,
                          self.config.control_period, registered=registered)
-        load = draw_load(self._load_source, options, self.np_random)
+        load = draw_load(self._load_source, options, self.np_random, LoadSpec)
         if self.plant is None or load != self.load:
             if self.plant is not None:
                 self.plant.close()

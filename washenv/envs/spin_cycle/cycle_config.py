@@ -29,12 +29,13 @@ import difflib
 from collections.abc import Mapping, Sequence
 from dataclasses import MISSING, dataclass, field, fields
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 from gymnasium import spaces
 
 from washenv.loads import LoadSet, LoadSpec, load_set
+from washenv.loads.wet import WetLoad
 from washenv.params import CONFIG_DIR, N_LEVELS, MachineParams, config_file, read_yaml_mapping
 from washenv.rewards import resolve_weights
 from washenv.score import DEFAULT_SCORE, HeadlineScore
@@ -231,20 +232,25 @@ def resolve_load_source(load: Any) -> LoadSource:
                      "name of a load set in configs/loads/")
 
 
-def draw_load(source: LoadSource, options: Mapping[str, Any] | None,
-              rng: np.random.Generator) -> LoadSpec:
-    """The load of the next episode: ``options["load"]``, else the source's (a set draws
-    one from ``rng``, the env's generator)."""
+Spec = TypeVar("Spec", LoadSpec, WetLoad)
+
+
+def draw_load(source: Spec | LoadSet, options: Mapping[str, Any] | None,
+              rng: np.random.Generator, spec_type: type[Spec]) -> Spec:
+    """The load of the next episode: ``options["load"]`` (a ``spec_type``, or a mapping
+    for its ``from_dict``), else the source's (a set draws one from ``rng``, the env's
+    generator). ``spec_type`` is the env's load class: SpinCycle's dry ``LoadSpec``,
+    SpinControl's ``WetLoad``."""
     if options and set(options) - {"load"}:
         raise ValueError(f"reset options {sorted(set(options) - {'load'})}: only 'load' "
                          "is allowed")
     if options and "load" in options:
         spec = options["load"]
-        return spec if isinstance(spec, LoadSpec) else LoadSpec.from_dict(spec)
-    if isinstance(source, LoadSpec):
-        return source
-    seed = int(rng.integers(2**31))
-    return source.loads_for(1, seed)[0]
+        return spec if isinstance(spec, spec_type) else spec_type.from_dict(spec)
+    if isinstance(source, LoadSet):
+        seed = int(rng.integers(2**31))
+        return source.loads_for(1, seed)[0]
+    return source
 
 
 def action_space(per_side: bool) -> spaces.Space:

@@ -35,10 +35,11 @@ N_BOOT = 2000
 BOOT_SEED = 54321  # its own stream: adding these leaves every other interval as it was
 
 
-def _per_load(rows: list[dict[str, Any]]) -> dict[str, float]:
+def per_load_means(rows: list[dict[str, Any]], col: str = HEADLINE) -> dict[str, float]:
+    """The mean of ``col`` per load over the finite rows, in the rows' load order."""
     out: dict[str, list[float]] = {}
     for r in rows:
-        v = float(r[HEADLINE])
+        v = float(r[col])
         if math.isfinite(v):
             out.setdefault(r["load"], []).append(v)
     return {k: float(np.mean(v)) for k, v in out.items()}
@@ -51,10 +52,10 @@ def per_load_scores(stable: Mapping[str, list[dict[str, Any]]],
     grouped = {m for g in groups.values() for m in g["policies"]}
     entries: dict[str, dict[str, float]] = {}
     for p, rows in stable.items():
-        if p not in grouped and (by_load := _per_load(rows)):
+        if p not in grouped and (by_load := per_load_means(rows)):
             entries[p] = by_load
     for label, g in groups.items():
-        members = [_per_load(stable[p]) for p in g["policies"]]
+        members = [per_load_means(stable[p]) for p in g["policies"]]
         loads = dict.fromkeys(ld for m in members for ld in m)
         entries[label] = {ld: float(np.mean([m[ld] for m in members if ld in m]))
                           for ld in loads}
@@ -147,7 +148,7 @@ def gap_closed(per_load: Mapping[str, Mapping[str, float]], policies: Mapping[st
         if v is not None:
             entries[entry] = {"gap_closed": v}
     for label, g in groups.items():
-        seeds = [closed(_per_load(stable[p])) for p in g["policies"]]
+        seeds = [closed(per_load_means(stable[p])) for p in g["policies"]]
         values = [float(v) for v in seeds if v is not None]
         if values and len(values) == len(seeds):
             entries[label] = {"gap_closed": float(np.mean(values)), **t_interval(values)}

@@ -46,7 +46,12 @@ from washenv.evaluation.stats.estimators import (
     summarize,
     t_interval,
 )
-from washenv.evaluation.stats.normalized import gap_closed, normalized_scores, per_load_scores
+from washenv.evaluation.stats.normalized import (
+    gap_closed,
+    normalized_scores,
+    per_load_means,
+    per_load_scores,
+)
 from washenv.io import atomic_write_text
 
 BOOT_SEED = 12345  # the bootstrap's own stream: the same rows give the same CIs
@@ -113,7 +118,7 @@ def charge_catastrophes(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
 def worst_load(rows: list[dict[str, Any]], col: str) -> dict[str, Any] | None:
     """The load with the highest (worst) mean of a cost column, and that mean."""
-    by_load = _per_load(rows, col)
+    by_load = per_load_means(rows, col)
     if not by_load:
         return None
     name = max(by_load, key=by_load.__getitem__)
@@ -307,16 +312,6 @@ STATISTICS_NOTE = {
 }
 
 
-def _per_load(rows: list[dict[str, Any]], col: str = HEADLINE) -> dict[str, float]:
-    """The mean of ``col`` per load over the finite rows, in the rows' load order."""
-    out: dict[str, list[float]] = {}
-    for r in rows:
-        v = float(r[col])
-        if math.isfinite(v):
-            out.setdefault(r["load"], []).append(v)
-    return {k: float(np.mean(v)) for k, v in out.items()}
-
-
 def _matrix(runs: list[dict[str, float]], loads: list[str]) -> np.ndarray:
     return np.array([[run[ld] for ld in loads] for run in runs], dtype=float)
 
@@ -334,10 +329,10 @@ def add_rliable_aggregates(summary: dict[str, Any], stable: dict[str, list[dict[
     P(improvement) of every policy and group over every baseline, performance profiles."""
     runs: dict[str, list[dict[str, float]]] = {}  # per load, one dict per run
     for p, rows in stable.items():
-        if (by_load := _per_load(rows)):
+        if (by_load := per_load_means(rows)):
             runs[p] = [by_load]
     for label, g in groups.items():
-        members = [_per_load(stable[p]) for p in g["policies"]]
+        members = [per_load_means(stable[p]) for p in g["policies"]]
         loads = _common_loads(members)
         if not loads:
             continue
