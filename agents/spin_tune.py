@@ -4,8 +4,11 @@
    ``full``'s mean floor force RMS on the split, measured with the score off.
 2. **cap:best**: the single top speed of :data:`CAPS` with the lowest mean score.
 3. **firmware**: coarse to fine on the same episodes. First the redistribution rule (how
-   many attempts, above which measured unbalance) with the manual's speed table; then the
-   table itself (the thresholds, the capped speeds) with the winning rule.
+   many attempts, above which measured unbalance) and how long to measure, with the
+   manual's speed table; then the table itself (the thresholds, the capped speeds) with
+   the winning rule; last the measurement length and the redistribution threshold again,
+   finer, with the winning table (each measurement costs time at the plateau, about 0.1
+   of score, so its length trades against its noise: docs/results/spin-firmware-trials.md).
 
 Each choice goes to ``configs/baselines/spin-*.yaml`` with every candidate's score and
 the provenance (split, loads, seeds, date, command). Every candidate runs the same
@@ -52,10 +55,20 @@ def command_for(split: str, seed: int) -> str:
     return f"washenv tune --task spin --split {split} --seed {seed}"
 
 
+#: (settle_steps, measure_steps): control steps of 0.3 s held at the plateau before and
+#: while the ripple is averaged. Stage 1 tries three lengths, stage 3 six around them.
+RULE_MEASUREMENTS = ((0, 4), (1, 4), (2, 8))
+FINE_MEASUREMENTS = ((0, 3), (0, 4), (1, 3), (1, 4), (2, 4), (2, 8))
+FINE_THRESHOLDS = (0.12, 0.16, 0.20, 0.25)
+
+
 def firmware_rules() -> list[FirmwareParams]:
-    """Stage 1: the redistribution rule, with the manual's speed table."""
-    return [replace(FirmwareParams(), attempts=n, redistribute_kgm=u)
-            for n in (0, 1, 2, 3) for u in (0.06, 0.09, 0.12, 0.16)
+    """Stage 1: the redistribution rule and the measurement length, with the manual's
+    speed table."""
+    return [replace(FirmwareParams(), attempts=n, redistribute_kgm=u, settle_steps=s,
+                    measure_steps=m)
+            for s, m in RULE_MEASUREMENTS
+            for n in (0, 1, 2, 3) for u in (0.09, 0.12, 0.16, 0.20)
             if not (n == 0 and u != 0.12)]
 
 
@@ -67,9 +80,11 @@ def firmware_tables(rule: FirmwareParams) -> list[FirmwareParams]:
             if high >= low]
 
 
-def _firmware_spec(p: FirmwareParams) -> str:
-    """A candidate as a policy spec the registry builds (washenv_agents.registry)."""
-    return p.spec()
+def firmware_measurements(table: FirmwareParams) -> list[FirmwareParams]:
+    """Stage 3: the measurement length and the redistribution threshold, finer, with the
+    winning table."""
+    return [replace(table, settle_steps=s, measure_steps=m, redistribute_kgm=u)
+            for s, m in FINE_MEASUREMENTS for u in FINE_THRESHOLDS]
 
 
 def _evaluate(policies: Sequence[str], split: str, seed: int, workers: int,
@@ -119,18 +134,24 @@ def tune_spin(split: str = "spin-validation", seed: int = 0, workers: int = 2,
     _refuse_test_split(ls.name)
     caps = [f"cap:{c:g}" for c in CAPS]
     rules = firmware_rules()
-    rule_specs = [_firmware_spec(p) for p in rules]
+    rule_specs = [p.spec() for p in rules]
     rows = _evaluate([*caps, *rule_specs], split, seed, workers)
     cap_scores = score_candidates(rows, caps)
     rule_scores = score_candidates(rows, rule_specs)
     best_rule = rules[rule_specs.index(select(rule_scores))]
-    tables = [p for p in firmware_tables(best_rule) if _firmware_spec(p) not in rule_specs]
-    table_specs = [_firmware_spec(p) for p in tables]
-    firmware_scores = {**rule_scores,
-                       **score_candidates(_evaluate(table_specs, split, seed, workers),
-                                          table_specs)}
-    best = select(firmware_scores)
-    params = ([*rules, *tables])[[*rule_specs, *table_specs].index(best)]
+    scored = {p.spec(): p for p in rules}
+    scores = dict(rule_scores)
+    stage_scores: dict[str, dict[str, float]] = {}
+    best = best_rule
+    for stage, candidates in (("stage_2_table_scores", firmware_tables),
+                              ("stage_3_measurement_scores", firmware_measurements)):
+        fresh = [p for p in candidates(best) if p.spec() not in scored]
+        specs = [p.spec() for p in fresh]
+        stage_scores[stage] = score_candidates(_evaluate(specs, split, seed, workers), specs)
+        scored.update(zip(specs, fresh, strict=True))
+        scores.update(stage_scores[stage])
+        best = scored[select(scores)]
+    params = best
     choices = {"cap:best": float(select(cap_scores).partition(":")[2]),
                "firmware": asdict(params)}
     common = {"selected_on": ls.name, "loads": [ld.name for ld in ls.loads],
@@ -141,8 +162,7 @@ def tune_spin(split: str = "spin-validation", seed: int = 0, workers: int = 2,
               "criterion": CRITERION.format(split=ls.name)}
     files = {"cap:best": {"cap_rpm": choices["cap:best"], **common, "scores": cap_scores},
              "firmware": {"params": choices["firmware"], **common,
-                          "stage_1_rule_scores": rule_scores,
-                          "stage_2_table_scores": {s: firmware_scores[s] for s in table_specs},
+                          "stage_1_rule_scores": rule_scores, **stage_scores,
                           "manual": asdict(FirmwareParams())}}
     out = Path(out_dir)
     for alias, data in files.items():

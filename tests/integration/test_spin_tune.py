@@ -37,11 +37,13 @@ def test_tuning_picks_the_best_candidates_of_its_own_episodes(monkeypatch, tmp_p
     monkeypatch.setattr(spin_tune, "_evaluate", fake)
     choices = spin_tune.tune_spin("spin-validation", out_dir=tmp_path)
     assert choices["cap:best"] == 1100.0
-    assert all(split == "spin-validation" for _, split in calls) and len(calls) == 2
+    assert all(split == "spin-validation" for _, split in calls) and len(calls) == 3
     first_rule = spin_tune.firmware_rules()[0]
     assert choices["firmware"]["attempts"] == first_rule.attempts  # stage 1's lowest
     text = (tmp_path / "spin-firmware.yaml").read_text()
-    assert "selected_on: spin-validation" in text and "stage_2_table_scores" in text
+    assert "selected_on: spin-validation" in text and "stage_3_measurement_scores" in text
+    assert {(p.settle_steps, p.measure_steps) for p in spin_tune.firmware_rules()} == set(
+        spin_tune.RULE_MEASUREMENTS)
 
 
 def test_the_oracle_takes_each_loads_best_plan_by_its_mean_over_seeds():
