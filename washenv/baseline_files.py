@@ -8,7 +8,7 @@ so that listing them needs no policy code.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -48,3 +48,9 @@ def read_tuned(alias: str) -> Mapping[str, Any]:
         raise ValueError(f"policy {alias!r}: {path}: must be a mapping with key {key!r}; "
                          f"rewrite it with `{TUNE_COMMAND}`")
     return data
+
+
+def tuned_choices(policies: Iterable[str]) -> dict[str, Any]:
+    """What each tuned alias among ``policies`` reads now (its file's choice key); an
+    evaluation's config.json records it."""
+    return {p: read_tuned(p)[TUNED[p][1]] for p in policies if p in TUNED}

@@ -195,3 +195,42 @@ def test_the_report_reader_refuses_a_truncated_row(tmp_path, finished):
     with pytest.raises(ValueError, match=r"episodes.csv: line 2: the number of fields"):
         read_episodes(path, parse=False)  # the report's and the figures' reading
     assert os.path.getsize(path) > 0
+
+
+def _spin_config(**kw):
+    base = dict(policies=("full", "cap:best"), loads="spin-validation", episodes=1, seed=0,
+                env_kwargs={"budget_s": 6.0}, workers=1)
+    base.update(kw)
+    return EvalConfig(**base)
+
+
+def test_a_resume_refuses_another_protocol_or_a_rewritten_tuned_choice(tmp_path, monkeypatch):
+    """config.json records what each tuned alias read; a kept policy's episodes are never
+    mixed with ones run under another choice, seed or env. Deleting its rows reruns it."""
+    import yaml
+
+    import washenv.baseline_files as tuned
+
+    out = tmp_path / "run"
+    evaluate(_spin_config(), out)
+    cap = yaml.safe_load((tuned.tuned_path("cap:best")).read_text())
+    assert json.loads((out / "config.json").read_text())["tuned"] == {
+        "cap:best": cap["cap_rpm"]}
+    before = (out / "episodes.csv").read_text()
+    for kw, what in ((dict(seed=1), "seed"), (dict(env_kwargs={"budget_s": 9.0}), "env")):
+        with pytest.raises(ValueError, match=f"--resume: {what} was"):
+            evaluate(_spin_config(**kw), out, resume=True)
+    monkeypatch.setattr(tuned, "BASELINES_DIR", tmp_path / "baselines")
+    (tmp_path / "baselines").mkdir()
+    (tmp_path / "baselines" / "spin-cap-best.yaml").write_text(
+        yaml.safe_dump({**cap, "cap_rpm": 400.0}))
+    with pytest.raises(ValueError, match="policy 'cap:best': its tuned choice was 93.0"):
+        evaluate(_spin_config(), out, resume=True)
+    assert (out / "episodes.csv").read_text() == before  # refused before writing
+    lines = before.splitlines()
+    (out / "episodes.csv").write_text("\n".join(
+        [lines[0], *(ln for ln in lines[1:] if not ln.startswith("cap:best,"))]) + "\n")
+    rows = evaluate(_spin_config(), out, resume=True)
+    top = {r["policy"]: float(r["top_rpm"]) for r in rows}
+    assert top["cap:best"] > 93.0 and len(rows) == 2  # rerun under the new choice (6 s: not at 400)
+    assert json.loads((out / "config.json").read_text())["tuned"] == {"cap:best": 400.0}

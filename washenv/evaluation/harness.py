@@ -23,6 +23,10 @@ Faults, each tested by creating it for real (tests/integration/test_evaluation_f
   ``resume`` refuses with a ValueError naming the file, the line and what is wrong, and
   writes nothing (:func:`~washenv.evaluation.run.schema.read_episodes`,
   :func:`~washenv.evaluation.run.outdir.check_summary_file`).
+- **A resume under another protocol**: another load set, seed or env, or a policy whose
+  env or tuned choice (config.json's ``tuned``: what ``firmware`` or ``schedule:tuned``
+  read from configs/baselines/) changed since its kept episodes were written, is refused
+  before anything is written (:func:`~washenv.evaluation.run.outdir.check_resumable`).
 """
 
 from __future__ import annotations
@@ -37,7 +41,12 @@ import numpy as np
 from washenv.evaluation.run.episodes import run_episode
 from washenv.evaluation.run.execution import EpisodeFn, run_jobs
 from washenv.evaluation.run.jobs import EvalConfig, Job, Plan, config_dict, make_plan
-from washenv.evaluation.run.outdir import check_summary_file, output_lock, prepare_out_dir
+from washenv.evaluation.run.outdir import (
+    check_resumable,
+    check_summary_file,
+    output_lock,
+    prepare_out_dir,
+)
 from washenv.evaluation.run.schema import EpisodeRow, episode_columns, read_episodes, trace_stem
 from washenv.evaluation.stats.summary import write_summary
 from washenv.io import atomic_write_npz, atomic_write_text, rows_to_csv
@@ -74,8 +83,10 @@ def _evaluate_locked(config: EvalConfig, out: Path, plan: Plan, overwrite: bool,
         check_summary_file(out / "summary.json")  # refuse before anything is written
     done = {(r["policy"], r["load"], r["seed"]) for r in rows}
     todo = [j for j in jobs if j.key not in done]
-    config_text = json.dumps(config_dict(config, plan), indent=2)
     config_path = out / "config.json"
+    if rows and config_path.is_file():
+        check_resumable(config_path, config_dict(config, plan), {r["policy"] for r in rows})
+    config_text = json.dumps(config_dict(config, plan), indent=2)
     if not (config_path.is_file() and config_path.read_text() == config_text):
         atomic_write_text(config_path, config_text)
 

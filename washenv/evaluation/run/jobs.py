@@ -30,6 +30,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from washenv.baseline_files import tuned_choices
+
 BACKENDS = ("process", "ray")
 SPIN_CYCLE_ID = "washenv/SpinCycle-v0"
 SPIN_CONTROL_ID = "washenv/SpinControl-v0"
@@ -304,4 +306,7 @@ def config_dict(config: EvalConfig, plan: Plan) -> dict[str, Any]:
         out["env_id"] = plan.env_id
     if config.oracle_grid:
         out["oracle_grid"] = list(config.oracle_grid)
+    tuned = tuned_choices(config.policies)
+    if tuned:  # what each tuned alias read: a rewritten file must not mix into a resume
+        out["tuned"] = tuned
     return out

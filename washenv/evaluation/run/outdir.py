@@ -9,6 +9,9 @@ existing summary.json may be rebuilt.
 - **A corrupt summary.json** (truncated, not JSON): ``resume`` and ``washenv report``
   refuse with a ValueError naming the file, and leave it as it is
   (:func:`check_summary_file`).
+- **A resume under another protocol** (another load set, seed or env, or a kept policy
+  whose env or tuned choice changed) is refused before anything is written
+  (:func:`check_resumable`).
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ import os
 import shutil
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 
 def check_summary_file(path: Path) -> None:
@@ -91,3 +95,37 @@ def prepare_out_dir(out: Path, *, overwrite: bool, resume: bool) -> None:
             else:
                 p.unlink()
     out.mkdir(parents=True, exist_ok=True)
+
+
+#: config.json keys that fix every kept episode: resuming under another value would mix
+#: two protocols in one episodes.csv.
+RESUME_FIXED = {"loads": "--loads", "seed": "--seed", "env": "--env / --env-config",
+                "env_id": "the load set's env"}
+
+
+def check_resumable(config_path: Path, new: dict[str, Any], kept: set[str]) -> None:
+    """Refuse to resume into ``config_path``'s directory when a kept episode would have
+    been run differently now: another load set, seed, env or env id, or, for a policy
+    with kept episodes, another env or another tuned choice (a tuned alias such as
+    ``firmware`` whose file was rewritten since). A directory written before config.json
+    recorded the tuned choices is checked on the rest."""
+    try:
+        old = json.loads(config_path.read_text())
+    except (OSError, ValueError) as exc:
+        raise ValueError(f"--resume: {config_path}: cannot be read as JSON ({exc}); "
+                         "use a new --out") from None
+    if not isinstance(old, dict):
+        raise ValueError(f"--resume: {config_path}: must hold a JSON object; use a new --out")
+    for key, flag in RESUME_FIXED.items():
+        if old.get(key) != new.get(key):
+            raise ValueError(f"--resume: {key} was {old.get(key)!r} when {config_path.parent}'s "
+                             f"episodes were written and is {new.get(key)!r} now; pass the same "
+                             f"{flag} or use a new --out")
+    for record, what in (("policy_env", "env"), ("tuned", "tuned choice")):
+        before, now = old.get(record) or {}, new.get(record) or {}
+        for policy in sorted(kept & set(before) & set(now)):
+            if before[policy] != now[policy]:
+                raise ValueError(
+                    f"--resume: policy {policy!r}: its {what} was {before[policy]!r} when its "
+                    f"episodes in {config_path.parent} were written and is {now[policy]!r} "
+                    "now; delete its rows from episodes.csv to rerun them, or use a new --out")
