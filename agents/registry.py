@@ -46,6 +46,8 @@ SPECS: dict[str, str] = {
     "plan:K@R/L@B": "SpinControl: the same with the dampers at level L below B rpm, 11 above",
     "plan:K<U@R": "SpinControl, privileged: redistribute while the true unbalance is above "
                   "U kg m (at most K times), then straight to R rpm",
+    "plan:K<U@R|F": "SpinControl, privileged: the same, but F rpm if the true unbalance is "
+                    "still above U",
     "firmware": "SpinControl: the industry's logic (measure the torque ripple, redistribute, "
                 "cap by a threshold table), tuned on spin-validation",
     "firmware:manual": "SpinControl: the same with a shipped manual's numbers (480 g, 1,030 g)",
@@ -123,18 +125,20 @@ def _spin_baseline(spec: str, kind: str, arg: str) -> Policy:
     head, _, dampers = arg.partition("/")
     k, at, cap = head.partition("@")
     k, lt, until = k.partition("<")
+    cap, bar, fallback = cap.partition("|")
     try:
         if not at:
             raise ValueError("no '@'")
         schedule = f"schedule:{dampers},11" if dampers else DEFAULT_DAMPERS
-        return _named(SpinPlan(int(k), float(cap), schedule,
-                               float(until) if lt else None), spec)
+        return _named(SpinPlan(int(k), float(cap), schedule, float(until) if lt else None,
+                               float(fallback) if bar else None), spec)
     except ValueError as exc:
-        raise ValueError(f"policy {spec!r}: plan:K[<U]@R[/L@B] needs K redistributions "
+        raise ValueError(f"policy {spec!r}: plan:K[<U]@R[|F][/L@B] needs K redistributions "
                          "(0-10), optionally U the true unbalance (kg m) below which to stop "
-                         "redistributing, R a top speed in (0, 1400] rpm and, optionally, the "
-                         "dampers' stiff level L below B rpm (the softest above) "
-                         f"({exc})") from None
+                         "redistributing, R a top speed in (0, 1400] rpm, optionally F the "
+                         "speed to stay at instead if the true unbalance is still above U, "
+                         "and, optionally, the dampers' stiff level L below B rpm (the "
+                         f"softest above) ({exc})") from None
 
 
 def _named(policy: Any, name: str) -> Policy:

@@ -7,8 +7,10 @@ the SpinCycle choice, stiff through resonance and soft above) and command the dr
 - ``plan:K@CAP`` (:class:`SpinPlan`): redistribute K times at the start, then speed up
   to CAP rpm and hold it. ``full`` is ``plan:0@1400``; ``cap:CAP`` is ``plan:0@CAP``.
   ``plan:K<U@CAP`` is privileged: it redistributes while the *true* unbalance (the env's
-  ``info["privileged"]``) is above U kg m, at most K times. The per-load best of a grid
-  of plans is the privileged oracle (washenv.evaluation.run.oracle).
+  ``info["privileged"]``) is above U kg m, at most K times; ``plan:K<U@CAP|F`` then
+  stays at F rpm instead if the true unbalance is still above U (the firmware's fallback,
+  with the truth for its measurement). The per-load best of a grid of plans is the
+  privileged oracle (washenv.evaluation.run.oracle).
 - ``firmware`` (:class:`Firmware`): the industry's logic. Hold at the plateau and
   measure the unbalance from the drive's torque ripple (RMS over whole revolutions: a
   lump's gravity torque gives ``m g r / sqrt 2``, so ``U = sqrt 2 ripple / g`` kg m);
@@ -74,7 +76,8 @@ class SpinPlan:
     before: the oracle's knowledge."""
 
     def __init__(self, redistributions: int, cap_rpm: float,
-                 dampers: str = DEFAULT_DAMPERS, until_kgm: float | None = None) -> None:
+                 dampers: str = DEFAULT_DAMPERS, until_kgm: float | None = None,
+                 fallback_rpm: float | None = None) -> None:
         if isinstance(redistributions, bool) or not isinstance(redistributions, int) or \
                 not 0 <= redistributions <= 10:
             raise ValueError(f"plan redistributions = {redistributions!r}: must be an "
@@ -84,25 +87,38 @@ class SpinPlan:
         if until_kgm is not None and not 0 < until_kgm <= 1.0:
             raise ValueError(f"plan unbalance threshold = {until_kgm!r}: must be in "
                              "(0, 1] kg m")
+        if fallback_rpm is not None and (until_kgm is None or not 0 < fallback_rpm <= 1400):
+            raise ValueError(f"plan fallback = {fallback_rpm!r}: must be in (0, 1400] rpm, "
+                             "after a true unbalance threshold (plan:K<U@R|F)")
         self.redistributions, self.cap_rpm = redistributions, float(cap_rpm)
         self.until_kgm = until_kgm
+        self.fallback_rpm = None if fallback_rpm is None else float(fallback_rpm)
         self._dampers = _Dampers(dampers)
         until = "" if until_kgm is None else f"<{until_kgm:g}"
-        self.name = f"plan:{redistributions}{until}@{cap_rpm:g}"
+        fallback = "" if fallback_rpm is None else f"|{fallback_rpm:g}"
+        self.name = f"plan:{redistributions}{until}@{cap_rpm:g}{fallback}"
+        self._cap: float | None = None
 
     def reset(self, seed: int | None, context: PolicyContext) -> None:
         self._dampers.reset(context)
+        self._cap = None
 
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> Any:
         d = self._dampers
         level = d.level(obs, info)
         if d.read(obs, "redistributing") > 0.5:
             command = HOLD
-        elif d.read(obs, "redistributions") < self.redistributions and \
+        elif self._cap is None and d.read(obs, "redistributions") < self.redistributions and \
                 (self.until_kgm is None or _true_unbalance(info) > self.until_kgm):
             command = REDISTRIBUTE
         else:
-            command = FASTER if d.read(obs, "target_rpm") < self.cap_rpm - 1e-6 else HOLD
+            cap = self.cap_rpm
+            if self.fallback_rpm is not None:  # decided once, when redistributing is over
+                if self._cap is None:
+                    high = _true_unbalance(info) > float(self.until_kgm or 0.0)
+                    self._cap = self.fallback_rpm if high else self.cap_rpm
+                cap = self._cap
+            command = FASTER if d.read(obs, "target_rpm") < cap - 1e-6 else HOLD
         return np.array([level, command])
 
 

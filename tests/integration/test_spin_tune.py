@@ -48,8 +48,9 @@ def test_tuning_picks_the_best_candidates_of_its_own_episodes(monkeypatch, tmp_p
 
 def test_the_oracle_takes_each_loads_best_plan_by_its_mean_over_seeds():
     grid = oracle_grid(wet=True)
-    assert len(grid) == 42 and "plan:0@1400" in grid and "plan:2@93/0@400" in grid
-    assert "plan:3<0.12@1100" in grid and len(set(grid)) == len(grid)
+    assert len(grid) == 45 and "plan:0@1400" in grid and "plan:2@93/0@400" in grid
+    assert "plan:3<0.12@1100" in grid and "plan:3<0.16@1400|93" in grid
+    assert len(set(grid)) == len(grid)
     rows = []
     for plan, by_seed in (("plan:0@1400", (1.0, 9.0)), ("plan:1@800", (4.0, 4.0))):
         rows += [{"policy": plan, "load": "a", "seed": s, "headline": v, "unstable": False}
@@ -97,11 +98,41 @@ def test_a_privileged_plan_stops_redistributing_once_the_true_unbalance_is_low()
     assert always == 2
 
 
+def test_a_fallback_plan_stays_at_the_plateau_only_when_the_unbalance_stays_high():
+    """plan:K<U@R|F: when K redistributions leave the true unbalance above U it holds F
+    instead of spinning up to R; below U it spins up like plan:K<U@R."""
+    import gymnasium as gym
+
+    import washenv  # noqa: F401
+    from washenv.loads.wet import WetLoad, WetLump
+    from washenv.policy import PolicyContext
+    from washenv_agents.registry import make_policy
+
+    load = WetLoad(4.0, 1.1, (WetLump(0.4, 0.22, 0.5, 0.0),), 0.55, "one-lump")
+    u0 = load.unbalance_moment()
+    for spec, top in ((f"plan:0<{u0 / 2:.3f}@400|93", 93.0), (f"plan:0<{u0 * 2:.3f}@400|93",
+                                                              400.0)):
+        policy = make_policy(spec)
+        env = gym.make("washenv/SpinControl-v0", max_episode_steps=-1, budget_s=15.0)
+        try:
+            obs, info = env.reset(seed=0, options={"load": load})
+            policy.reset(0, PolicyContext.from_env(env))
+            while True:
+                obs, _, term, trunc, info = env.step(policy.act(obs, info))
+                if term or trunc:
+                    break
+            # a FASTER command may end one step (9 rpm) past the cap
+            assert top <= info["episode_summary"]["top_rpm"] <= top + 9.0, spec
+        finally:
+            env.close()
+
+
 def test_a_privileged_plan_names_its_fields_and_its_env():
     from washenv_agents.registry import make_policy
     from washenv_agents.spin_baselines import _true_unbalance
 
-    for bad in ("plan:2<0@400", "plan:2<x@400", "plan:2<2@400"):
+    for bad in ("plan:2<0@400", "plan:2<x@400", "plan:2<2@400", "plan:2@400|93",
+                "plan:2<0.1@400|0", "plan:2<0.1@400|x"):
         with pytest.raises(ValueError, match="true unbalance"):
             make_policy(bad)
     assert make_policy("plan:1<0.1@800").name == "plan:1<0.1@800"

@@ -31,7 +31,7 @@ def test_a_ppo_config_trains_and_selects_on_no_test_split(path: Path):
     p.read_text())], ids=lambda p: p.stem)
 def test_a_residual_base_is_a_baseline_tuned_on_validation(path: Path):
     """The base is copied into the config (a model keeps its base when the tuned file is
-    rewritten), so it must equal what the validation-only tuner wrote."""
+    rewritten), so it must be what the validation-only tuner chose or scored."""
     from washenv_agents.spin_baselines import FirmwareParams
 
     spec = TrainConfig.from_yaml(path).residual_spec
@@ -39,8 +39,13 @@ def test_a_residual_base_is_a_baseline_tuned_on_validation(path: Path):
     baselines = ROOT / "configs" / "baselines"
     if spec.kind == "firmware":
         tuned = yaml.safe_load((baselines / "spin-firmware.yaml").read_text())
-        assert FirmwareParams.from_pairs(spec.base.partition(":")[2]) == \
-            FirmwareParams.from_mapping(tuned["params"])
+        # the choice, or a candidate the tuner scored on validation (spin-residual's: the
+        # first tuning's choice, which its shipped models were trained around)
+        scored = [FirmwareParams.from_mapping(tuned["params"])] + [
+            FirmwareParams.from_pairs(candidate.partition(":")[2])
+            for stage, scores in tuned.items() if stage.startswith("stage_")
+            for candidate in scores]
+        assert FirmwareParams.from_pairs(spec.base.partition(":")[2]) in scored
     else:
         tuned = yaml.safe_load((baselines / "schedule-tuned.yaml").read_text())
         # a candidate the tuner scored on validation (headline-residual's: the coarse

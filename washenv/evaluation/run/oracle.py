@@ -13,8 +13,12 @@ washenv_agents.spin_baselines.SpinPlan); R = 93 never leaves the distribution pl
 ``plan:K<U@R`` redistributes only while the true unbalance is above U (at most K times):
 a fixed K is blind to each redistribution's outcome, which the firmware measures, so
 without these the grid's best could lose to the firmware on a load (it did: 8.70
-against 6.88 on spin-validation-04). Selecting on the same episodes it is scored on makes
-the oracle optimistic by the noise of a best-of-42 choice; the README reports its seeds.
+against 6.88 on spin-validation-04). ``plan:K<U@R|93`` is the firmware's own logic with
+the truth for its measurement: when K redistributions leave the true unbalance above U it
+stays at the plateau instead of spinning up (without it, a load whose three draws all
+came out heavy walked the cabinet 4 m under the oracle's plan while the firmware stayed
+put). Selecting on the same episodes it is scored on makes the oracle optimistic by the
+noise of a best-of-45 choice; the README reports its seeds.
 
 SpinCycle's oracle is the same over a band-profile grid (:func:`spin_cycle_plans`): a
 stiff level below a breakpoint and the softest above, 5 levels x 5 breakpoints around
@@ -40,6 +44,9 @@ ORACLE_DAMPERS = ("", "0@400")
 #: plateau.
 ORACLE_UNTIL_KGM = (0.08, 0.12, 0.16)
 ORACLE_UNTIL_ATTEMPTS = 3
+#: Where the fallback plans stay when the redistributions leave the true unbalance above U:
+#: the distribution plateau (the tuned firmware's low_rpm).
+ORACLE_FALLBACK_RPM = 93.0
 PLAN_PREFIX = "plan:"
 
 
@@ -50,12 +57,15 @@ SPIN_CYCLE_BREAKPOINTS = (230, 250, 270, 290, 310)
 def oracle_plans() -> list[str]:
     """SpinControl's grid: redistribute K times, then straight to a cap, with one of two
     damper schedules (30 plans); then redistribute while the true unbalance is above U,
-    then straight to a cap above the plateau (12 plans)."""
+    then straight to a cap above the plateau (12 plans); the same to full speed, staying at
+    the plateau if the unbalance is still above U (3 plans)."""
     fixed = [f"{PLAN_PREFIX}{k}@{cap:g}" + (f"/{d}" if d else "") for d in ORACLE_DAMPERS
              for k in ORACLE_REDISTRIBUTIONS for cap in ORACLE_CAPS]
     adaptive = [f"{PLAN_PREFIX}{ORACLE_UNTIL_ATTEMPTS}<{u:g}@{cap:g}" for u in ORACLE_UNTIL_KGM
                 for cap in ORACLE_CAPS if cap > ORACLE_CAPS[0]]
-    return fixed + adaptive
+    fallback = [f"{PLAN_PREFIX}{ORACLE_UNTIL_ATTEMPTS}<{u:g}@{ORACLE_CAPS[-1]:g}"
+                f"|{ORACLE_FALLBACK_RPM:g}" for u in ORACLE_UNTIL_KGM]
+    return fixed + adaptive + fallback
 
 
 def spin_cycle_plans() -> list[str]:
