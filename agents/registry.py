@@ -51,6 +51,8 @@ SPECS: dict[str, str] = {
     "firmware": "SpinControl: the industry's logic (measure the torque ripple, redistribute, "
                 "cap by a threshold table), tuned on spin-validation",
     "firmware:manual": "SpinControl: the same with a shipped manual's numbers (480 g, 1,030 g)",
+    "firmware:first": "SpinControl: the first tuning's firmware (measurement not tuned), the "
+                      "shipped PPO residuals' base",
     "firmware:KEY=V,...": "SpinControl: the firmware logic with these FirmwareParams",
     "oracle": "SpinControl, privileged: per load, the best of the plan grid over the load's "
               "evaluation seeds (expands to the plans; never ranked)",
@@ -110,6 +112,8 @@ def _spin_baseline(spec: str, kind: str, arg: str) -> Policy:
         return _tuned(spec, lambda v: Firmware(FirmwareParams.from_mapping(dict(v))))
     if spec == "firmware:manual":
         return _named(Firmware(), spec)
+    if spec == "firmware:first":
+        return _tuned(spec, lambda v: Firmware(FirmwareParams.from_mapping(dict(v))))
     if kind == "firmware":  # firmware:key=value,... (a tuning candidate)
         try:
             return _named(Firmware(FirmwareParams.from_pairs(arg)), spec)

@@ -8,7 +8,7 @@
    manual's speed table; then the table itself (the thresholds, the capped speeds) with
    the winning rule; last the measurement length and the redistribution threshold again,
    finer, with the winning table (each measurement costs time at the plateau, about 0.1
-   of score, so its length trades against its noise: docs/results/spin-firmware-trials.md).
+   of score, so its length trades against its noise: docs/results/spin-headroom-trials.md).
 
 Each choice goes to ``configs/baselines/spin-*.yaml`` with every candidate's score and
 the provenance (split, loads, seeds, date, command). Every candidate runs the same

@@ -23,7 +23,9 @@ TUNED = {"rule:calibrated": ("rule-calibrated", "bin_width"),
          "schedule:tuned": ("schedule-tuned", "schedule"),
          # SpinControl's, written by `washenv tune --task spin` (washenv_agents.spin_tune)
          "cap:best": ("spin-cap-best", "cap_rpm"),
-         "firmware": ("spin-firmware", "params")}
+         "firmware": ("spin-firmware", "params"),
+         # the first tuning's firmware, frozen: the shipped PPO residuals' base
+         "firmware:first": ("spin-firmware-first", "params")}
 
 
 def tuned_path(alias: str) -> Path:

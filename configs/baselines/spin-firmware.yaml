@@ -1,9 +1,9 @@
 # firmware: written by `washenv tune --task spin --split spin-validation --seed 0` (agents/spin_tune.py) on 2026-12-17.
 # Selected on the spin-validation split only; rerun the command rather than editing by hand.
 params:
-  measure_steps: 8
-  settle_steps: 2
-  redistribute_kgm: 0.16
+  measure_steps: 3
+  settle_steps: 0
+  redistribute_kgm: 0.2
   attempts: 3
   low_kgm: 0.08
   high_kgm: 0.25
@@ -52,81 +52,180 @@ criterion: lowest mean of column 'headline' (the spin-v1 score, lower is better)
   the candidate's episodes on split 'spin-validation'; a candidate with an unstable
   episode is disqualified; ties go to the earlier candidate
 stage_1_rule_scores:
+  ? firmware:measure_steps=4,settle_steps=0,redistribute_kgm=0.12,attempts=0,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 143.58725816471016
+  ? firmware:measure_steps=4,settle_steps=0,redistribute_kgm=0.09,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 58.70758212407818
+  ? firmware:measure_steps=4,settle_steps=0,redistribute_kgm=0.12,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 58.70758212407818
+  ? firmware:measure_steps=4,settle_steps=0,redistribute_kgm=0.16,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 59.02070371070766
+  ? firmware:measure_steps=4,settle_steps=0,redistribute_kgm=0.2,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 59.02070371070766
+  ? firmware:measure_steps=4,settle_steps=0,redistribute_kgm=0.09,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 49.15688927425848
+  ? firmware:measure_steps=4,settle_steps=0,redistribute_kgm=0.12,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 49.08338807629794
+  ? firmware:measure_steps=4,settle_steps=0,redistribute_kgm=0.16,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 49.50446839158016
+  ? firmware:measure_steps=4,settle_steps=0,redistribute_kgm=0.2,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 49.53330849128789
+  ? firmware:measure_steps=4,settle_steps=0,redistribute_kgm=0.09,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.517606911250934
+  ? firmware:measure_steps=4,settle_steps=0,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.373418192469862
+  ? firmware:measure_steps=4,settle_steps=0,redistribute_kgm=0.16,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.808826635927286
+  ? firmware:measure_steps=4,settle_steps=0,redistribute_kgm=0.2,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.846888801653653
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=0,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 147.39656872788217
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.09,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 57.687295158429286
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 57.687295158429286
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.16,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 57.687295158429286
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.2,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 57.99117201982921
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.09,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 47.96671856851494
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 47.85682481916433
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.16,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 47.94003597726269
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.2,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 48.30795877307471
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.09,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.535401697093083
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.304925181709788
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.16,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.385235577174281
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.2,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.74893124366275
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=0,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
   : 141.78380732102661
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.06,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 53.4133835201222
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.09,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
   : 53.4133835201222
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
   : 53.4133835201222
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
   : 53.4133835201222
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.06,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 42.635282826621484
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.2,attempts=1,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 53.66706324001532
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.09,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
   : 42.49953737082913
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
   : 42.427969792253585
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
   : 42.44484826329081
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.06,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 6.948295628700447
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.2,attempts=2,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 42.731289789568564
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.09,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
   : 6.719194743172831
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
   : 6.561267295821136
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
   : 6.554209361691467
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.2,attempts=3,low_kgm=0.115,high_kgm=0.247,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.831956849834619
 stage_2_table_scores:
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 6.808170605329043
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
-  : 6.468071028387288
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.736169739317044
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 6.398038101868207
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.274295631110877
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.736169739317044
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 6.398038101868207
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.274295631110877
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.304925181709788
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 6.274491962615076
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.274295631110877
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.304925181709788
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 6.274491962615076
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.115,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.274295631110877
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.2946710309659935
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 6.274424758441254
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.274295631110877
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.2946710309659935
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 6.274424758441254
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.16,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.274295631110877
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.274295631110877
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 6.274295631110877
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.274295631110877
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
+  : 6.274295631110877
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
+  : 6.274295631110877
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.25,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.274295631110877
+stage_3_measurement_scores:
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.296889956071953
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.035850207768722
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.2,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 5.985277901742651
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.25,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 12.423552187859636
+  ? firmware:measure_steps=4,settle_steps=0,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.26395148816124
+  ? firmware:measure_steps=4,settle_steps=0,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.038043352517967
+  ? firmware:measure_steps=4,settle_steps=0,redistribute_kgm=0.2,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 5.989486399183586
+  ? firmware:measure_steps=4,settle_steps=0,redistribute_kgm=0.25,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 7.9438879817203825
+  ? firmware:measure_steps=3,settle_steps=1,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.279053163376008
+  ? firmware:measure_steps=3,settle_steps=1,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.089935702579548
+  ? firmware:measure_steps=3,settle_steps=1,redistribute_kgm=0.2,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.0107864711012295
+  ? firmware:measure_steps=3,settle_steps=1,redistribute_kgm=0.25,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 7.04103015503454
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.115319593884744
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.2,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.014952661898129
+  ? firmware:measure_steps=4,settle_steps=1,redistribute_kgm=0.25,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 7.038124366740479
+  ? firmware:measure_steps=4,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.3278264520879866
+  ? firmware:measure_steps=4,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.156834246926308
+  ? firmware:measure_steps=4,settle_steps=2,redistribute_kgm=0.2,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.041128109546759
+  ? firmware:measure_steps=4,settle_steps=2,redistribute_kgm=0.25,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 7.038070979231546
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.12,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.519629239667739
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
   : 6.333747942490466
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 6.808170605329043
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
-  : 6.468071028387288
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.08,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
-  : 6.333747942490466
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.115,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 6.554209361691467
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.115,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
-  : 6.399147332535549
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.115,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
-  : 6.333747942490466
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.115,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 6.554209361691467
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.115,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
-  : 6.399147332535549
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.115,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
-  : 6.333747942490466
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.16,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 6.336059216109157
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.16,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
-  : 6.333747942490466
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.16,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
-  : 6.333747942490466
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.16,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 6.336059216109157
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.16,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
-  : 6.333747942490466
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.16,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
-  : 6.333747942490466
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.25,high_kgm=0.25,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 6.333747942490466
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.25,high_kgm=0.25,max_rpm=1400,mid_rpm=1100,low_rpm=93
-  : 6.333747942490466
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.25,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
-  : 6.333747942490466
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.25,high_kgm=0.4,max_rpm=1400,mid_rpm=800,low_rpm=400
-  : 6.333747942490466
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.25,high_kgm=0.4,max_rpm=1400,mid_rpm=1100,low_rpm=93
-  : 6.333747942490466
-  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.16,attempts=3,low_kgm=0.25,high_kgm=0.4,max_rpm=1400,mid_rpm=1400,low_rpm=93
-  : 6.333747942490466
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.2,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.153645968372602
+  ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.25,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 7.051739052839355
 manual:
   measure_steps: 8
   settle_steps: 2

@@ -2,9 +2,11 @@
 # each step the network keeps the firmware's drum command (choice 0) or sends hold,
 # faster, slower or redistribute instead; the dampers stay the firmware's
 # (schedule:2@270,11; span 0). The firmware keeps measuring whatever was chosen.
-# The base is the firmware tuned on spin-validation (configs/baselines/spin-firmware.yaml,
-# written 2026-12-17), copied here explicitly so the model keeps its base if that file
-# is retuned.
+# The base is the firmware of the first tuning on spin-validation (2 samples to settle, 8
+# to measure, threshold 0.16: 6.3337 there), copied here explicitly so the shipped models
+# keep their base. The retune that added the measurement length to the grid
+# (configs/baselines/spin-firmware.yaml) scored this candidate again, to the last digit,
+# and chose 0 + 3 at 0.20 (5.9853); a residual around that one is not trained yet.
 # zero_logit 5 adds 5 to the firmware choice's initial logit: the untrained policy is the
 # firmware and samples another command on 2.6 % of steps (about 5 of an episode's 200;
 # a random redistribution at speed costs a whole re-plastering).

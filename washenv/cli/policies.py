@@ -10,8 +10,8 @@ DEFAULT_POLICIES = ("uncontrolled", "rule", "rule:calibrated", "fixed:best", "sc
                     "resonance", "shipped")
 #: On SpinControl's wet loads: its baselines, the oracle's plans and the shipped models
 #: trained on it (a model of the other task does not fit the env and is refused).
-SPIN_DEFAULT_POLICIES = ("full", "cap:best", "firmware", "firmware:manual", "oracle",
-                         "shipped")
+SPIN_DEFAULT_POLICIES = ("full", "cap:best", "firmware", "firmware:first", "firmware:manual",
+                         "oracle", "shipped")
 
 
 def _shipped_models_dir() -> Path:

@@ -31,12 +31,47 @@ def new_figure(figsize: tuple[float, float], nrows: int = 1, ncols: int = 1,
     return fig, axes
 
 
+#: Legend entries and tick labels longer than this are wrapped at their commas.
+LABEL_WIDTH = 44
+
+
+def wrap_label(text: str, width: int = LABEL_WIDTH) -> str:
+    """``text`` broken after commas into lines of at most ``width`` characters where it
+    can be: a tuning candidate's spec (``firmware:KEY=VALUE,...``) as a legend entry would
+    otherwise squeeze the axes to nothing."""
+    if len(text) <= width or "," not in text:
+        return text
+    lines, line = [], ""
+    for part in text.split(","):
+        piece = part if not line else f"{line},{part}"
+        if line and len(piece) > width:
+            lines.append(line + ",")
+            line = part
+        else:
+            line = piece
+    return "\n".join([*lines, line])
+
+
+def _wrap_long_labels(fig: Any) -> None:
+    legends = [*fig.legends, *(ax.get_legend() for ax in fig.axes)]
+    for text in (t for leg in legends if leg is not None for t in leg.get_texts()):
+        text.set_text(wrap_label(text.get_text()))
+    for ax in fig.axes:
+        for get, put in ((ax.get_yticklabels, ax.set_yticklabels),
+                         (ax.get_xticklabels, ax.set_xticklabels)):
+            labels = [t.get_text() for t in get()]
+            if any(len(label) > LABEL_WIDTH for label in labels):
+                put([wrap_label(label) for label in labels])
+
+
 def save_figure(fig: Any, path: Path, **savefig: Any) -> Path:
-    """A PNG written atomically: a reader never sees half an image."""
+    """A PNG written atomically: a reader never sees half an image. Long legend entries
+    and tick labels are wrapped first (:func:`wrap_label`)."""
     import io
 
     from washenv.io import atomic_write_bytes
 
+    _wrap_long_labels(fig)
     buf = io.BytesIO()
     try:
         fig.savefig(buf, format="png", dpi=110, **savefig)

@@ -86,7 +86,8 @@ def metric_columns(keys: Collection[str]) -> tuple[str, ...]:
 #: episodes (``paired_headline``, ``probability_of_improvement``), and the report's rows:
 #: SpinCycle's, then SpinControl's (a run holds one task's; the others are absent).
 BASELINES = ("uncontrolled", "rule", "rule:calibrated", "fixed:best", "schedule:tuned",
-             "resonance", "full", "cap:best", "firmware", "firmware:manual")
+             "resonance", "full", "cap:best", "firmware", "firmware:first",
+             "firmware:manual")
 #: The zero of the normalised score: the uncontrolled machine, or SpinControl's `full`.
 ZERO_BASELINES = ("uncontrolled", "full")
 
