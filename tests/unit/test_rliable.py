@@ -146,3 +146,27 @@ def test_report_groups_seeds_and_writes_per_seed_detail_and_rliable_figures(tmp_
     per_seed = (out / "per_seed.md").read_text()
     assert per_seed.count("ppo-j_v-seed") >= 4 * 3  # every seed in its own column or row
     assert "seed3" in format_table(summary, grouped=False)
+
+
+def test_a_policys_intervals_do_not_change_when_another_policy_joins_the_run(tmp_path):
+    """Every interval draws from its own stream (estimators.stream): the README's CI of a
+    row must not move because a policy was added to its evaluation."""
+    rows = _rows(tmp_path)
+    base = build_summary(rows, {})
+    # the newcomer's rows first: with one shared stream it would shift every later draw
+    more = build_summary([_row("fixed:best", ld, e, 1.2 + e + 0.3 * (e % 2))
+                          for e, ld in enumerate(LOADS)] + rows, {})
+    assert "fixed:best" in more["policies"]
+    for p in ("rule", "uncontrolled"):
+        assert more["policies"][p] == base["policies"][p]
+    assert more["paired_headline"]["rule"]["uncontrolled"] == \
+        base["paired_headline"]["rule"]["uncontrolled"]
+    for label, group in base["groups"].items():
+        after = more["groups"][label]
+        assert after["headline_iqm"] == group["headline_iqm"]
+        assert after["metrics"] == group["metrics"]
+        assert all(after["headline_minus"][b] == d for b, d in group["headline_minus"].items())
+    poi_before, poi_after = base["probability_of_improvement"], more["probability_of_improvement"]
+    assert all(poi_after[x][b] == v for x, by in poi_before.items() for b, v in by.items())
+    assert more["improvement_vs_uncontrolled"]["rule"] == \
+        base["improvement_vs_uncontrolled"]["rule"]

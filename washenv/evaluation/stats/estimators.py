@@ -26,12 +26,15 @@ learned policies the runs are the training seeds and the tasks the loads.
 
 Everything else is numpy (scipy only for :func:`t_interval`'s quantile); deterministic
 given the ``rng`` (a Generator or an int seed). rliable's bootstraps draw from numpy's
-global RNG; it is seeded from ``rng`` for the call and restored afterwards.
+global RNG; it is seeded from ``rng`` for the call and restored afterwards. A report
+draws each interval from its own stream (:func:`stream`), named by what it is about, so a
+policy's interval does not change when another policy joins the run.
 """
 
 from __future__ import annotations
 
 import math
+import zlib
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from typing import Any
@@ -49,6 +52,14 @@ ValuesBySeed = Mapping[int, Sequence[float]] | np.ndarray
 
 _NAN_HINT = ("filter unstable (NaN) episodes out before computing statistics and report "
              "how many there were; they must never be averaged silently")
+
+
+def stream(seed: int, *keys: object) -> np.random.Generator:
+    """The bootstrap stream of one statistic: ``seed`` and a stable hash (CRC-32) of its
+    keys (policy, metric, baseline...), the same in every process and for any other
+    content of the run."""
+    name = "\x1f".join(str(k) for k in keys).encode()
+    return np.random.default_rng([int(seed), zlib.crc32(name)])
 
 
 def _finite_array(x: Any, what: str) -> np.ndarray:

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from washenv.evaluation.run.schema import BASELINES, ZERO_BASELINES
-from washenv.evaluation.stats.estimators import iqm
+from washenv.evaluation.stats.estimators import iqm, stream
 
 HEADLINE = "headline"
 N_BOOT = 2000
@@ -87,7 +87,6 @@ def normalized_scores(per_load: Mapping[str, Mapping[str, float]],
     if zero is None or not candidates:
         return None
     reference = min(candidates, key=mean_headline)
-    rng = np.random.default_rng(BOOT_SEED)
     by_entry: dict[str, dict[str, float]] = {}
     undefined: list[str] = []
     for load, scores in per_load.items():
@@ -102,6 +101,7 @@ def normalized_scores(per_load: Mapping[str, Mapping[str, float]],
     entries: dict[str, Any] = {}
     for entry, by_load in by_entry.items():
         x = np.array(list(by_load.values()))
+        rng = stream(BOOT_SEED, "normalized", entry)
         mean_lo, mean_hi = _interval(x, np.mean, rng)
         iqm_lo, iqm_hi = _interval(x, iqm, rng)
         entries[entry] = {"per_load": by_load, "mean": float(x.mean()), "ci_low": mean_lo,

@@ -43,6 +43,7 @@ from washenv.evaluation.stats.estimators import (
     iqm_interval,
     performance_profiles,
     probability_of_lower,
+    stream,
     summarize,
     t_interval,
 )
@@ -248,7 +249,6 @@ def _seed_paired(stable: dict[str, list[dict[str, Any]]], policies: list[str],
 
 
 def build_summary(rows: list[dict[str, Any]], config: dict[str, Any]) -> dict[str, Any]:
-    rng = np.random.default_rng(BOOT_SEED)
     rows = charge_catastrophes([_with_derived(r) for r in rows])
     # SpinControl's privileged oracle: per load the best of the plan grid's episodes; the
     # plans themselves are its material, not policies of the report.
@@ -267,24 +267,27 @@ def build_summary(rows: list[dict[str, Any]], config: dict[str, Any]) -> dict[st
         for col in (*columns, *DERIVED_COLUMNS):
             vals = [r for r in stable[p] if not math.isnan(float(r[col]))]
             if vals:
-                summary["policies"][p][col] = summarize(_by_seed(vals, col), rng, n_boot=N_BOOT,
+                summary["policies"][p][col] = summarize(_by_seed(vals, col),
+                                                        stream(BOOT_SEED, p, col), n_boot=N_BOOT,
                                                         iqm_ci=col == HEADLINE)
         worst = worst_load(stable[p], HEADLINE) if stable[p] else None
         if worst is not None and HEADLINE in summary["policies"][p]:
             summary["policies"][p]["headline"]["worst_load"] = worst
     summary["paired_headline"] = {
         p: {b: d for b in BASELINES if b in stable and b != p
-            and (d := paired_difference(stable[p], stable[b], HEADLINE, rng)) is not None}
+            and (d := paired_difference(stable[p], stable[b], HEADLINE,
+                                        stream(BOOT_SEED, "paired", p, b))) is not None}
         for p in policies}
     if "uncontrolled" in stable:
         summary["improvement_vs_uncontrolled"] = {
-            p: {s: improvement(stable[p], stable["uncontrolled"], s, rng)
+            p: {s: improvement(stable[p], stable["uncontrolled"], s,
+                               stream(BOOT_SEED, "improvement", p, s))
                 for s in metrics.SIGNALS}
             for p in policies if p != "uncontrolled"}
     groups = build_groups(stable, columns)
     if groups:
         summary["groups"] = groups
-    add_rliable_aggregates(summary, stable, groups, rng)
+    add_rliable_aggregates(summary, stable, groups)
     summary["per_load"] = per_load_scores(stable, groups)
     if (normalized := normalized_scores(summary["per_load"], summary["policies"])):
         summary["normalized"] = normalized
@@ -324,7 +327,7 @@ def _common_loads(*sides: list[dict[str, float]]) -> list[str]:
 
 
 def add_rliable_aggregates(summary: dict[str, Any], stable: dict[str, list[dict[str, Any]]],
-                           groups: dict[str, Any], rng: np.random.Generator) -> None:
+                           groups: dict[str, Any]) -> None:
     """The headline score's rliable aggregates (module docstring): group IQMs,
     P(improvement) of every policy and group over every baseline, performance profiles."""
     runs: dict[str, list[dict[str, float]]] = {}  # per load, one dict per run
@@ -337,7 +340,8 @@ def add_rliable_aggregates(summary: dict[str, Any], stable: dict[str, list[dict[
         if not loads:
             continue
         runs[label] = members
-        iqm, lo, hi = iqm_interval(_matrix(members, loads), N_BOOT, rng=rng)
+        iqm, lo, hi = iqm_interval(_matrix(members, loads), N_BOOT,
+                                   rng=stream(BOOT_SEED, "iqm", label))
         g["headline_iqm"] = {"iqm": iqm, "iqm_ci_low": lo, "iqm_ci_high": hi,
                              "n_runs": len(members), "n_tasks": len(loads)}
     baselines = [b for b in BASELINES if b in runs]
@@ -349,7 +353,8 @@ def add_rliable_aggregates(summary: dict[str, Any], stable: dict[str, list[dict[
             loads = _common_loads(x_runs, runs[b])
             if loads:
                 poi.setdefault(x, {})[b] = probability_of_lower(
-                    _matrix(x_runs, loads), _matrix(runs[b], loads), N_BOOT, rng=rng)
+                    _matrix(x_runs, loads), _matrix(runs[b], loads), N_BOOT,
+                    rng=stream(BOOT_SEED, "poi", x, b))
     if poi:
         summary["probability_of_improvement"] = poi
     grouped = {m for g in groups.values() for m in g["policies"]}
@@ -371,7 +376,9 @@ def add_rliable_aggregates(summary: dict[str, Any], stable: dict[str, list[dict[
                 else np.linspace(lo, hi + 1e-9 + 0.02 * (hi - lo), 60))
         summary["performance_profile"] = {
             "metric": HEADLINE, "tau": [float(t) for t in taus], "tau_scale": scale,
-            "profiles": performance_profiles(profile_scores, taus, rng=rng)}
+            # one draw for all: its thresholds span every policy's scores anyway
+            "profiles": performance_profiles(profile_scores, taus,
+                                             rng=stream(BOOT_SEED, "profiles"))}
     summary["statistics"] = STATISTICS_NOTE
 
 
