@@ -1,4 +1,4 @@
-# PPO on SpinControl-v0 as a residual around the tuned firmware (agents/ppo/residual.py):
+# PPO on SpinControl-v0 as a residual around a tuned firmware (agents/ppo/residual.py):
 # each step the network keeps the firmware's drum command (choice 0) or sends hold,
 # faster, slower or redistribute instead; the dampers stay the firmware's
 # (schedule:2@270,11; span 0). The firmware keeps measuring whatever was chosen.
