@@ -141,7 +141,7 @@ def tune_spin(split: str = "spin-validation", seed: int = 0, workers: int = 2,
     best_rule = rules[rule_specs.index(select(rule_scores))]
     scored = {p.spec(): p for p in rules}
     scores = dict(rule_scores)
-    stage_scores: dict[str, dict[str, float]] = {}
+    stage_scores: dict[str, dict[str, float | None]] = {}
     best = best_rule
     for stage, candidates in (("stage_2_table_scores", firmware_tables),
                               ("stage_3_measurement_scores", firmware_measurements)):
