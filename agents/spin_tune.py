@@ -6,9 +6,12 @@
 3. **firmware**: coarse to fine on the same episodes. First the redistribution rule (how
    many attempts, above which measured unbalance) and how long to measure, with the
    manual's speed table; then the table itself (the thresholds, the capped speeds) with
-   the winning rule; last the measurement length and the redistribution threshold again,
+   the winning rule; then the measurement length and the redistribution threshold again,
    finer, with the winning table (each measurement costs time at the plateau, about 0.1
-   of score, so its length trades against its noise: docs/results/spin-headroom-trials.md).
+   of score, so its length trades against its noise: docs/results/spin-headroom-trials.md);
+   last the number of attempts beyond stage 1's 0-3, with the threshold (a choice at a
+   grid's edge is not an optimum: the retune without this stage stopped at 3 attempts,
+   where a fourth rescues a load whose three draws came out heavy).
 
 Each choice goes to ``configs/baselines/spin-*.yaml`` with every candidate's score and
 the provenance (split, loads, seeds, date, command). Every candidate runs the same
@@ -60,6 +63,9 @@ def command_for(split: str, seed: int) -> str:
 RULE_MEASUREMENTS = ((0, 4), (1, 4), (2, 8))
 FINE_MEASUREMENTS = ((0, 3), (0, 4), (1, 3), (1, 4), (2, 4), (2, 8))
 FINE_THRESHOLDS = (0.12, 0.16, 0.20, 0.25)
+#: Stage 4's attempts: past stage 1's (0, 1, 2, 3). A redistribution takes about 7 s of
+#: the 60 s budget, so 8 is where they would eat the spin.
+FINE_ATTEMPTS = (3, 4, 5, 6, 8)
 
 
 def firmware_rules() -> list[FirmwareParams]:
@@ -85,6 +91,12 @@ def firmware_measurements(table: FirmwareParams) -> list[FirmwareParams]:
     winning table."""
     return [replace(table, settle_steps=s, measure_steps=m, redistribute_kgm=u)
             for s, m in FINE_MEASUREMENTS for u in FINE_THRESHOLDS]
+
+
+def firmware_attempts(measured: FirmwareParams) -> list[FirmwareParams]:
+    """Stage 4: the number of attempts and the threshold, with the winning measurement."""
+    return [replace(measured, attempts=n, redistribute_kgm=u)
+            for n in FINE_ATTEMPTS for u in FINE_THRESHOLDS]
 
 
 def _evaluate(policies: Sequence[str], split: str, seed: int, workers: int,
@@ -144,7 +156,8 @@ def tune_spin(split: str = "spin-validation", seed: int = 0, workers: int = 2,
     stage_scores: dict[str, dict[str, float | None]] = {}
     best = best_rule
     for stage, candidates in (("stage_2_table_scores", firmware_tables),
-                              ("stage_3_measurement_scores", firmware_measurements)):
+                              ("stage_3_measurement_scores", firmware_measurements),
+                              ("stage_4_attempts_scores", firmware_attempts)):
         fresh = [p for p in candidates(best) if p.spec() not in scored]
         specs = [p.spec() for p in fresh]
         stage_scores[stage] = score_candidates(_evaluate(specs, split, seed, workers), specs)

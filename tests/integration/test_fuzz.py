@@ -396,16 +396,17 @@ def test_any_spin_control_parameter_is_valid_or_names_the_field(group, data, val
 @given(actions=st.lists(st.tuples(st.integers(0, 11), st.integers(0, 3)), min_size=1,
                         max_size=12),
        accel=st.floats(5.0, 200.0), tau=st.floats(1.0, 100.0), sigma=st.floats(0.0, 1.5),
-       lump=st.floats(0.05, 1.5), mu=st.floats(0.3, 0.9))
+       lump=st.floats(0.05, 1.5), mu=st.floats(0.3, 0.9), sync=st.floats(0.0, 2.0))
 def test_random_spin_control_episodes_run_finite_with_the_return_identity(
-        actions, accel, tau, sigma, lump, mu) -> None:
+        actions, accel, tau, sigma, lump, mu, sync) -> None:
     from washenv.envs.spin_control_v0 import SpinControlEnv
 
     CASES["spin episodes"] += 1
     load = {**SPIN_LOAD, "foot_mu": mu,
             "lumps": [{**SPIN_LOAD["lumps"][0], "dry_mass": lump}]}
     env = SpinControlEnv(budget_s=6.0, drive={"accel_rpm_s": accel}, water={"tau_s": tau},
-                         redistribution={"sigma": sigma})
+                         redistribution={"sigma": sigma},
+                         overrides={"drive_sensor.sync_error_nm": sync})
     try:
         obs, info = env.reset(seed=len(actions), options={"load": load})
         total, k = 0.0, 0

@@ -37,11 +37,15 @@ def test_tuning_picks_the_best_candidates_of_its_own_episodes(monkeypatch, tmp_p
     monkeypatch.setattr(spin_tune, "_evaluate", fake)
     choices = spin_tune.tune_spin("spin-validation", out_dir=tmp_path)
     assert choices["cap:best"] == 1100.0
-    assert all(split == "spin-validation" for _, split in calls) and len(calls) == 3
+    assert all(split == "spin-validation" for _, split in calls) and len(calls) == 4
     first_rule = spin_tune.firmware_rules()[0]
     assert choices["firmware"]["attempts"] == first_rule.attempts  # stage 1's lowest
     text = (tmp_path / "spin-firmware.yaml").read_text()
-    assert "selected_on: spin-validation" in text and "stage_3_measurement_scores" in text
+    assert "selected_on: spin-validation" in text and "stage_4_attempts_scores" in text
+    # stage 4 reaches past stage 1's attempts, and scores no candidate twice
+    assert max(spin_tune.FINE_ATTEMPTS) > max(p.attempts for p in spin_tune.firmware_rules())
+    scored = [p for call, _ in calls[1:] for p in call]
+    assert len(scored) == len(set(scored))
     assert {(p.settle_steps, p.measure_steps) for p in spin_tune.firmware_rules()} == set(
         spin_tune.RULE_MEASUREMENTS)
 

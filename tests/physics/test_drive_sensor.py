@@ -83,3 +83,30 @@ def test_the_sensor_quantises_adds_noise_and_is_seeded():
     assert samples[0].ripple_rms_nm == pytest.approx(0.2, rel=0.25)
     with pytest.raises(ValueError, match="fit"):
         quiet.push(np.zeros((101, 2)))
+
+
+def test_a_drum_synchronous_error_adds_to_a_lump_by_the_lumps_angle():
+    """The error is fixed on the drum: with a lump's ripple in phase it adds, in
+    antiphase it cancels, a quarter turn apart they add in quadrature. That is why the
+    ripple alone cannot tell it from unbalance."""
+    from washenv.params import DriveSensorParams
+    from washenv.sensors import DriveSensor
+
+    n = 1000  # one whole revolution in the host period
+    angle = np.linspace(0.0, 2 * math.pi, n, endpoint=False)
+    lump, error = 1.5, 0.5
+    params = DriveSensorParams(noise_std_nm=0.0, adc_bits=24, sync_error_nm=error)
+
+    def ripple(phase: float) -> float:
+        sensor = DriveSensor(params, 40.0, 1e-3, n)
+        rows = np.column_stack([lump * np.sin(angle + phase), angle])
+        sample = sensor.push(rows)
+        assert sample is not None
+        return sample.ripple_rms_nm
+
+    assert ripple(0.0) == pytest.approx((lump + error) / math.sqrt(2), rel=1e-4)
+    assert ripple(math.pi) == pytest.approx((lump - error) / math.sqrt(2), rel=1e-4)
+    assert ripple(math.pi / 2) == pytest.approx(math.hypot(lump, error) / math.sqrt(2),
+                                                rel=1e-4)
+    with pytest.raises(ValueError, match="drive_sensor.sync_error_nm"):
+        DriveSensorParams(sync_error_nm=-0.1)

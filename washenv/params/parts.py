@@ -296,6 +296,13 @@ class DriveSensorParams:
     adc_bits: int = 12
     noise_std_nm: float = 0.02  # N m per physics step, before the ADC
     max_window_s: float = 2.0  # the longest revolution it averages over (below 30 rpm)
+    # A torque error at the drum's own frequency, fixed on the drum (seal and bearing
+    # friction against the shaft's runout, a pulley's eccentricity): amplitude in N m at
+    # the drum, zero phase at drum angle 0. The ripple alone cannot tell it from a lump,
+    # so the firmware's estimate is off by up to this over m g r, by the lump's angle. No
+    # calibration for it was found: off by default, a sensitivity knob for the headroom
+    # trials (docs/results/spin-headroom-trials.md).
+    sync_error_nm: float = 0.0
 
     def __post_init__(self) -> None:
         if isinstance(self.adc_bits, bool) or not isinstance(self.adc_bits, int) or \
@@ -304,6 +311,7 @@ class DriveSensorParams:
                              "in [8, 24]")
         check_range("drive_sensor.noise_std_nm", self.noise_std_nm, 0, 10, unit="N m")
         check_range("drive_sensor.max_window_s", self.max_window_s, 0.1, 60, unit="s")
+        check_range("drive_sensor.sync_error_nm", self.sync_error_nm, 0, 10, unit="N m")
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,9 @@ speed ripple within a revolution.
 Chain, per physics step (the plant buffers the torque PyBullet's velocity motor applied
 and the drum angle, ``Plant._drive_buf``):
 
-1. white noise of ``noise_std_nm`` is added (the current measurement's);
+1. white noise of ``noise_std_nm`` is added (the current measurement's), and, where
+   ``sync_error_nm`` is set, an error ``sync_error_nm sin(drum angle)`` at the drum's
+   own frequency (off by default: a sensitivity knob, see ``DriveSensorParams``);
 2. an ADC of ``adc_bits`` over +- the motor's torque limit quantises it (two's
    complement codes, saturating);
 3. every host period (the policy's, ``block`` physics steps) the host reports the mean
@@ -83,6 +85,8 @@ class DriveSensor:
         torque = drive_rows[:, 0]
         if self.params.noise_std_nm > 0:
             torque = torque + self._rng.standard_normal(n) * self.params.noise_std_nm
+        if self.params.sync_error_nm > 0:
+            torque = torque + self.params.sync_error_nm * np.sin(drive_rows[:, 1])
         codes = np.clip(np.rint(torque / self.lsb), self._lo, self._hi)
         measured = codes * self.lsb
         at = (self._rows + np.arange(n)) % self._history
