@@ -1,4 +1,4 @@
-# cap:best: written by `washenv tune --task spin --split spin-validation --seed 0` (agents/spin_tune.py) on 2026-12-17.
+# cap:best: written by `washenv tune --task spin --split spin-validation --seed 0` (agents/spin_tune.py) on 2026-12-21.
 # Selected on the spin-validation split only; rerun the command rather than editing by hand.
 cap_rpm: 93.0
 selected_on: spin-validation
@@ -37,7 +37,7 @@ seeds:
 - 21
 - 22
 - 23
-date: '2026-12-17'
+date: '2026-12-21'
 command: washenv tune --task spin --split spin-validation --seed 0
 criterion: lowest mean of column 'headline' (the spin-v1 score, lower is better) over
   the candidate's episodes on split 'spin-validation'; a candidate with an unstable

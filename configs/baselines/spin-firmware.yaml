@@ -1,10 +1,10 @@
-# firmware: written by `washenv tune --task spin --split spin-validation --seed 0` (agents/spin_tune.py) on 2026-12-17.
+# firmware: written by `washenv tune --task spin --split spin-validation --seed 0` (agents/spin_tune.py) on 2026-12-21.
 # Selected on the spin-validation split only; rerun the command rather than editing by hand.
 params:
   measure_steps: 3
   settle_steps: 0
   redistribute_kgm: 0.2
-  attempts: 3
+  attempts: 4
   low_kgm: 0.08
   high_kgm: 0.25
   max_rpm: 1400.0
@@ -46,7 +46,7 @@ seeds:
 - 21
 - 22
 - 23
-date: '2026-12-17'
+date: '2026-12-21'
 command: washenv tune --task spin --split spin-validation --seed 0
 criterion: lowest mean of column 'headline' (the spin-v1 score, lower is better) over
   the candidate's episodes on split 'spin-validation'; a candidate with an unstable
@@ -226,6 +226,39 @@ stage_3_measurement_scores:
   : 6.153645968372602
   ? firmware:measure_steps=8,settle_steps=2,redistribute_kgm=0.25,attempts=3,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
   : 7.051739052839355
+stage_4_attempts_scores:
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.12,attempts=4,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.045808392562452
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.16,attempts=4,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 5.754254276498874
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.2,attempts=4,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 5.703681970472804
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.25,attempts=4,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 12.423552187859636
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.12,attempts=5,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.045808392562452
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.16,attempts=5,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 5.754254276498874
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.2,attempts=5,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 5.703681970472804
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.25,attempts=5,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 12.423552187859636
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.12,attempts=6,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.045808392562452
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.16,attempts=6,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 5.754254276498874
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.2,attempts=6,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 5.703681970472804
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.25,attempts=6,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 12.423552187859636
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.12,attempts=8,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 6.045808392562452
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.16,attempts=8,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 5.754254276498874
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.2,attempts=8,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 5.703681970472804
+  ? firmware:measure_steps=3,settle_steps=0,redistribute_kgm=0.25,attempts=8,low_kgm=0.08,high_kgm=0.25,max_rpm=1400,mid_rpm=1400,low_rpm=93
+  : 12.423552187859636
 manual:
   measure_steps: 8
   settle_steps: 2

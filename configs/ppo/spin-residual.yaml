@@ -6,7 +6,8 @@
 # to measure, threshold 0.16: 6.3337 there), copied here explicitly so the shipped models
 # keep their base. The retune that added the measurement length to the grid
 # (configs/baselines/spin-firmware.yaml) scored this candidate again, to the last digit,
-# and chose 0 + 3 at 0.20 (5.9853); a residual around that one is not trained yet.
+# and chose 0 + 3 at 0.20 with 4 attempts (5.7037); a residual around that one is not
+# trained yet.
 # zero_logit 5 adds 5 to the firmware choice's initial logit: the untrained policy is the
 # firmware and samples another command on 2.6 % of steps (about 5 of an episode's 200;
 # a random redistribution at speed costs a whole re-plastering).

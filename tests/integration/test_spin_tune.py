@@ -52,8 +52,9 @@ def test_tuning_picks_the_best_candidates_of_its_own_episodes(monkeypatch, tmp_p
 
 def test_the_oracle_takes_each_loads_best_plan_by_its_mean_over_seeds():
     grid = oracle_grid(wet=True)
-    assert len(grid) == 45 and "plan:0@1400" in grid and "plan:2@93/0@400" in grid
+    assert len(grid) == 48 and "plan:0@1400" in grid and "plan:2@93/0@400" in grid
     assert "plan:3<0.12@1100" in grid and "plan:3<0.16@1400|93" in grid
+    assert "plan:6<0.2@1400|93" in grid
     assert len(set(grid)) == len(grid)
     rows = []
     for plan, by_seed in (("plan:0@1400", (1.0, 9.0)), ("plan:1@800", (4.0, 4.0))):

@@ -17,8 +17,10 @@ against 6.88 on spin-validation-04). ``plan:K<U@R|93`` is the firmware's own log
 the truth for its measurement: when K redistributions leave the true unbalance above U it
 stays at the plateau instead of spinning up (without it, a load whose three draws all
 came out heavy walked the cabinet 4 m under the oracle's plan while the firmware stayed
-put). Selecting on the same episodes it is scored on makes the oracle optimistic by the
-noise of a best-of-45 choice; the README reports its seeds.
+put). ``plan:6<U@1400|93`` is the same with six attempts: the firmware's tuned attempts
+went past three once its tuner searched them, and the grid's ceiling had to follow.
+Selecting on the same episodes it is scored on makes the oracle optimistic by the noise of
+a best-of-48 choice; the README reports its seeds.
 
 SpinCycle's oracle is the same over a band-profile grid (:func:`spin_cycle_plans`): a
 stiff level below a breakpoint and the softest above, 5 levels x 5 breakpoints around
@@ -47,6 +49,9 @@ ORACLE_UNTIL_ATTEMPTS = 3
 #: Where the fallback plans stay when the redistributions leave the true unbalance above U:
 #: the distribution plateau (the tuned firmware's low_rpm).
 ORACLE_FALLBACK_RPM = 93.0
+#: The long fallback plans: up to 6 redistributions while the true unbalance is above U.
+ORACLE_LONG_ATTEMPTS = 6
+ORACLE_LONG_UNTIL_KGM = (0.12, 0.16, 0.20)
 PLAN_PREFIX = "plan:"
 
 
@@ -58,14 +63,17 @@ def oracle_plans() -> list[str]:
     """SpinControl's grid: redistribute K times, then straight to a cap, with one of two
     damper schedules (30 plans); then redistribute while the true unbalance is above U,
     then straight to a cap above the plateau (12 plans); the same to full speed, staying at
-    the plateau if the unbalance is still above U (3 plans)."""
+    the plateau if the unbalance is still above U (3 plans), and that with up to 6
+    redistributions (3 plans)."""
     fixed = [f"{PLAN_PREFIX}{k}@{cap:g}" + (f"/{d}" if d else "") for d in ORACLE_DAMPERS
              for k in ORACLE_REDISTRIBUTIONS for cap in ORACLE_CAPS]
     adaptive = [f"{PLAN_PREFIX}{ORACLE_UNTIL_ATTEMPTS}<{u:g}@{cap:g}" for u in ORACLE_UNTIL_KGM
                 for cap in ORACLE_CAPS if cap > ORACLE_CAPS[0]]
     fallback = [f"{PLAN_PREFIX}{ORACLE_UNTIL_ATTEMPTS}<{u:g}@{ORACLE_CAPS[-1]:g}"
                 f"|{ORACLE_FALLBACK_RPM:g}" for u in ORACLE_UNTIL_KGM]
-    return fixed + adaptive + fallback
+    long = [f"{PLAN_PREFIX}{ORACLE_LONG_ATTEMPTS}<{u:g}@{ORACLE_CAPS[-1]:g}"
+            f"|{ORACLE_FALLBACK_RPM:g}" for u in ORACLE_LONG_UNTIL_KGM]
+    return fixed + adaptive + fallback + long
 
 
 def spin_cycle_plans() -> list[str]:
