@@ -69,11 +69,15 @@ def oracle_plans() -> list[str]:
              for k in ORACLE_REDISTRIBUTIONS for cap in ORACLE_CAPS]
     adaptive = [f"{PLAN_PREFIX}{ORACLE_UNTIL_ATTEMPTS}<{u:g}@{cap:g}" for u in ORACLE_UNTIL_KGM
                 for cap in ORACLE_CAPS if cap > ORACLE_CAPS[0]]
-    fallback = [f"{PLAN_PREFIX}{ORACLE_UNTIL_ATTEMPTS}<{u:g}@{ORACLE_CAPS[-1]:g}"
-                f"|{ORACLE_FALLBACK_RPM:g}" for u in ORACLE_UNTIL_KGM]
-    long = [f"{PLAN_PREFIX}{ORACLE_LONG_ATTEMPTS}<{u:g}@{ORACLE_CAPS[-1]:g}"
-            f"|{ORACLE_FALLBACK_RPM:g}" for u in ORACLE_LONG_UNTIL_KGM]
-    return fixed + adaptive + fallback + long
+    return (fixed + adaptive + _fallback_plans(ORACLE_UNTIL_ATTEMPTS, ORACLE_UNTIL_KGM)
+            + _fallback_plans(ORACLE_LONG_ATTEMPTS, ORACLE_LONG_UNTIL_KGM))
+
+
+def _fallback_plans(attempts: int, until_kgm: Iterable[float]) -> list[str]:
+    """Up to ``attempts`` redistributions while the true unbalance is above U, then full
+    speed, or the plateau if it is still above U."""
+    return [f"{PLAN_PREFIX}{attempts}<{u:g}@{ORACLE_CAPS[-1]:g}|{ORACLE_FALLBACK_RPM:g}"
+            for u in until_kgm]
 
 
 def spin_cycle_plans() -> list[str]:
