@@ -39,7 +39,7 @@ from typing import Any
 
 import numpy as np
 
-from washenv.params import check_range
+from washenv.params import check_keys, check_range, check_section
 from washenv.policy import PolicyContext
 from washenv_agents.baselines import ScheduleLevel
 
@@ -245,21 +245,11 @@ class FirmwareParams:
 
     @classmethod
     def from_mapping(cls, data: dict[str, Any]) -> FirmwareParams:
-        allowed = {f.name for f in fields(cls)}
-        unknown = sorted(set(data) - allowed)
-        if unknown:
-            raise ValueError(f"firmware: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
+        check_keys("firmware", data, [f.name for f in fields(cls)])
         values = dict(data)
         vib = values.get("vibration")
         if vib is not None and not isinstance(vib, VibrationCheck):
-            if not isinstance(vib, dict):
-                raise ValueError(f"firmware vibration = {vib!r}: must be a mapping of "
-                                 f"{[f.name for f in fields(VibrationCheck)]} or null")
-            allowed_v = {f.name for f in fields(VibrationCheck)}
-            bad = sorted(set(vib) - allowed_v)
-            if bad:
-                raise ValueError(f"firmware vibration: unknown key(s) {bad}; allowed: "
-                                 f"{sorted(allowed_v)}")
+            check_section("firmware vibration", vib, VibrationCheck, nullable=True)
             values["vibration"] = VibrationCheck(**vib)
         return replace(cls(), **values)
 

@@ -39,8 +39,6 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 import washenv.loads as _loads
 from washenv.baseline_files import BASELINES_DIR, TUNED
 from washenv.evaluation.run.oracle import ORACLE_CAPS
@@ -48,8 +46,8 @@ from washenv.io import atomic_write_text
 from washenv_agents.spin_baselines import RESPONSES, FirmwareParams, VibrationCheck
 from washenv_agents.tune import (
     _refuse_test_split,
-    _truthy,
     atomic_write_yaml,
+    calibrate_floor_reference,
     score_candidates,
     select,
 )
@@ -187,34 +185,9 @@ def calibrate_spin(split: str = "spin-validation", seed: int = 0, workers: int =
                    score: str = "spin-v2") -> float | None:
     """Measure a score's floor reference (``full``'s mean floor force RMS on ``split``)
     and freeze it; None when it is already calibrated (spin-v2 is: it keeps spin-v1's)."""
-    from washenv.params import config_file, read_yaml_mapping
-    from washenv.score import SCORE_DIR, write_calibration
-
-    _refuse_test_split(split)
-    path = config_file(score, SCORE_DIR, "score")
-    if read_yaml_mapping(path, "score constants").get("floor_force_ref_n") is not None:
-        return None
-    ls = _loads.load_set(split)
-    from washenv.evaluation.harness import evaluate
-    from washenv.evaluation.run.jobs import EvalConfig
-
-    cfg = EvalConfig(policies=("full",), loads=split, seed=seed, workers=workers,
-                     episodes=EPISODES_PER_LOAD * len(ls), trace_seeds=0,
-                     env_kwargs={"score": None})
-    with tempfile.TemporaryDirectory() as tmp:
-        rows = evaluate(cfg, Path(tmp) / "eval", overwrite=True)
-    values = [float(r["floor_force_rms_n"]) for r in rows if not _truthy(r["unstable"])]
-    if len(values) != len(rows) or not values:
-        raise ValueError(f"calibrate_spin: {len(rows) - len(values)} of {len(rows)} `full` "
-                         f"episodes on {split} were unstable")
-    ref = float(np.mean(values))
-    write_calibration(path, ref, {
-        "measured_on": split, "policy": "full", "episodes": len(rows),
-        "seeds": f"{seed}..{seed + len(rows) - 1}",
-        "per_episode_n": "[" + ", ".join(f"{v:.1f}" for v in values) + "]",
-        "date": _dt.datetime.now(_dt.UTC).date().isoformat(),
-        "command": command_for(split, seed)})
-    return ref
+    episodes = EPISODES_PER_LOAD * len(_loads.load_set(split))
+    return calibrate_floor_reference(score, split, "full", seed=seed, workers=workers,
+                                     command=command_for(split, seed), episodes=episodes)
 
 
 def _staged(scores: _Scores, start: FirmwareParams,

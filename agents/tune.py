@@ -334,6 +334,16 @@ def calibrate_headline(split: str = "validation", seed: int = 0, workers: int = 
     the value written, or None when the score file is already calibrated (a frozen score
     is never edited).
     """
+    return calibrate_floor_reference(score, split, "uncontrolled", seed=seed, workers=workers,
+                                     command=command_for(split, seed))
+
+
+def calibrate_floor_reference(score: str, split: str, policy: str, *, seed: int, workers: int,
+                              command: str, episodes: int | None = None) -> float | None:
+    """Freeze score ``score``'s floor reference: ``policy``'s mean ``floor_force_rms_n``
+    over ``episodes`` episodes on ``split`` (default: one per load; episode seeds
+    seed + i), with the env's score switched off; ``command`` is recorded as what wrote
+    it. None when it is already calibrated."""
     import tempfile
 
     from washenv.evaluation.harness import evaluate
@@ -347,19 +357,18 @@ def calibrate_headline(split: str = "validation", seed: int = 0, workers: int = 
         return None
     ls = _loads.load_set(split)
     _refuse_test_split(ls.name)
+    cfg = EvalConfig(policies=(policy,), loads=split, seed=seed, workers=workers,
+                     episodes=episodes, trace_seeds=0, env_kwargs={"score": None})
     with tempfile.TemporaryDirectory() as tmp:
-        rows = evaluate(EvalConfig(policies=("uncontrolled",), loads=split, seed=seed,
-                                   workers=workers, trace_seeds=0,
-                                   env_kwargs={"score": None}), Path(tmp), overwrite=True)
+        rows = evaluate(cfg, Path(tmp) / "eval", overwrite=True)
     values = [float(r["floor_force_rms_n"]) for r in rows if not _truthy(r["unstable"])]
     if len(values) != len(rows) or not values:
-        raise ValueError(f"calibrate_headline: {len(rows) - len(values)} of {len(rows)} "
-                         f"uncontrolled episodes on {split} were unstable")
+        raise ValueError(f"calibrating {score}: {len(rows) - len(values)} of {len(rows)} "
+                         f"`{policy}` episodes on {split} were unstable")
     ref = float(np.mean(values))
     write_calibration(path, ref, {
-        "measured_on": ls.name, "policy": "uncontrolled",
+        "measured_on": ls.name, "policy": policy, "episodes": len(rows),
         "seeds": f"{seed}..{seed + len(rows) - 1}",
-        "per_load_n": "[" + ", ".join(f"{v:.2f}" for v in values) + "]",
-        "date": _dt.datetime.now(_dt.UTC).date().isoformat(),
-        "command": command_for(split, seed)})
+        "per_episode_n": "[" + ", ".join(f"{v:.2f}" for v in values) + "]",
+        "date": _dt.datetime.now(_dt.UTC).date().isoformat(), "command": command})
     return ref

@@ -27,7 +27,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from washenv.params import CONFIG_DIR, check_range, config_file, read_yaml_mapping
+from washenv.params import (
+    CONFIG_DIR,
+    check_bounds,
+    check_keys,
+    check_range,
+    config_file,
+    read_yaml_mapping,
+    required,
+)
 
 SCORE_DIR: Path = CONFIG_DIR / "score"
 DEFAULT_SCORE = "headline-v1"
@@ -36,45 +44,43 @@ TERMS = ("floor", "walk", "strike")
 INPUT_COLUMNS = ("floor_force_rms_n", "slip_mm", "strike_impulse_ns")
 
 
-@dataclass(frozen=True)
+def check_weights(name: str, weights: Mapping[str, float], terms: tuple[str, ...]) -> None:
+    """ValueError naming ``name.weights`` unless it weighs exactly ``terms``, each in
+    [0, 1000]."""
+    if set(weights) != set(terms):
+        raise ValueError(f"{name}.weights = {dict(weights)!r}: must give exactly {list(terms)}")
+    for k, w in weights.items():
+        check_range(f"{name}.weights.{k}", w, 0.0, 1e3)
+
+
+@dataclass(frozen=True, kw_only=True)
 class HeadlineScore:
     name: str
-    floor_force_ref_n: float
-    walk_tolerance_mm: float
-    strike_impulse_ref_ns: float
+    floor_force_ref_n: float = required(0.0, 1e6, lo_open=True, unit="N")
+    walk_tolerance_mm: float = required(0.0, 1e4, lo_open=True, unit="mm")
+    strike_impulse_ref_ns: float = required(0.0, 1e6, lo_open=True, unit="N s")
     weights: Mapping[str, float]
 
     def __post_init__(self) -> None:
-        check_range(f"{self.name}.floor_force_ref_n", self.floor_force_ref_n, 0.0, 1e6,
-                    lo_open=True, unit="N")
-        check_range(f"{self.name}.walk_tolerance_mm", self.walk_tolerance_mm, 0.0, 1e4,
-                    lo_open=True, unit="mm")
-        check_range(f"{self.name}.strike_impulse_ref_ns", self.strike_impulse_ref_ns, 0.0,
-                    1e6, lo_open=True, unit="N s")
-        if set(self.weights) != set(TERMS):
-            raise ValueError(f"{self.name}.weights = {dict(self.weights)!r}: must give "
-                             f"exactly {list(TERMS)}")
-        for k, w in self.weights.items():
-            check_range(f"{self.name}.weights.{k}", w, 0.0, 1e3)
+        check_bounds(self, self.name)
+        check_weights(self.name, self.weights, TERMS)
 
     @classmethod
     def load(cls, name_or_path: str | Path = DEFAULT_SCORE) -> HeadlineScore:
         """``configs/score/<name>.yaml`` or a YAML path; ValueError naming the field."""
         path = config_file(name_or_path, SCORE_DIR, "score")
         data = read_yaml_mapping(path, "score constants")
-        allowed = {"name", "floor_force_ref_n", "walk_tolerance_mm", "strike_impulse_ref_ns",
-                   "weights", "provenance"}
-        unknown = sorted(set(data) - allowed)
-        if unknown:
-            raise ValueError(f"{path}: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
+        check_keys(str(path), data, ("name", "floor_force_ref_n", "walk_tolerance_mm",
+                                     "strike_impulse_ref_ns", "weights", "provenance"))
         if data.get("floor_force_ref_n") is None:
             raise ValueError(f"{path}: floor_force_ref_n is not calibrated yet; run "
                              "`washenv tune --split validation` first")
         try:
-            return cls(str(data.get("name", path.stem)), data["floor_force_ref_n"],
-                       data.get("walk_tolerance_mm", 5.0),
-                       data.get("strike_impulse_ref_ns", 20.0),
-                       dict(data.get("weights") or dict.fromkeys(TERMS, 1.0)))
+            return cls(name=str(data.get("name", path.stem)),
+                       floor_force_ref_n=data["floor_force_ref_n"],
+                       walk_tolerance_mm=data.get("walk_tolerance_mm", 5.0),
+                       strike_impulse_ref_ns=data.get("strike_impulse_ref_ns", 20.0),
+                       weights=dict(data.get("weights") or dict.fromkeys(TERMS, 1.0)))
         except (TypeError, KeyError) as exc:
             raise ValueError(f"{path}: {exc}") from None
 
@@ -122,7 +128,7 @@ SPIN_INPUTS = ("rmc_end", "floor_force_rms_n", "slip_mm", "strike_impulse_ns")
 SPIN_LIMITS = ("rmc0", "floor_force_rms_n", "slip_mm", "strike_impulse_ns")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class SpinLimits:
     """Where a spin stops being one (``configs/score/spin-v2.yaml``'s ``limits``).
 
@@ -137,21 +143,16 @@ class SpinLimits:
     four, and its score within :meth:`SpinScore.whole_spin_bound`.
     """
 
-    rmc0: float
-    floor_force_rms_n: float
-    slip_mm: float
-    strike_impulse_ns: float
+    rmc0: float = required(0.0, 10.0, lo_open=True, unit="kg/kg")
+    floor_force_rms_n: float = required(0.0, 1e5, lo_open=True, unit="N")
+    slip_mm: float = required(0.0, 1e4, lo_open=True, unit="mm")
+    strike_impulse_ns: float = required(0.0, 1e5, lo_open=True, unit="N s")
 
     def __post_init__(self) -> None:
-        check_range("limits.rmc0", self.rmc0, 0.0, 10.0, lo_open=True, unit="kg/kg")
-        check_range("limits.floor_force_rms_n", self.floor_force_rms_n, 0.0, 1e5, lo_open=True,
-                    unit="N")
-        check_range("limits.slip_mm", self.slip_mm, 0.0, 1e4, lo_open=True, unit="mm")
-        check_range("limits.strike_impulse_ns", self.strike_impulse_ns, 0.0, 1e5,
-                    lo_open=True, unit="N s")
+        check_bounds(self, "limits")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class SpinScore:
     """SpinControl's task score (``configs/score/spin-v2.yaml``), lower is better:
 
@@ -168,32 +169,18 @@ class SpinScore:
     """
 
     name: str
-    rmc_ref: float
-    rmc_scale: float
-    floor_force_ref_n: float
-    walk_tolerance_mm: float
-    strike_impulse_ref_ns: float
-    catastrophe_charge: float
+    rmc_ref: float = required(0.0, 1.0, lo_open=True, unit="kg/kg")
+    rmc_scale: float = required(0.0, 1.0, lo_open=True, unit="kg/kg")
+    floor_force_ref_n: float = required(0.0, 1e6, lo_open=True, unit="N")
+    walk_tolerance_mm: float = required(0.0, 1e4, lo_open=True, unit="mm")
+    strike_impulse_ref_ns: float = required(0.0, 1e6, lo_open=True, unit="N s")
+    catastrophe_charge: float = required(0.0, 1e6, lo_open=True)
     weights: Mapping[str, float]
     limits: SpinLimits
 
     def __post_init__(self) -> None:
-        check_range(f"{self.name}.rmc_ref", self.rmc_ref, 0.0, 1.0, lo_open=True, unit="kg/kg")
-        check_range(f"{self.name}.rmc_scale", self.rmc_scale, 0.0, 1.0, lo_open=True,
-                    unit="kg/kg")
-        check_range(f"{self.name}.floor_force_ref_n", self.floor_force_ref_n, 0.0, 1e6,
-                    lo_open=True, unit="N")
-        check_range(f"{self.name}.walk_tolerance_mm", self.walk_tolerance_mm, 0.0, 1e4,
-                    lo_open=True, unit="mm")
-        check_range(f"{self.name}.strike_impulse_ref_ns", self.strike_impulse_ref_ns, 0.0,
-                    1e6, lo_open=True, unit="N s")
-        check_range(f"{self.name}.catastrophe_charge", self.catastrophe_charge, 0.0, 1e6,
-                    lo_open=True)
-        if set(self.weights) != set(SPIN_TERMS):
-            raise ValueError(f"{self.name}.weights = {dict(self.weights)!r}: must give "
-                             f"exactly {list(SPIN_TERMS)}")
-        for k, w in self.weights.items():
-            check_range(f"{self.name}.weights.{k}", w, 0.0, 1e3)
+        check_bounds(self, self.name)
+        check_weights(self.name, self.weights, SPIN_TERMS)
         if self.limits.rmc0 <= self.rmc_ref:
             raise ValueError(f"{self.name}.limits.rmc0 = {self.limits.rmc0}: must be above "
                              f"rmc_ref = {self.rmc_ref}")
@@ -211,10 +198,7 @@ class SpinScore:
         fields = ("name", "rmc_ref", "rmc_scale", "floor_force_ref_n", "walk_tolerance_mm",
                   "strike_impulse_ref_ns", "catastrophe_charge", "weights", "limits")
         extra = ("provenance", "bound")
-        unknown = sorted(set(data) - {*fields, *extra})
-        if unknown:
-            raise ValueError(f"{path}: unknown key(s) {unknown}; allowed: "
-                             f"{sorted({*fields, *extra})}")
+        check_keys(str(path), data, (*fields, *extra))
         if data.get("floor_force_ref_n") is None:
             raise ValueError(f"{path}: floor_force_ref_n is not calibrated yet; run "
                              "`washenv tune --task spin --split spin-validation` first")
@@ -226,7 +210,7 @@ class SpinScore:
             raise ValueError(f"{path}: limits = {limits!r}: must give exactly "
                              f"{list(SPIN_LIMITS)}")
         try:
-            score = cls(str(data.get("name", path.stem)),
+            score = cls(name=str(data.get("name", path.stem)),
                         **{k: data[k] for k in fields[1:-2]},
                         weights=dict(data["weights"]),
                         limits=SpinLimits(**{k: float(v) for k, v in limits.items()}))

@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from dataclasses import asdict, dataclass, fields
 from typing import Any
 
-from washenv.params import CabinetParams, check_range
+from washenv.params import CabinetParams, bounded, check_bounds, check_keys, check_range
 
 #: A SpinCycle load (a file's, a distribution's) has 1-4 lumps of up to 3 kg and up to
 #: 10 kg of laundry; the plant takes up to 8 lumps of up to 12 kg and 20 kg of laundry,
@@ -28,16 +28,13 @@ PLANT_MAX_LUMP_KG = 12.0
 
 @dataclass(frozen=True)
 class UnbalanceLump:
-    mass: float = 0.5
-    radius: float = 0.22
-    axial: float = 0.0
-    angle_deg: float = 0.0
+    mass: float = bounded(0.5, 0.0, PLANT_MAX_LUMP_KG, lo_open=True, unit="kg")
+    radius: float = bounded(0.22, 0.0, 0.4, lo_open=True, unit="m")
+    axial: float = bounded(0.0, -1.0, 1.0)
+    angle_deg: float = bounded(0.0, -360.0, 360.0, unit="deg")
 
     def __post_init__(self) -> None:
-        check_range("lump.mass", self.mass, 0.0, PLANT_MAX_LUMP_KG, lo_open=True, unit="kg")
-        check_range("lump.radius", self.radius, 0.0, 0.4, lo_open=True, unit="m")
-        check_range("lump.axial", self.axial, -1.0, 1.0)
-        check_range("lump.angle_deg", self.angle_deg, -360.0, 360.0, unit="deg")
+        check_bounds(self, "lump")
 
     @property
     def angle_rad(self) -> float:
@@ -99,11 +96,7 @@ class LoadSpec:
     def from_dict(cls, data: Mapping[str, Any]) -> LoadSpec:
         if not isinstance(data, Mapping):
             raise ValueError(f"load spec = {data!r}: must be a mapping")
-        allowed = {"laundry_mass", "lumps", "foot_mu", "name"}
-        unknown = set(data) - allowed
-        if unknown:
-            raise ValueError(f"load spec: unknown key(s) {sorted(unknown)}; allowed: "
-                             f"{sorted(allowed)}")
+        check_keys("load spec", data, ("laundry_mass", "lumps", "foot_mu", "name"))
         return cls(**parse_lumps(data, UnbalanceLump)).check_spin_cycle()
 
 

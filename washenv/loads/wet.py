@@ -37,7 +37,7 @@ import numpy as np
 
 from washenv.loads.distribution import ChoiceFeature, UniformFeature, draw_name, parse_features
 from washenv.loads.spec import DEFAULT_FOOT_MU, parse_lumps
-from washenv.params import check_range
+from washenv.params import bounded, check_bounds, check_keys, check_range
 from washenv.rng import as_rng
 
 MAX_WET_LUMPS = 3
@@ -46,18 +46,18 @@ CAPACITY_KG = 7.0  # the machine's rated dry load
 
 @dataclass(frozen=True)
 class WetLump:
-    dry_mass: float = 0.3  # kg
-    radius: float = 0.22  # m from the drum axis
-    axial: float = 0.0  # -1 back .. +1 front
-    angle_deg: float = 0.0  # in the drum's y-z plane at t = 0, from +y towards +z
-    release: float = 1.0  # water release rate relative to the spread laundry
+    dry_mass: float = bounded(0.3, 0.0, 3.0, lo_open=True, unit="kg")
+    # From the drum axis.
+    radius: float = bounded(0.22, 0.0, 0.4, lo_open=True, unit="m")
+    # -1 back .. +1 front.
+    axial: float = bounded(0.0, -1.0, 1.0)
+    # In the drum's y-z plane at t = 0, from +y towards +z.
+    angle_deg: float = bounded(0.0, -360.0, 360.0, unit="deg")
+    # Water release rate relative to the spread laundry.
+    release: float = bounded(1.0, 0.1, 10.0)
 
     def __post_init__(self) -> None:
-        check_range("lump.dry_mass", self.dry_mass, 0.0, 3.0, lo_open=True, unit="kg")
-        check_range("lump.radius", self.radius, 0.0, 0.4, lo_open=True, unit="m")
-        check_range("lump.axial", self.axial, -1.0, 1.0)
-        check_range("lump.angle_deg", self.angle_deg, -360.0, 360.0, unit="deg")
-        check_range("lump.release", self.release, 0.1, 10.0)
+        check_bounds(self, "lump")
 
 
 @dataclass(frozen=True)
@@ -116,11 +116,7 @@ class WetLoad:
     def from_dict(cls, data: Mapping[str, Any]) -> WetLoad:
         if not isinstance(data, Mapping):
             raise ValueError(f"wet load spec = {data!r}: must be a mapping")
-        allowed = {"dry_mass", "rmc0", "lumps", "foot_mu", "name"}
-        unknown = set(data) - allowed
-        if unknown:
-            raise ValueError(f"wet load spec: unknown key(s) {sorted(unknown)}; allowed: "
-                             f"{sorted(allowed)}")
+        check_keys("wet load spec", data, ("dry_mass", "rmc0", "lumps", "foot_mu", "name"))
         kwargs = parse_lumps(data, WetLump)
         try:
             return cls(**kwargs)

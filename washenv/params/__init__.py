@@ -16,7 +16,16 @@ layout is not part of the interface.
 
 from __future__ import annotations
 
-from washenv.params.checks import check_choice, check_range, check_vec3, is_finite_number
+from washenv.params.checks import (
+    bounded,
+    check_bounds,
+    check_choice,
+    check_keys,
+    check_range,
+    check_section,
+    is_finite_number,
+    required,
+)
 from washenv.params.files import (
     CONFIG_DIR,
     PRESET_DIR,
@@ -65,9 +74,13 @@ __all__ = [
     "TubParams",
     "Vec3",
     "apply_overrides",
+    "bounded",
+    "check_bounds",
     "check_choice",
+    "check_keys",
     "check_range",
-    "check_vec3",
+    "check_section",
+    "required",
     "config_file",
     "is_finite_number",
     "load_yaml_text",

@@ -31,8 +31,31 @@ N_FEET = 4
 FOOT_NAMES = ("front_left", "front_right", "back_left", "back_right")
 
 
+class _Slot:
+    """One scalar of the accumulator array, read as a float attribute."""
+
+    def __init__(self, index: int, doc: str = "") -> None:
+        self.index = index
+        self.__doc__ = doc
+
+    def __get__(self, obj: GroundTruth, owner: type | None = None) -> float:
+        return float(obj.acc[self.index])
+
+
 class GroundTruth:
     """Running ground-truth accumulators of one episode (SI units)."""
+
+    lift_off_time = _Slot(k.LIFT_OFF_TIME, "Time with at least one foot unloaded (s).")
+    max_lift_off_run = _Slot(k.MAX_LIFT_OFF_RUN, "Longest run with a foot unloaded (s).")
+    excursion = _Slot(k.EXCURSION, "Radial tub offset in the cabinet's y-z plane at the "
+                      "last step (m).")
+    max_excursion = _Slot(k.MAX_EXCURSION, "Largest radial tub offset (m).")
+    max_excursion_3d = _Slot(k.MAX_EXCURSION_3D, "Largest 3-D tub offset (m).")
+    drift = _Slot(k.DRIFT, "Horizontal distance of the cabinet COM from its start (m).")
+    yaw = _Slot(k.YAW, "Heading change of the cabinet (rad, wrapped to [-pi, pi)).")
+    strike_impulse = _Slot(k.STRIKE_IMPULSE, "Integral of the bump-stop force over the "
+                           "episode (N s).")
+    max_tilt = _Slot(k.MAX_TILT, "Largest tilt of the cabinet from the vertical (rad).")
 
     def __init__(self, cab0: BodyState) -> None:
         self.acc = np.zeros(k.N_TRUTH)
@@ -55,40 +78,8 @@ class GroundTruth:
         return self._get(k.FOOT_SLIP, N_FEET)
 
     @property
-    def lift_off_time(self) -> float:
-        """Time with at least one foot unloaded (s)."""
-        return float(self.acc[k.LIFT_OFF_TIME])
-
-    @property
-    def max_lift_off_run(self) -> float:
-        return float(self.acc[k.MAX_LIFT_OFF_RUN])
-
-    @property
-    def excursion(self) -> float:
-        """Radial tub offset in the cabinet's y-z plane at the last step (m)."""
-        return float(self.acc[k.EXCURSION])
-
-    @property
-    def max_excursion(self) -> float:
-        return float(self.acc[k.MAX_EXCURSION])
-
-    @property
-    def max_excursion_3d(self) -> float:
-        return float(self.acc[k.MAX_EXCURSION_3D])
-
-    @property
     def max_damper_force(self) -> list[float]:
         return self._get(k.MAX_DAMPER_FORCE, 2)
-
-    @property
-    def drift(self) -> float:
-        """Horizontal distance of the cabinet COM from its start (m)."""
-        return float(self.acc[k.DRIFT])
-
-    @property
-    def yaw(self) -> float:
-        """Heading change of the cabinet (rad, wrapped to [-pi, pi))."""
-        return float(self.acc[k.YAW])
 
     @property
     def slip(self) -> float:
@@ -103,16 +94,6 @@ class GroundTruth:
     def strikes(self) -> int:
         """Contacts of the tub with the bump stop."""
         return int(self.acc[k.STRIKES])
-
-    @property
-    def strike_impulse(self) -> float:
-        """Integral of the bump-stop force over the episode (N s)."""
-        return float(self.acc[k.STRIKE_IMPULSE])
-
-    @property
-    def max_tilt(self) -> float:
-        """Largest tilt of the cabinet from the vertical (rad)."""
-        return float(self.acc[k.MAX_TILT])
 
     @property
     def floor_force_rms(self) -> float:

@@ -34,24 +34,20 @@ import numpy as np
 
 from washenv.loads import LoadSpec, UnbalanceLump
 from washenv.loads.wet import WetLoad
-from washenv.params import check_range
+from washenv.params import bounded, check_bounds
 from washenv.spin.water import ExtractionParams, extract
 
 
 @dataclass(frozen=True)
 class RedistributionParams:
-    median_ratio: float = 0.55
-    sigma: float = 0.6
-    min_ratio: float = 0.05
-    max_ratio: float = 1.6
-    axial_span: float = 0.8
+    median_ratio: float = bounded(0.55, 0.01, 2.0)
+    sigma: float = bounded(0.6, 0.0, 3.0)
+    min_ratio: float = bounded(0.05, 0.0, 1.0)
+    max_ratio: float = bounded(1.6, 1.0, 5.0)
+    axial_span: float = bounded(0.8, 0.0, 1.0)
 
     def __post_init__(self) -> None:
-        check_range("redistribution.median_ratio", self.median_ratio, 0.01, 2.0)
-        check_range("redistribution.sigma", self.sigma, 0.0, 3.0)
-        check_range("redistribution.min_ratio", self.min_ratio, 0.0, 1.0)
-        check_range("redistribution.max_ratio", self.max_ratio, 1.0, 5.0)
-        check_range("redistribution.axial_span", self.axial_span, 0.0, 1.0)
+        check_bounds(self, "redistribution")
 
 
 @dataclass

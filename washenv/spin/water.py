@@ -30,7 +30,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from washenv.params import check_range
+from washenv.params import bounded, check_bounds
 
 #: rpm -> rad/s
 RPM = math.pi / 30.0
@@ -38,18 +38,19 @@ RPM = math.pi / 30.0
 
 @dataclass(frozen=True)
 class ExtractionParams:
-    rmc_limit: float = 0.35  # the mechanical limit (kg/kg)
-    span: float = 0.380  # RMC_eq at G = 0 is rmc_limit + span
-    g_half: float = 297.6  # the g-level at which RMC_eq is halfway to the limit
-    tau_s: float = 25.0  # time constant of the approach to RMC_eq
-    drum_radius: float = 0.24  # m, where G is taken
+    # The mechanical limit.
+    rmc_limit: float = bounded(0.35, 0.0, 1.0, unit="kg/kg")
+    # RMC_eq at G = 0 is rmc_limit + span.
+    span: float = bounded(0.380, 0.0, 3.0, lo_open=True, unit="kg/kg")
+    # The g-level at which RMC_eq is halfway to the limit.
+    g_half: float = bounded(297.6, 1.0, 1e4, unit="g")
+    # Time constant of the approach to RMC_eq.
+    tau_s: float = bounded(25.0, 0.1, 3600.0, unit="s")
+    # Where G is taken.
+    drum_radius: float = bounded(0.24, 0.05, 0.5, unit="m")
 
     def __post_init__(self) -> None:
-        check_range("water.rmc_limit", self.rmc_limit, 0.0, 1.0, unit="kg/kg")
-        check_range("water.span", self.span, 0.0, 3.0, lo_open=True, unit="kg/kg")
-        check_range("water.g_half", self.g_half, 1.0, 1e4, unit="g")
-        check_range("water.tau_s", self.tau_s, 0.1, 3600.0, unit="s")
-        check_range("water.drum_radius", self.drum_radius, 0.05, 0.5, unit="m")
+        check_bounds(self, "water")
 
 
 def g_level(rpm: float, radius: float, gravity: float = 9.81) -> float:

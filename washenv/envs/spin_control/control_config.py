@@ -14,7 +14,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
 from typing import Any
 
-from washenv.params import check_range
+from washenv.params import bounded, check_bounds, check_range, check_section
 from washenv.score import SPIN_SCORE
 from washenv.spin import ExtractionParams, RedistributionParams
 
@@ -30,19 +30,17 @@ class DrumDrive:
     3 N m for 1 kg m^2 of drum and wet laundry), the distribution plateau where the
     episode starts, and the redistribution's tumble."""
 
-    accel_rpm_s: float = 30.0
-    decel_rpm_s: float = 60.0
-    plateau_rpm: float = 93.0  # the laundry plasters above about 61 rpm at r = 0.24 m
-    tumble_rpm: float = 45.0  # below plastering: the laundry falls and tumbles
-    tumble_s: float = 4.0
+    accel_rpm_s: float = bounded(30.0, 1.0, 200.0, unit="rpm/s")
+    decel_rpm_s: float = bounded(60.0, 1.0, 400.0, unit="rpm/s")
+    # The laundry plasters above about 61 rpm at r = 0.24 m.
+    plateau_rpm: float = bounded(93.0, 62.0, 150.0, unit="rpm")
+    # Below plastering: the laundry falls and tumbles.
+    tumble_rpm: float = bounded(45.0, 10.0, 60.0, unit="rpm")
+    tumble_s: float = bounded(4.0, 0.5, 60.0, unit="s")
     set_points_rpm: tuple[float, ...] = SET_POINTS_RPM
 
     def __post_init__(self) -> None:
-        check_range("drive.accel_rpm_s", self.accel_rpm_s, 1.0, 200.0, unit="rpm/s")
-        check_range("drive.decel_rpm_s", self.decel_rpm_s, 1.0, 400.0, unit="rpm/s")
-        check_range("drive.plateau_rpm", self.plateau_rpm, 62.0, 150.0, unit="rpm")
-        check_range("drive.tumble_rpm", self.tumble_rpm, 10.0, 60.0, unit="rpm")
-        check_range("drive.tumble_s", self.tumble_s, 0.5, 60.0, unit="s")
+        check_bounds(self, "drive")
         if not self.tumble_rpm < self.plateau_rpm:
             raise ValueError(f"drive: tumble_rpm = {self.tumble_rpm} must be below "
                              f"plateau_rpm = {self.plateau_rpm}")
@@ -109,13 +107,7 @@ def _nested(name: str, value: Any) -> Any:
     cls = _NESTED[name]
     if isinstance(value, cls):
         return value
-    if not isinstance(value, Mapping):
-        raise ValueError(f"{name} = {value!r}: must be a mapping of "
-                         f"{[f.name for f in fields(cls)]}")
-    allowed = {f.name for f in fields(cls)}
-    unknown = sorted(set(value) - allowed)
-    if unknown:
-        raise ValueError(f"{name}: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
+    check_section(name, value, cls)
     out: dict[str, Any] = {}
     for k, v in value.items():
         if k == "set_points_rpm":

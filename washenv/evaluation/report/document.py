@@ -175,6 +175,11 @@ def _figure_links(out_dir: Path) -> list[str]:
 # --------------------------------------------------------------------------- report
 
 
+def _prose(text: str) -> str:
+    """A paragraph written as a wrapped block in the source, as one line of markdown."""
+    return " ".join(text.split())
+
+
 def render_report(out_dir: Path | str) -> str:
     """The text of ``report.md`` for ``out_dir`` (see :func:`write_report`)."""
     out_dir = Path(out_dir)
@@ -183,14 +188,10 @@ def render_report(out_dir: Path | str) -> str:
     md: list[str] = ["# washenv evaluation report", ""]
     md += [f"Output directory: `{out_dir.name}`", ""]
     md += ["## Configuration", ""] + _config_lines(summary) + [""]
-    md += [
-        "Every statistic is over stable episodes only, with seeds as the replication "
-        "unit (`washenv.evaluation.stats.estimators`: each seed's episodes are averaged "
-        "first, then the seeds' means are bootstrapped); `mean [low, high]` is the mean "
-        "with its "
-        "95 % bootstrap confidence interval.",
-        "",
-    ]
+    md += [_prose("""Every statistic is over stable episodes only, with seeds as the
+        replication unit (`washenv.evaluation.stats.estimators`: each seed's episodes are
+        averaged first, then the seeds' means are bootstrapped); `mean [low, high]` is the
+        mean with its 95 % bootstrap confidence interval."""), ""]
 
     cfg = summary.get("config") or {}
     spin = cfg.get("env_id") == SPIN_CONTROL_ID
@@ -198,23 +199,23 @@ def render_report(out_dir: Path | str) -> str:
     if headline is not None:
         md += ["## The verdict: headline score (lower is better)", ""]
         formula = _spin_formula(cfg) if spin else _cycle_formula(cfg)
-        md += [formula + ". A policy's "
-               "interval is over the evaluation loads; the columns `- B` are the paired "
-               "difference from baseline B on the same (load, seed) episodes, mean [95 % "
-               "bootstrap CI]: negative means better than B. An episode that ended in a "
-               "catastrophe is charged the worst score on its load.", ""]
+        md += [formula + ". " + _prose("""A policy's interval is over the evaluation
+            loads; the columns `- B` are the paired difference from baseline B on the same
+            (load, seed) episodes, mean [95 % bootstrap CI]: negative means better than B.
+            An episode that ended in a catastrophe is charged the worst score on its
+            load."""), ""]
         md += [headline, ""]
     md += normalized_lines(summary)
     poi = format_probability_table(summary)
     if poi is not None:
-        md += ["P(X < B): the probability that X scores a lower (better) headline than "
-               "baseline B on the same load, averaged over loads (rliable's probability of "
-               "improvement on the negated costs; ties count half). Above 0.5, X tends to "
-               "beat B. Runs: a baseline's one episode per load, a group's training seeds; "
-               "the 95 % interval is rliable's stratified bootstrap over runs (with one run "
-               "on each side it is the point). The IQM column above is rliable's too: the "
-               "25 % trimmed mean with a stratified bootstrap CI over runs (a group: its "
-               "seeds x loads).", ""]
+        md += [_prose("""P(X < B): the probability that X scores a lower (better)
+            headline than baseline B on the same load, averaged over loads (rliable's
+            probability of improvement on the negated costs; ties count half). Above 0.5,
+            X tends to beat B. Runs: a baseline's one episode per load, a group's training
+            seeds; the 95 % interval is rliable's stratified bootstrap over runs (with one
+            run on each side it is the point). The IQM column above is rliable's too: the
+            25 % trimmed mean with a stratified bootstrap CI over runs (a group: its seeds
+            x loads)."""), ""]
         md += [poi, ""]
     md += gap_lines(summary)
     per_load = format_per_load_table(summary)
@@ -223,25 +224,20 @@ def render_report(out_dir: Path | str) -> str:
                "the mean over its training seeds); columns sorted by the mean headline.",
                "", per_load, ""]
     if policy_groups(summary):
-        md += ["Learned policies of one training config are one row or column in every "
-               "table of this report (mean over training seeds, Student-t 95 % CI over the "
-               "seeds); the same tables per model seed are in "
-               "[per_seed.md](per_seed.md).", ""]
+        md += [_prose("""Learned policies of one training config are one row or column
+            in every table of this report (mean over training seeds, Student-t 95 % CI over
+            the seeds); the same tables per model seed are in
+            [per_seed.md](per_seed.md)."""), ""]
 
     if spin:
         md += ["## The spin: what it did to the laundry", ""]
-        md += ["Per policy, over its episodes (mean [95 % CI]): the RMC left, the water "
-               "removed, the top speed, the redistributions, the lumps' static and couple "
-               "unbalance at the end (kg m; the couple |sum m r a e^{i angle}| at the "
-               "drum's ends), and the catastrophes that ended spins early (walked, shook, "
-               "knocked, tipped, unstable; each charged the score's catastrophe charge).",
+        md += [_prose("""Per policy, over its episodes (mean [95 % CI]): the RMC left,
+            the water removed, the top speed, the redistributions, the lumps' static and
+            couple unbalance at the end (kg m; the couple |sum m r a e^{i angle}| at the
+            drum's ends), and the catastrophes that ended spins early (walked, shook,
+            knocked, tipped, unstable; each charged the score's catastrophe charge)."""),
                "", format_spin_table(summary, episodes), ""]
-        md += _ground_truth_lines(summary, "the whole time budget")
-        md += _unstable_lines(summary, episodes)
-        figs = _figure_links(out_dir)
-        if figs:
-            md += ["## Figures", ""] + figs
-        return "\n".join(md).rstrip("\n") + "\n"
+        return _finish(md, summary, episodes, out_dir, "the whole time budget")
 
     md += ["## J_v per signal (paper Table 3 layout)", ""]
     md += ["J_v = mean |K| over the run (eq. 23; lower is better). The paper's columns "
@@ -251,9 +247,9 @@ def render_report(out_dir: Path | str) -> str:
     results = format_results_table(summary)
     if results is not None:
         md += ["## Learned policies against the baselines", ""]
-        md += ["A baseline's interval is over the evaluation episodes (loads); a learned "
-               "policy's is a Student-t 95 % interval over its training seeds, each seed "
-               "first averaged over the same episodes.", ""]
+        md += [_prose("""A baseline's interval is over the evaluation episodes (loads); a
+            learned policy's is a Student-t 95 % interval over its training seeds, each
+            seed first averaged over the same episodes."""), ""]
         md += [results, ""]
         paired = format_paired_table(summary)
         if paired is not None:
@@ -262,26 +258,33 @@ def render_report(out_dir: Path | str) -> str:
     md += ["## Improvement of J_v over uncontrolled (paper Table 4 layout)", ""]
     imp = format_improvement_table(summary)
     if imp is None:
-        md += ["Not available: `uncontrolled` (level 0 held) was not evaluated, so there "
-               "is no baseline for the improvement 100 (1 - J_v / J_v,uncontrolled).", ""]
+        md += [_prose("""Not available: `uncontrolled` (level 0 held) was not evaluated,
+            so there is no baseline for the improvement 100 (1 - J_v /
+            J_v,uncontrolled)."""), ""]
     else:
         md += ["Improvement = 100 (1 - J_v / J_v,uncontrolled) in %, higher is better. "
                "The paper prints its Table 4 truncated to two decimals.", ""]
         md += [imp, ""]
 
     md += ["## J_omega (eq. 22)", ""]
-    md += ["Mean walking threshold omega_walk over the run (rpm; higher is better). "
-           "Paper-style: eq. 19 with Table 2 parameters and each element's commanded "
-           "Table 1 force; measured: eq. 19 with the simulated suspension's actual forces.",
-           ""]
+    md += [_prose("""Mean walking threshold omega_walk over the run (rpm; higher is
+        better). Paper-style: eq. 19 with Table 2 parameters and each element's commanded
+        Table 1 force; measured: eq. 19 with the simulated suspension's actual
+        forces."""), ""]
     md += [format_j_omega_table(summary), ""]
-    md += [f"Note: the paper's {PAPER_J_OMEGA_RPM:.1f} rpm cannot come from eq. 19 with "
-           "Table 2 parameters, which give about 120 rpm (level 0) to 144 rpm (level 11); "
-           "see the `washenv.metrics` docstring.", ""]
+    md += [_prose(f"""Note: the paper's {PAPER_J_OMEGA_RPM:.1f} rpm cannot come from eq.
+        19 with Table 2 parameters, which give about 120 rpm (level 0) to 144 rpm (level
+        11); see the `washenv.metrics` docstring."""), ""]
 
-    md += _ground_truth_lines(summary, "the whole profile")
-    md += _unstable_lines(summary, episodes)
+    return _finish(md, summary, episodes, out_dir, "the whole profile")
 
+
+def _finish(md: list[str], summary: Mapping[str, Any],
+            episodes: Sequence[Mapping[str, str]], out_dir: Path,
+            span: str) -> str:
+    """Both tasks' reports end alike: the ground truth over ``span``, the unstable
+    episodes, the figures."""
+    md = md + _ground_truth_lines(summary, span) + _unstable_lines(summary, episodes)
     figs = _figure_links(out_dir)
     if figs:
         md += ["## Figures", ""] + figs

@@ -379,11 +379,8 @@ def format_normalized_table(summary: Mapping[str, Any]) -> str | None:
     norm = summary.get("normalized")
     if not isinstance(norm, Mapping) or not norm.get("entries"):
         return None
-    entries = norm["entries"]
-    order = sorted(entries, key=lambda e: -float(entries[e]["iqm"]))
     rows = []
-    for e in order:
-        d = entries[e]
+    for e, d in _best_first(norm["entries"], "iqm"):
         worst = d["worst_load"]
         seeds = ", ".join(f"{v:.1f}" for v in d.get("per_seed", []))
         name = e + (" (privileged)" if e == norm.get("oracle") else "") + (
@@ -395,6 +392,12 @@ def format_normalized_table(summary: Mapping[str, Any]) -> str | None:
                      seeds, f"{worst} ({d['per_load'][worst]:.1f})", str(d["n_loads"])])
     return md_table(["policy", "normalised IQM [95 % CI]", "mean", "optimality gap",
                      "per training seed", "worst load", "loads"], rows)
+
+
+def _best_first(entries: Mapping[str, Mapping[str, Any]],
+                key: str) -> list[tuple[str, Mapping[str, Any]]]:
+    """The entries, highest ``key`` first (a stable sort: ties keep their order)."""
+    return sorted(entries.items(), key=lambda item: -float(item[1][key]))
 
 
 def _one_decimal(point: float, low: float | None, high: float | None) -> str:
@@ -429,11 +432,8 @@ def format_gap_table(summary: Mapping[str, Any]) -> str | None:
     gap = summary.get("gap_closed")
     if not isinstance(gap, Mapping) or not gap.get("resolved") or not gap.get("entries"):
         return None
-    entries = gap["entries"]
-    order = sorted(entries, key=lambda e: -float(entries[e]["gap_closed"]))
     rows = []
-    for e in order:
-        d = entries[e]
+    for e, d in _best_first(gap["entries"], "gap_closed"):
         cell = (format_ci({"mean": d["gap_closed"], "ci_low": d.get("ci_low"),
                            "ci_high": d.get("ci_high")})
                 if "n_seeds" in d else f"{d['gap_closed']:.2f}")
