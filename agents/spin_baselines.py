@@ -59,12 +59,12 @@ class _Drum:
         self.schedule = ScheduleLevel.from_spec(dampers)
 
     def reset(self, context: PolicyContext) -> None:
+        from washenv.envs.core.signals import ACCEL_RMS_SCALE
         from washenv.envs.spin_control.observation import (
             MAX_REDISTRIBUTIONS_SCALE,
             RIPPLE_SCALE,
             RPM_SCALE,
         )
-        from washenv.envs.spin_cycle.signals import ACCEL_RMS_SCALE
 
         self.schedule.reset(None, context)
         names = ("commanded_rpm", "redistributing", "redistributions", "torque_ripple_rms",

@@ -16,7 +16,7 @@ score seen on its load (``washenv.evaluation.stats.summary``).
 For training, the env's ``headline`` reward telescopes: each control step earns
 S_{t-1} - S_t, S_t being this score of the episode so far with its floor RMS normalised
 over a whole episode's physics steps, so an episode's return is minus its score
-(``washenv.envs.spin_cycle.stepping.StepReward``).
+(``washenv.envs.spin_cycle.cycle_reward.StepReward``).
 """
 
 from __future__ import annotations

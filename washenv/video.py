@@ -35,13 +35,13 @@ def episode_frames(job: Any, *, trust_model: bool = False, every: int = 1,
 
     The env is made with ``render_mode="rgb_array"`` and no TimeLimit (it ends at its
     profile's end itself). Frames are drawn by
-    :class:`~washenv.envs.spin_cycle.render.MotionView`: the camera follows the cabinet,
+    :class:`~washenv.envs.core.render.MotionView`: the camera follows the cabinet,
     displacements are drawn ``scale`` times larger (1: true size; the caption says it)
     and the drum is exposed for ``exposure_s`` (0: a single instant, stroboscopic).
     """
     import gymnasium as gym
 
-    from washenv.envs.spin_cycle.render import MotionView
+    from washenv.envs.core.render import MotionView
     from washenv.loads import LoadSpec
     from washenv.policy import make_policy
 

@@ -69,7 +69,7 @@ def test_the_video_view_mirrors_follows_scales_and_exposes(env_factory):
     """MotionView draws the plant's bodies in a second client: at true scale and one
     instant it is the env's own frame; scaled, each body sits at rest + K x its
     displacement; exposed, the drum is drawn over the angles it swept."""
-    from washenv.envs.spin_cycle.render import MotionView, rgb_frame
+    from washenv.envs.core.render import MotionView, rgb_frame
 
     env = env_factory(max_episode_steps=-1, **SHORT)
     env.reset(seed=2)

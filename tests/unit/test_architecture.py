@@ -164,6 +164,25 @@ def test_nothing_imports_the_folder_name_agents():
     assert not bad, bad
 
 
+#: Each task's modules: its env file and its package; what they share is envs/core.
+TASKS = {"SpinCycle": ("washenv.envs.spin_cycle_v0", "washenv.envs.spin_cycle"),
+         "SpinControl": ("washenv.envs.spin_control_v1", "washenv.envs.spin_control")}
+
+
+def _task(module: str) -> str | None:
+    return next((t for t, pkgs in TASKS.items()
+                 if any(_in_package(module, p) for p in pkgs)), None)
+
+
+def test_no_task_imports_another_tasks_modules():
+    """A task's env file and package import envs/core, never the other task's."""
+    graph = _graph()
+    assert all(any(_task(m) == t for m in graph) for t in TASKS)
+    bad = sorted(f"{m} -> {d}" for m, deps in graph.items() for d in deps
+                 if _task(m) is not None and _task(d) is not None and _task(m) != _task(d))
+    assert not bad, bad
+
+
 def test_the_import_graph_has_no_cycle():
     assert _cycles(_graph()) == []
 

@@ -13,7 +13,11 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from washenv.envs.base import PlantEnv
+from washenv.envs.core.base import PlantEnv
+from washenv.envs.core.env_arguments import draw_load
+from washenv.envs.core.signals import SUMMARY_KEY, StepFloorForce, VibrationJG, step_info
+from washenv.envs.core.stepping import TIPPED, Episode, WalkingIndex, simulate
+from washenv.envs.core.time_limit import check_time_limit
 from washenv.envs.spin_control.control_config import (
     SpinControlConfig,
     drum_commands,
@@ -21,10 +25,6 @@ from washenv.envs.spin_control.control_config import (
 )
 from washenv.envs.spin_control.drum import RUN, DrumCommand
 from washenv.envs.spin_control.observation import SpinObservation
-from washenv.envs.spin_cycle.cycle_config import draw_load
-from washenv.envs.spin_cycle.signals import SUMMARY_KEY, StepFloorForce, VibrationJG, step_info
-from washenv.envs.spin_cycle.stepping import TIPPED, Episode, WalkingIndex, simulate
-from washenv.envs.time_limit import check_time_limit
 from washenv.loads import LoadSet, load_set
 from washenv.loads.wet import WetLoad
 from washenv.params import N_LEVELS, MachineParams

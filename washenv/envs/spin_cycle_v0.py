@@ -13,20 +13,10 @@ from typing import Any
 
 import numpy as np
 
-from washenv.envs.base import PlantEnv
-from washenv.envs.spin_cycle.cycle_config import (
-    ENV_CONFIG_DIR,
-    TERMINATIONS,
-    SpinCycleConfig,
-    action_space,
-    draw_load,
-    env_config_path,
-    from_arguments,
-    load_env_config,
-    validate_action,
-)
-from washenv.envs.spin_cycle.render import CAMERA, FRAME_SIZE, wants_gui
-from washenv.envs.spin_cycle.signals import (
+from washenv.envs.core.base import PlantEnv
+from washenv.envs.core.env_arguments import draw_load
+from washenv.envs.core.render import CAMERA, FRAME_SIZE, wants_gui
+from washenv.envs.core.signals import (
     ACCEL_RMS_SCALE,
     ACCEL_SCALE,
     OBS_CLIP,
@@ -34,26 +24,29 @@ from washenv.envs.spin_cycle.signals import (
     RATE_SCALE,
     SIGNAL_SCALES,
     SUMMARY_KEY,
-    Observation,
     StepFloorForce,
     reset_info,
     step_info,
     unstable_info,
     vibration_j_g,
 )
-from washenv.envs.spin_cycle.stepping import (
-    PAPER_UNITS,
-    TIPPED,
-    Episode,
-    StepReward,
-    WalkingIndex,
-    simulate,
-    termination_reasons,
-)
-from washenv.envs.time_limit import (
+from washenv.envs.core.stepping import TIPPED, Episode, WalkingIndex, simulate
+from washenv.envs.core.time_limit import (
     EpisodeLengthCheck,
     check_time_limit,
 )
+from washenv.envs.spin_cycle.cycle_config import (
+    ENV_CONFIG_DIR,
+    TERMINATIONS,
+    SpinCycleConfig,
+    action_space,
+    env_config_path,
+    from_arguments,
+    load_env_config,
+    validate_action,
+)
+from washenv.envs.spin_cycle.cycle_observation import Observation
+from washenv.envs.spin_cycle.cycle_reward import PAPER_UNITS, StepReward, termination_reasons
 from washenv.loads import LoadSpec
 from washenv.plant import Plant, PlantUnstable
 from washenv.sensors import ImuSample

@@ -122,7 +122,7 @@ def _nested(name: str, value: Any) -> Any:
 def resolve_config(kwargs: Mapping[str, Any]) -> tuple[SpinControlConfig, dict[str, Any]]:
     """The config of ``kwargs`` (defaults: SpinControlConfig's) and the run arguments;
     ValueError naming the first bad one."""
-    from washenv.envs.spin_cycle.cycle_config import unknown_argument
+    from washenv.envs.core.env_arguments import unknown_argument
 
     allowed = (*CONFIG_FIELDS, *RUN_ARGUMENTS)
     unknown = sorted(set(kwargs) - set(allowed))

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from gymnasium import spaces
 
-from washenv.envs.spin_cycle.signals import OBS_CLIP, finish, sample_names, sample_values
+from washenv.envs.core.signals import OBS_CLIP, finish, sample_names, sample_values
 from washenv.params import N_LEVELS
 from washenv.sensors import DriveSample, ImuSample
 

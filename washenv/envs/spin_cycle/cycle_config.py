@@ -15,9 +15,9 @@ plus ``step_loop`` and ``render_mode``, which are not part of what the env simul
 Every error starts with the argument's name (``history = 2.5: ...``), so that a bad
 value from an env config file is reported with the file's path.
 
-Where SpinCycle's loads come from: one fixed load, or a load set drawn at each reset.
-
-``reset(options={"load": spec})`` fixes the next load instead.
+Where SpinCycle's loads come from: one fixed load, or a load set drawn at each reset
+(``washenv.envs.core.env_arguments.draw_load``; ``reset(options={"load": spec})`` fixes the
+next load instead).
 
 SpinCycle's action: one damper level for both sides, or one per side (Table 1's
 levels, 0 = stiffest), and its checking.
@@ -25,17 +25,16 @@ levels, 0 = stiffest), and its checking.
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Mapping, Sequence
 from dataclasses import MISSING, dataclass, field, fields
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
 
+from washenv.envs.core.env_arguments import unknown_argument
 from washenv.loads import LoadSet, LoadSpec, load_set
-from washenv.loads.wet import WetLoad
 from washenv.params import CONFIG_DIR, N_LEVELS, MachineParams, config_file, read_yaml_mapping
 from washenv.rewards import resolve_weights
 from washenv.score import DEFAULT_SCORE, HeadlineScore
@@ -104,25 +103,6 @@ ARGUMENTS = ("config", *CONFIG_FIELDS, *RUN_ARGUMENTS)
 # (name, upper bound): numbers in (0, bound].
 _BOUNDED = (("max_walk", 10.0), ("max_lift_off", 3600.0), ("max_tilt_deg", 90.0))
 _FLAGS = ("window_rms", "raw_imu", "per_side")
-
-
-class UnknownArgument(TypeError, ValueError):
-    """An env argument SpinCycleEnv does not take. A TypeError, as Python raises for an
-    unexpected keyword, and a ValueError, so that the command line reports it in one
-    line like any other bad input. (One message argument: gym.make re-raises a
-    TypeError as ``type(e)(message)``.)"""
-
-
-def unknown_argument(unknown: Sequence[str], allowed: Sequence[str]) -> UnknownArgument:
-    """The error for ``unknown`` arguments, with the closest allowed name of each."""
-    hints = []
-    for name in unknown:
-        close = difflib.get_close_matches(name, allowed, n=1)
-        if close:
-            hints.append(f"{name!r}: did you mean {close[0]!r}?")
-    hint = f" ({'; '.join(hints)})" if hints else ""
-    return UnknownArgument(f"unknown env argument(s) {list(unknown)}{hint}; allowed: "
-                           f"{', '.join(allowed)}")
 
 
 @dataclass(frozen=True)
@@ -230,27 +210,6 @@ def resolve_load_source(load: Any) -> LoadSource:
         return load_set(load)
     raise ValueError(f"load = {load!r}: must be a LoadSpec, a mapping, 'default' or the "
                      "name of a load set in configs/loads/")
-
-
-Spec = TypeVar("Spec", LoadSpec, WetLoad)
-
-
-def draw_load(source: Spec | LoadSet, options: Mapping[str, Any] | None,
-              rng: np.random.Generator, spec_type: type[Spec]) -> Spec:
-    """The load of the next episode: ``options["load"]`` (a ``spec_type``, or a mapping
-    for its ``from_dict``), else the source's (a set draws one from ``rng``, the env's
-    generator). ``spec_type`` is the env's load class: SpinCycle's dry ``LoadSpec``,
-    SpinControl's ``WetLoad``."""
-    if options and set(options) - {"load"}:
-        raise ValueError(f"reset options {sorted(set(options) - {'load'})}: only 'load' "
-                         "is allowed")
-    if options and "load" in options:
-        spec = options["load"]
-        return spec if isinstance(spec, spec_type) else spec_type.from_dict(spec)
-    if isinstance(source, LoadSet):
-        seed = int(rng.integers(2**31))
-        return source.loads_for(1, seed)[0]
-    return source
 
 
 def action_space(per_side: bool) -> spaces.Space:

@@ -7,8 +7,8 @@ from typing import Any
 
 import gymnasium as gym
 
-from washenv.envs.spin_cycle.render import rgb_frame
-from washenv.envs.time_limit import EpisodeLengthAware
+from washenv.envs.core.render import rgb_frame
+from washenv.envs.core.time_limit import EpisodeLengthAware
 
 
 class PlantEnv(gym.Env, EpisodeLengthAware):

@@ -1,12 +1,12 @@
-"""What SpinCycle hands the agent each step: the observation and the ``info``.
+"""What either task hands the agent each step: the IMU part of the observation and the
+``info``.
 
-SpinCycle's observation: its layout and names, the scales, and the window of IMU
-samples it is built from.
+The IMU part: its names, the scales, and the samples it is built from. Physical value =
+observation * scale; values are clipped to +-OBS_CLIP. Each task appends its own
+entries (SpinCycle: ``washenv.envs.spin_cycle.cycle_observation``).
 
-Physical value = observation * scale; values are clipped to +-OBS_CLIP.
-
-SpinCycle's ``info``: the physical values behind the observation, the paper's J and G
-(eq. 20-21), the walking indices, the damper and ground-truth readings.
+The ``info``: the physical values behind the observation, the paper's J and G (eq.
+20-21), the walking indices, the damper and ground-truth readings.
 """
 
 from __future__ import annotations
@@ -15,12 +15,9 @@ import math
 from typing import Any
 
 import numpy as np
-from gymnasium import spaces
 
 from washenv import metrics
-from washenv.envs.spin_cycle.cycle_config import SpinCycleConfig
 from washenv.loads import LoadSpec
-from washenv.params import N_LEVELS
 from washenv.plant import Plant, PlantUnstable, kernel
 from washenv.plant.suspension import SuspensionOutput
 from washenv.sensors import ImuSample
@@ -84,42 +81,6 @@ def finish(vals: list[float]) -> np.ndarray:
     obs = np.clip(np.asarray(vals, dtype=np.float32), -OBS_CLIP, OBS_CLIP)
     obs[np.isnan(obs)] = 0.0
     return obs
-
-
-def observation_names(config: SpinCycleConfig) -> list[str]:
-    """One name per observation entry: each kept sample's signals (``[t-k]`` marks the
-    older ones), then the drum speed, both levels and the profile's phase."""
-    names = sample_names(config.history, config.raw_imu, config.window_rms)
-    return names + ["drum_rpm", "level_left", "level_right", "phase"]
-
-
-class Observation:
-    """The last IMU samples (oldest first) and the observation built from them."""
-
-    def __init__(self, config: SpinCycleConfig) -> None:
-        self.names = observation_names(config)
-        self.space = spaces.Box(-OBS_CLIP, OBS_CLIP, (len(self.names),), np.float32)
-        self._history = config.history
-        self._raw_imu = config.raw_imu
-        self._window_rms = config.window_rms
-        self._profile = config.profile
-        # G needs the last two samples even when the observation shows only one.
-        self._kept = max(config.history, 2)
-        self.samples: list[ImuSample] = []
-
-    def reset(self, first: ImuSample) -> None:
-        """Start a window from the reset's sample: every kept slot holds it."""
-        self.samples = [first] * self._kept
-
-    def push(self, sample: ImuSample) -> None:
-        self.samples = (self.samples + [sample])[-self._kept:]
-
-    def build(self, plant: Plant) -> np.ndarray:
-        vals = sample_values(self.samples[-self._history:], self._raw_imu, self._window_rms)
-        lvl = plant.levels
-        vals += [plant.drum_rpm() / 1000.0, lvl[0] / (N_LEVELS - 1), lvl[1] / (N_LEVELS - 1),
-                 self._profile.phase(plant.t)]
-        return finish(vals)
 
 
 def vibration_j_g(samples: list[ImuSample], imu_period: float) -> tuple[float, float]:

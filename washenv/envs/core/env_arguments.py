@@ -1,0 +1,53 @@
+"""What both tasks do with their keyword arguments and reset options: refuse an unknown
+argument with the closest allowed name, and draw the next episode's load."""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Mapping, Sequence
+from typing import Any, TypeVar
+
+import numpy as np
+
+from washenv.loads import LoadSet, LoadSpec
+from washenv.loads.wet import WetLoad
+
+
+class UnknownArgument(TypeError, ValueError):
+    """An env argument does not take. A TypeError, as Python raises for an
+    unexpected keyword, and a ValueError, so that the command line reports it in one
+    line like any other bad input. (One message argument: gym.make re-raises a
+    TypeError as ``type(e)(message)``.)"""
+
+
+def unknown_argument(unknown: Sequence[str], allowed: Sequence[str]) -> UnknownArgument:
+    """The error for ``unknown`` arguments, with the closest allowed name of each."""
+    hints = []
+    for name in unknown:
+        close = difflib.get_close_matches(name, allowed, n=1)
+        if close:
+            hints.append(f"{name!r}: did you mean {close[0]!r}?")
+    hint = f" ({'; '.join(hints)})" if hints else ""
+    return UnknownArgument(f"unknown env argument(s) {list(unknown)}{hint}; allowed: "
+                           f"{', '.join(allowed)}")
+
+
+Spec = TypeVar("Spec", LoadSpec, WetLoad)
+
+
+def draw_load(source: Spec | LoadSet, options: Mapping[str, Any] | None,
+              rng: np.random.Generator, spec_type: type[Spec]) -> Spec:
+    """The load of the next episode: ``options["load"]`` (a ``spec_type``, or a mapping
+    for its ``from_dict``), else the source's (a set draws one from ``rng``, the env's
+    generator). ``spec_type`` is the env's load class: SpinCycle's dry ``LoadSpec``,
+    SpinControl's ``WetLoad``."""
+    if options and set(options) - {"load"}:
+        raise ValueError(f"reset options {sorted(set(options) - {'load'})}: only 'load' "
+                         "is allowed")
+    if options and "load" in options:
+        spec = options["load"]
+        return spec if isinstance(spec, spec_type) else spec_type.from_dict(spec)
+    if isinstance(source, LoadSet):
+        seed = int(rng.integers(2**31))
+        return source.loads_for(1, seed)[0]
+    return source
