@@ -33,7 +33,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("washenv.envs",),
     ("washenv.policy",),
     # The evaluation reads bottom-up: running episodes, their statistics, the report,
-    # then the harness and pipeline that chain them.
+    # then the harness that chains them.
     ("washenv.evaluation.run", "washenv.video", "washenv.listing", "washenv.bench",
      "washenv.bench_report"),
     ("washenv.evaluation.stats",),

@@ -54,7 +54,7 @@ def test_evaluate_errors_stand_on_their_own_line(tmp_path, capsys, monkeypatch):
     # An error after the bar was drawn: the bar is cleared first.
     import washenv.evaluation.harness as harness
 
-    def failing(config, out, *, overwrite, resume, progress):
+    def failing(config, out, *, overwrite, resume, progress, **_):
         progress(1, 4)
         raise ValueError("worker failed")
 

@@ -82,6 +82,8 @@ def test_redistribution_is_seeded_bounded_and_conserves_dry_mass_and_water():
         dry, water = laundry.dry_mass, laundry.water_kg
         laundry.tumble()
         assert laundry.lumps == [] and laundry.unbalance_kgm() == 0.0
+        # Floats even with no lumps: episodes.csv writes '0.0', as a resume reads it back.
+        assert repr(laundry.unbalance_kgm()) == repr(laundry.couple_kgm()) == "0.0"
         assert laundry.wet_mass == pytest.approx(dry + water)  # the lumps are still there
         laundry.replaster(np.random.default_rng(seed))
         assert laundry.dry_mass == pytest.approx(dry) and laundry.water_kg == pytest.approx(water)

@@ -4,7 +4,7 @@ over the library; the training commands come from the ``washenv.commands`` entry
 - ``main``: the parser, the plugin commands and the exit statuses;
 - ``arguments``: the env arguments shared by evaluate and rollout;
 - ``policies``: the default policy list and ``shipped``;
-- ``evaluate``: ``evaluate`` and ``report`` (the evaluation pipeline);
+- ``evaluate``: ``evaluate`` and ``report`` (the evaluation harness);
 - ``rollout``: one episode of one policy;
 - ``tools``: ``spin``, ``list``, ``bench``.
 """

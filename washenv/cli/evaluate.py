@@ -1,4 +1,4 @@
-"""``washenv evaluate`` and ``washenv report``: run the library's evaluation pipeline and
+"""``washenv evaluate`` and ``washenv report``: run the library's evaluation harness and
 print its tables."""
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from washenv.cli.arguments import env_kwargs, policy_env_bindings
 from washenv.cli.policies import DEFAULT_POLICIES, SPIN_DEFAULT_POLICIES, expand_policies
 
 if TYPE_CHECKING:
-    from washenv.evaluation.pipeline import Outputs
+    from washenv.evaluation.harness import Outputs
 
 
 def raise_interrupt(signum: int, _frame: object) -> None:
@@ -25,7 +25,7 @@ def evaluate_command(args: argparse.Namespace) -> int:
 
     from tqdm import tqdm
 
-    from washenv.evaluation.pipeline import run_evaluation
+    from washenv.evaluation import harness
     from washenv.evaluation.run.jobs import EvalConfig
     from washenv.evaluation.run.oracle import oracle_grid
     from washenv.loads import load_set
@@ -79,9 +79,8 @@ def evaluate_command(args: argparse.Namespace) -> int:
         close_bar()
 
     try:
-        outputs = run_evaluation(config, Path(args.out), overwrite=args.overwrite,
-                                 resume=args.resume, progress=progress,
-                                 after_episodes=episodes_written)
+        harness.evaluate(config, Path(args.out), overwrite=args.overwrite, resume=args.resume,
+                         progress=progress, report=True, after_episodes=episodes_written)
     except KeyboardInterrupt:
         if evaluated:
             raise
@@ -94,7 +93,7 @@ def evaluate_command(args: argparse.Namespace) -> int:
         raise
     finally:
         restore_handlers()
-    print_outputs(outputs)
+    print_outputs(harness.outputs(Path(args.out)))
     print(f"{time.perf_counter() - t0:.0f} s wall, results in {args.out}/")
     return 0
 
@@ -123,7 +122,7 @@ def report_command(args: argparse.Namespace) -> int:
     """Rebuild summary.json, figures and report.md from a run's episodes.csv."""
     from pathlib import Path
 
-    from washenv.evaluation.pipeline import rebuild
+    from washenv.evaluation.harness import rebuild
 
     print_outputs(rebuild(Path(args.dir)))
     return 0

@@ -5,6 +5,7 @@
 - :mod:`~washenv.evaluation.stats`: estimators with seeds as the replication unit,
   summary.json, per-load and normalised scores.
 - :mod:`~washenv.evaluation.report`: report.md's tables, the figures, the leaderboard.
-- :mod:`~washenv.evaluation.harness` (plan, run, summarise) and
-  :mod:`~washenv.evaluation.pipeline` (the harness, then figures and report) sit on top.
+- :mod:`~washenv.evaluation.harness` sits on top: plan, run, summarise, then the figures
+  and report (``washenv evaluate``); the same from a finished run's files (``washenv
+  report``).
 """

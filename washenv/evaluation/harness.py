@@ -3,8 +3,11 @@
 :func:`evaluate` plans the jobs (:mod:`~washenv.evaluation.run.jobs`), runs those not yet in
 ``OUT/episodes.csv`` (:mod:`~washenv.evaluation.run.execution`), writes each finished episode
 at once (atomically: a temp file then ``os.replace``), so an interrupted run keeps what
-it finished and ``resume`` skips it, and finally writes ``summary.json``. The figures and
-report.md follow from those files (:mod:`~washenv.evaluation.pipeline`).
+it finished and ``resume`` skips it, then writes ``summary.json`` and, with ``report``,
+the figures and report.md (and per_seed.md): the files in the order they are made.
+``washenv evaluate`` is ``evaluate(..., report=True)``; ``washenv report`` is
+:func:`rebuild` (summary.json again from episodes.csv and config.json, then the figures
+and report). :func:`outputs` names what a finished directory holds.
 
 Faults, each tested by creating it for real (tests/integration/test_evaluation_faults.py):
 
@@ -33,34 +36,50 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
+from washenv.evaluation.report.document import write_report
+from washenv.evaluation.report.figures import write_figures
 from washenv.evaluation.run.episodes import run_episode
 from washenv.evaluation.run.execution import EpisodeFn, run_jobs
-from washenv.evaluation.run.jobs import EvalConfig, Job, Plan, config_dict, make_plan
+from washenv.evaluation.run.jobs import EvalConfig, config_dict, make_plan
 from washenv.evaluation.run.outdir import (
     check_resumable,
     check_summary_file,
     output_lock,
     prepare_out_dir,
 )
-from washenv.evaluation.run.schema import EpisodeRow, episode_columns, read_episodes, trace_stem
+from washenv.evaluation.run.schema import episode_columns, read_episodes, trace_stem
 from washenv.evaluation.stats.summary import write_summary
 from washenv.io import atomic_write_npz, atomic_write_text, rows_to_csv
 
 
+@dataclass(frozen=True)
+class Outputs:
+    """What a finished evaluation directory holds, as the console prints it."""
+
+    summary: dict[str, Any]  # summary.json, as the figures and the report read it
+    report: Path  # report.md
+    per_seed: Path | None  # per_seed.md, when the directory has one (groups of models)
+    figures: list[Path]  # the figures written
+
+
 def evaluate(config: EvalConfig, out: Path, *, overwrite: bool = False, resume: bool = False,
              progress: Callable[[int, int], Any] | None = None,
-             episode_fn: EpisodeFn | None = None) -> list[dict[str, Any]]:
+             episode_fn: EpisodeFn | None = None, report: bool = False,
+             after_episodes: Callable[[], None] | None = None) -> list[dict[str, Any]]:
     """Run every job not yet in ``out/episodes.csv``; write each episode, then
-    ``out/summary.json`` (the figures and report: :mod:`~washenv.evaluation.pipeline`).
+    ``out/summary.json``, then (``report``) the figures and report.md. Returns the rows.
 
-    ``out/.lock`` is held for the whole run (:func:`~washenv.evaluation.run.outdir.output_lock`).
-    ``episode_fn`` replaces :func:`~washenv.evaluation.run.episodes.run_episode` (a job in,
-    its result out; picklable) for fault-injection tests.
+    ``out/.lock`` is held while the episodes run
+    (:func:`~washenv.evaluation.run.outdir.output_lock`). ``after_episodes`` is called
+    once every episode and summary.json are written, before the figures: a caller closes
+    its progress display there, and stops treating an interrupt as one that left
+    episodes to resume. ``episode_fn`` replaces
+    :func:`~washenv.evaluation.run.episodes.run_episode` (a job in, its result out;
+    picklable) for fault-injection tests.
     """
     out = Path(out)
     plan = make_plan(config)  # validates policies, envs and loads before touching the disk
@@ -68,46 +87,70 @@ def evaluate(config: EvalConfig, out: Path, *, overwrite: bool = False, resume: 
         raise ValueError(f"--out {out}: exists and is not a directory")
     out.mkdir(parents=True, exist_ok=True)
     with output_lock(out):
-        return _evaluate_locked(config, out, plan, overwrite, resume, progress,
-                                episode_fn or run_episode)
-
-
-def _evaluate_locked(config: EvalConfig, out: Path, plan: Plan, overwrite: bool,
-                     resume: bool, progress: Callable[[int, int], Any] | None,
-                     episode_fn: EpisodeFn) -> list[dict[str, Any]]:
-    jobs = plan.jobs
-    prepare_out_dir(out, overwrite=overwrite, resume=resume)
-    csv_path = out / "episodes.csv"
-    rows = read_episodes(csv_path) if resume else []
-    if resume:
-        check_summary_file(out / "summary.json")  # refuse before anything is written
-    done = {(r["policy"], r["load"], r["seed"]) for r in rows}
-    todo = [j for j in jobs if j.key not in done]
-    config_path = out / "config.json"
-    if rows and config_path.is_file():
-        check_resumable(config_path, config_dict(config, plan), {r["policy"] for r in rows})
-    config_text = json.dumps(config_dict(config, plan), indent=2)
-    if not (config_path.is_file() and config_path.read_text() == config_text):
-        atomic_write_text(config_path, config_text)
-
-    order = {j.key: i for i, j in enumerate(jobs)}
-
-    def finish(job: Job, row: EpisodeRow, trace: dict[str, np.ndarray] | None) -> None:
-        if trace is not None:
-            name = f"{trace_stem(job.policy, row.load, job.seed)}.npz"
-            atomic_write_npz(out / "traces" / name, trace)
-        rows.append(row.columns())
-        rows.sort(key=lambda r: order.get((r["policy"], r["load"], r["seed"]), len(order)))
-        atomic_write_text(csv_path, rows_to_csv(rows, episode_columns(plan.env_id)))
-        if progress is not None:
-            progress(len(rows), len(jobs))
-
-    retries: dict[tuple[str, str, int], int] = {}
-    for job, (row, trace) in run_jobs(todo, config, retries=retries,
-                                      episode_fn=episode_fn):
-        finish(job, row, trace)
-    write_summary(out, rows, config_dict(config, plan), retries=retry_record(retries, config))
+        jobs = plan.jobs
+        prepare_out_dir(out, overwrite=overwrite, resume=resume)
+        csv_path = out / "episodes.csv"
+        rows = read_episodes(csv_path) if resume else []
+        if resume:
+            check_summary_file(out / "summary.json")  # refuse before anything is written
+        done = {(r["policy"], r["load"], r["seed"]) for r in rows}
+        todo = [j for j in jobs if j.key not in done]
+        config_path = out / "config.json"
+        protocol = config_dict(config, plan)
+        if rows and config_path.is_file():
+            check_resumable(config_path, protocol, {r["policy"] for r in rows})
+        config_text = json.dumps(protocol, indent=2)
+        if not (config_path.is_file() and config_path.read_text() == config_text):
+            atomic_write_text(config_path, config_text)
+        order = {j.key: i for i, j in enumerate(jobs)}
+        columns = episode_columns(plan.env_id)
+        retries: dict[tuple[str, str, int], int] = {}
+        for job, (row, trace) in run_jobs(todo, config, retries=retries,
+                                          episode_fn=episode_fn or run_episode):
+            if trace is not None:
+                name = f"{trace_stem(job.policy, row.load, job.seed)}.npz"
+                atomic_write_npz(out / "traces" / name, trace)
+            rows.append(row.columns())
+            rows.sort(key=lambda r: order.get((r["policy"], r["load"], r["seed"]),
+                                              len(order)))
+            atomic_write_text(csv_path, rows_to_csv(rows, columns))
+            if progress is not None:
+                progress(len(rows), len(jobs))
+        write_summary(out, rows, protocol, retries=retry_record(retries, config))
+    if after_episodes is not None:
+        after_episodes()
+    if report:
+        write_figures(out)
+        write_report(out)
     return rows
+
+
+def outputs(out: Path) -> Outputs:
+    """The summary, report, per_seed.md and figures of a finished directory."""
+    per_seed = out / "per_seed.md"
+    return Outputs(summary=json.loads((out / "summary.json").read_text()),
+                   report=out / "report.md",
+                   per_seed=per_seed if per_seed.is_file() else None,
+                   figures=sorted((out / "figures").glob("*.png")))
+
+
+def rebuild(out: Path) -> Outputs:
+    """summary.json, figures and report.md of a finished evaluation, again from its
+    episodes.csv (and config.json). ValueError for a damaged episodes.csv or summary.json
+    (a damaged summary.json is left for inspection) or a run without episodes."""
+    rows = read_episodes(out / "episodes.csv")
+    check_summary_file(out / "summary.json")  # a damaged one is left for inspection
+    if not rows:
+        raise ValueError(f"{out / 'episodes.csv'}: no such file or no episodes in it")
+    config_path = out / "config.json"
+    config = json.loads(config_path.read_text()) if config_path.is_file() else {}
+    # The retries happened while the episodes ran; rebuilding from them keeps the record.
+    previous = out / "summary.json"
+    retries = json.loads(previous.read_text()).get("retries") if previous.is_file() else None
+    write_summary(out, rows, config, retries=retries)
+    write_figures(out)
+    write_report(out)
+    return outputs(out)
 
 
 def retry_record(retries: Mapping[tuple[str, str, int], int], config: EvalConfig

@@ -121,14 +121,16 @@ class Laundry:
     def unbalance_kgm(self) -> float:
         """The static unbalance of the wet lumps now, |sum m r e^{i angle}| (kg m); 0
         while tumbling."""
-        return abs(sum(lp.wet * lp.radius * _phasor(lp.angle_deg) for lp in self.lumps))
+        return abs(sum((lp.wet * lp.radius * _phasor(lp.angle_deg) for lp in self.lumps), 0j))
 
     def couple_kgm(self) -> float:
         """The couple unbalance of the wet lumps now, |sum m r a e^{i angle}| (kg m, a the
         axial place, -1 back .. +1 front): what each end of the drum carries against the
         other, which the torque ripple cannot see; 0 while tumbling."""
-        return abs(sum(lp.wet * lp.radius * lp.axial * _phasor(lp.angle_deg)
-                       for lp in self.lumps))
+        # The 0j start: with no lumps the sum is a complex 0, its abs the float 0.0 that
+        # every other episode writes (an int 0 reads back as 0.0 on a resume).
+        return abs(sum((lp.wet * lp.radius * lp.axial * _phasor(lp.angle_deg)
+                        for lp in self.lumps), 0j))
 
     def lump_kg(self) -> float:
         """The wet lumps' mass now (kg): 'the unbalance' in a washer manual's grams."""
