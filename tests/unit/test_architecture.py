@@ -183,6 +183,25 @@ def test_no_task_imports_another_tasks_modules():
     assert not bad, bad
 
 
+def test_no_kernel_index_is_read_above_the_plant():
+    """The compiled loop's flat arrays are the plant's business: above it, the ground
+    truth and the plant's methods name what they hold."""
+    bad = []
+    for path in ROOT.joinpath("washenv").rglob("*.py"):
+        if ROOT.joinpath("washenv", "plant") in path.parents:
+            continue
+        tree = ast.parse(path.read_text(), filename=str(path))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and node.module and (
+                    node.module.startswith("washenv.plant.kernel")
+                    or node.module == "washenv.plant"
+                    and any(a.name == "kernel" for a in node.names)):
+                bad.append(f"{path.relative_to(ROOT)}:{node.lineno} imports the kernel")
+            if isinstance(node, ast.Attribute) and node.attr == "acc":
+                bad.append(f"{path.relative_to(ROOT)}:{node.lineno} reads .acc")
+    assert not bad, bad
+
+
 def test_the_import_graph_has_no_cycle():
     assert _cycles(_graph()) == []
 

@@ -28,7 +28,7 @@ from washenv.envs.spin_control.observation import SpinObservation
 from washenv.loads import LoadSet, load_set
 from washenv.loads.wet import WetLoad
 from washenv.params import N_LEVELS, MachineParams
-from washenv.plant import Plant, PlantUnstable, kernel
+from washenv.plant import Plant, PlantUnstable
 from washenv.plant.plant import resolve_step_loop
 from washenv.score import SPIN_SCORE, SpinScore
 from washenv.spin import Laundry, g_level
@@ -339,9 +339,7 @@ class SpinControlEnv(PlantEnv):
     def _floor_rms_so_far(self, plant: Plant) -> float:
         """The floor force RMS so far over the whole budget's physics steps: the score's
         floor input if the spin ended now, and never more than at its end."""
-        a, n = plant.truth.acc, self._whole_steps
-        return math.hypot(math.sqrt(float(a[kernel.SUM_FLOOR_V2]) / n),
-                          math.sqrt(float(a[kernel.SUM_FLOOR_H2]) / n))
+        return plant.truth.floor_force_rms_over(self._whole_steps)
 
     def _score_so_far(self, rmc: float) -> float:
         """S_t: the score of the episode so far (0 without a score)."""

@@ -100,6 +100,19 @@ class GroundTruth:
         """RMS of the dynamic floor reaction vector (N)."""
         return math.hypot(self._rms(k.SUM_FLOOR_V2), self._rms(k.SUM_FLOOR_H2))
 
+    def floor_force_rms_over(self, steps: int) -> float:
+        """The floor force RMS with the sums so far over ``steps`` physics steps: over a
+        whole episode's, the RMS the episode would score if it ended now."""
+        a = self.acc
+        return math.hypot(math.sqrt(float(a[k.SUM_FLOOR_V2]) / steps),
+                          math.sqrt(float(a[k.SUM_FLOOR_H2]) / steps))
+
+    def floor_sums(self) -> tuple[float, float]:
+        """The physics steps so far and the sum of the squared dynamic floor force over
+        them (vertical plus horizontal)."""
+        a = self.acc
+        return float(a[k.STEPS]), float(a[k.SUM_FLOOR_V2] + a[k.SUM_FLOOR_H2])
+
     def summary(self) -> dict[str, float]:
         a = self.acc
         return {

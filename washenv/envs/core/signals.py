@@ -18,7 +18,7 @@ import numpy as np
 
 from washenv import metrics
 from washenv.loads import LoadSpec
-from washenv.plant import Plant, PlantUnstable, kernel
+from washenv.plant import Plant, PlantUnstable
 from washenv.plant.suspension import SuspensionOutput
 from washenv.sensors import ImuSample
 from washenv.spin_profiles import SpinProfile
@@ -161,9 +161,7 @@ class StepFloorForce:
         self._sums = (0.0, 0.0)
 
     def step(self, plant: Plant) -> float:
-        a = plant.truth.acc
-        steps = float(a[kernel.STEPS])
-        square = float(a[kernel.SUM_FLOOR_V2] + a[kernel.SUM_FLOOR_H2])
+        steps, square = plant.truth.floor_sums()
         prev_steps, prev_square = self._sums
         self._sums = (steps, square)
         n = steps - prev_steps

@@ -13,7 +13,6 @@ from washenv import metrics
 from washenv.envs.core.signals import SIGNAL_SCALES
 from washenv.envs.core.stepping import TIPPED, StepSamples
 from washenv.envs.spin_cycle.cycle_config import SpinCycleConfig
-from washenv.plant import kernel
 from washenv.plant.truth import GroundTruth
 from washenv.rewards import failure_cost, j_v_term, walk_term
 from washenv.score import HeadlineScore
@@ -54,9 +53,7 @@ class StepReward:
         episode's physics steps (0 without a score)."""
         if self._score is None:
             return 0.0
-        a, n = truth.acc, self._whole_steps
-        floor_rms = math.hypot(math.sqrt(float(a[kernel.SUM_FLOOR_V2]) / n),
-                               math.sqrt(float(a[kernel.SUM_FLOOR_H2]) / n))
+        floor_rms = truth.floor_force_rms_over(self._whole_steps)
         return sum(self._score.terms(floor_rms, 1e3 * truth.slip,
                                      truth.strike_impulse).values())
 
