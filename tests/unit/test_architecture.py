@@ -28,7 +28,7 @@ COPY_LINES = 6
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("washenv", "washenv.io", "washenv.rng", "washenv.params"),
     ("washenv.loads", "washenv.spin_profiles", "washenv.metrics", "washenv.score",
-     "washenv.baseline_files", "washenv.rewards", "washenv.spin"),
+     "washenv.baseline_files", "washenv.rewards", "washenv.laundry"),
     ("washenv.plant", "washenv.sensors"),
     ("washenv.envs",),
     ("washenv.policy",),

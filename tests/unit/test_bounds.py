@@ -11,10 +11,10 @@ import pytest
 
 from washenv import params as p
 from washenv.envs.spin_control.control_config import DrumDrive
+from washenv.laundry import ExtractionParams, RedistributionParams
 from washenv.loads.spec import UnbalanceLump
 from washenv.loads.wet import WetLump
 from washenv.params.checks import Bound, field_bound
-from washenv.spin import ExtractionParams, RedistributionParams
 
 SECTIONS = {p.CabinetParams: "cabinet", p.TubParams: "tub", p.DrumParams: "drum",
             p.SpringParams: "spring", p.DamperParams: "damper", p.GasketParams: "gasket",

@@ -48,9 +48,11 @@ def test_shipped_resolves_from_package_data_in_any_directory(tmp_path, monkeypat
 
 def test_every_subcommand_parses():
     parser = build_parser()
-    for argv in (["spin"], ["evaluate"], ["rollout"], ["train"], ["ship", "runs/x"],
+    for argv in (["plant"], ["evaluate"], ["rollout"], ["train"], ["ship", "runs/x"],
                  ["bench", "--json", "b.json"]):
         assert parser.parse_args(argv).func is not None
+    # The command's old name, an alias for one version.
+    assert parser.parse_args(["spin", "--level", "3"]).func is parser.parse_args(["plant"]).func
 
 
 def test_evaluate_runs_an_episode_that_walks_away_to_the_end():

@@ -10,9 +10,15 @@ import pytest
 
 from washenv.envs.spin_control.control_config import SET_POINTS_RPM, DrumDrive, drum_commands
 from washenv.envs.spin_control.drum import DOWN, HOLD, RUN, TUMBLE, UP, DrumCommand
+from washenv.laundry import (
+    ExtractionParams,
+    Laundry,
+    RedistributionParams,
+    equilibrium_rmc,
+    g_level,
+)
+from washenv.laundry.water import extract
 from washenv.loads.wet import WetLoad, WetLump
-from washenv.spin import ExtractionParams, Laundry, RedistributionParams, equilibrium_rmc, g_level
-from washenv.spin.water import extract
 
 P = ExtractionParams()
 

@@ -10,7 +10,7 @@ from washenv.cli.arguments import add_env_args
 from washenv.cli.evaluate import evaluate_command, report_command
 from washenv.cli.policies import DEFAULT_POLICIES, SPIN_DEFAULT_POLICIES
 from washenv.cli.rollout import rollout_command
-from washenv.cli.tools import bench_command, leaderboard_command, list_command, spin_command
+from washenv.cli.tools import bench_command, leaderboard_command, list_command, plant_command
 
 #: Entry-point group of the CLI plugins: ``hook(subparsers)`` adds subcommands, each with
 #: ``set_defaults(func=handler)``; ``handler(args)`` returns the exit status.
@@ -22,14 +22,18 @@ def build_parser() -> argparse.ArgumentParser:
 
     parser = argparse.ArgumentParser(prog="washenv", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
-    spin = sub.add_parser("spin", help="run one spin cycle of the plant and print its ground truth")
-    spin.add_argument("--preset", default="realistic")
-    spin.add_argument("--level", type=int, default=0, help="damper level held (0-11)")
-    spin.add_argument("--start-rpm", type=float, default=200.0)
-    spin.add_argument("--end-rpm", type=float, default=900.0)
-    spin.add_argument("--duration", type=float, default=60.0)
-    spin.add_argument("--seed", type=int, default=0)
-    spin.set_defaults(func=spin_command)
+    # "spin" was this command's name: kept as an alias for one version ("spin" is the
+    # drum's spinning everywhere else: spin profiles, the spin task).
+    plant = sub.add_parser("plant", aliases=["spin"],
+                           help="run the bare plant through one spin profile at a fixed "
+                                "damper level and print its ground truth")
+    plant.add_argument("--preset", default="realistic")
+    plant.add_argument("--level", type=int, default=0, help="damper level held (0-11)")
+    plant.add_argument("--start-rpm", type=float, default=200.0)
+    plant.add_argument("--end-rpm", type=float, default=900.0)
+    plant.add_argument("--duration", type=float, default=60.0)
+    plant.add_argument("--seed", type=int, default=0)
+    plant.set_defaults(func=plant_command)
 
     ev = sub.add_parser("evaluate", help="evaluate policies on a load set (CSV, JSON, report)")
     ev.add_argument("--policy", action="append",

@@ -1,4 +1,4 @@
-"""The small commands: ``washenv spin`` (one spin cycle of the bare plant), ``list`` and
+"""The small commands: ``washenv plant`` (the bare plant through one spin profile), ``list`` and
 ``bench``."""
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ import time
 from washenv.cli.policies import MODELS_DIR
 
 
-def spin_command(args: argparse.Namespace) -> int:
+def plant_command(args: argparse.Namespace) -> int:
     import numpy as np
 
     from washenv.loads import LoadSpec

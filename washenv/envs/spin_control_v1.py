@@ -25,13 +25,13 @@ from washenv.envs.spin_control.control_config import (
 )
 from washenv.envs.spin_control.drum import RUN, DrumCommand
 from washenv.envs.spin_control.observation import SpinObservation
+from washenv.laundry import Laundry, g_level
 from washenv.loads import LoadSet, load_set
 from washenv.loads.wet import WetLoad
 from washenv.params import N_LEVELS, MachineParams
 from washenv.plant import Plant, PlantUnstable
 from washenv.plant.plant import resolve_step_loop
 from washenv.score import SPIN_SCORE, SpinScore
-from washenv.spin import Laundry, g_level
 from washenv.spin_profiles import SpinProfile
 
 __all__ = ["SpinControlConfig", "SpinControlEnv", "drum_commands"]
@@ -57,7 +57,7 @@ class SpinControlEnv(PlantEnv):
     cabinet's vibration on the way up. Which choice is best depends on the load, which the
     controller can only infer from its sensors. Plant, IMU and ground truth are
     SpinCycle's (the README); the water, the masses that fall with it and the
-    redistribution are :mod:`washenv.spin`.
+    redistribution are :mod:`washenv.laundry`.
 
     ## Action Space
     ``MultiDiscrete([12, 16])``: the damper level of Table 1 (0 = stiffest, through the
@@ -118,8 +118,8 @@ class SpinControlEnv(PlantEnv):
     per reset), ``budget_s`` (60), ``control_period`` (0.3 s: the IMU and drive sample
     period too), ``history`` (3), ``drive`` (``{accel_rpm_s: 30, decel_rpm_s: 60,
     plateau_rpm: 93, tumble_rpm: 45, tumble_s: 4, set_points_rpm: [93, 200, ...,
-    1400]}``), ``water`` (washenv.spin.water's ExtractionParams), ``redistribution``
-    (washenv.spin.laundry's RedistributionParams), ``max_tilt_deg`` (30), ``max_slip_mm``
+    1400]}``), ``water`` (washenv.laundry.water's ExtractionParams), ``redistribution``
+    (washenv.laundry.wet_laundry's RedistributionParams), ``max_tilt_deg`` (30), ``max_slip_mm``
     (None: the score's limit), ``preset``, ``overrides`` (plant parameters), ``score``
     (``spin-v2``, or None for no score: the limits stay spin-v2's), ``step_loop``,
     ``render_mode`` ("rgb_array"). ``reset(options={"load": spec})`` fixes the next load.

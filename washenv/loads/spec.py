@@ -16,7 +16,7 @@ from washenv.params import CabinetParams, bounded, check_bounds, check_keys, che
 
 #: A SpinCycle load (a file's, a distribution's) has 1-4 lumps of up to 3 kg and up to
 #: 10 kg of laundry; the plant takes up to 8 lumps of up to 12 kg and 20 kg of laundry,
-#: for SpinControl's wet laundry (washenv.spin.laundry).
+#: for SpinControl's wet laundry (washenv.laundry.wet_laundry).
 MAX_LUMPS = 4
 MAX_LAUNDRY_KG = 10.0
 MAX_LUMP_KG = 3.0

@@ -14,9 +14,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
 from typing import Any
 
+from washenv.laundry import ExtractionParams, RedistributionParams
 from washenv.params import bounded, check_bounds, check_range, check_section
 from washenv.score import SPIN_SCORE
-from washenv.spin import ExtractionParams, RedistributionParams
 
 #: The drum speeds a drum command can set (rpm): the distribution plateau, then every
 #: 100 rpm from 200 to 1,400 (DrumDrive.set_points_rpm).

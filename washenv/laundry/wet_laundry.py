@@ -2,7 +2,7 @@
 tumbling does to its lumps.
 
 **Water leaves, masses fall.** Each portion (the evenly spread laundry and each lump)
-has its dry mass and its own RMC, extracted by :mod:`washenv.spin.water` at its own
+has its dry mass and its own RMC, extracted by :mod:`washenv.laundry.water` at its own
 rate (a lump's ``release``). Its wet mass ``dry (1 + RMC)`` is what the plant carries:
 the spread part in the drum link (mass and inertia), the lumps as point masses. So the
 drum gets lighter and the unbalance changes during the spin, faster or slower than the
@@ -32,10 +32,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from washenv.laundry.water import ExtractionParams, extract
 from washenv.loads import LoadSpec, UnbalanceLump
 from washenv.loads.wet import WetLoad
 from washenv.params import bounded, check_bounds
-from washenv.spin.water import ExtractionParams, extract
 
 
 @dataclass(frozen=True)
