@@ -8,24 +8,26 @@ plant, the sensors, the simulation step and the episode's bookkeeping with SpinC
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 from gymnasium import spaces
 
 from washenv.envs.core.base import PlantEnv
-from washenv.envs.core.env_arguments import draw_load
+from washenv.envs.core.env_arguments import UNSET, draw_load, given_arguments
 from washenv.envs.core.signals import SUMMARY_KEY, StepFloorForce, VibrationJG, step_info
 from washenv.envs.core.stepping import TIPPED, Episode, WalkingIndex, simulate
 from washenv.envs.core.time_limit import check_time_limit
 from washenv.envs.spin_control.control_config import (
+    DrumDrive,
     SpinControlConfig,
     drum_commands,
     resolve_config,
 )
 from washenv.envs.spin_control.drum import RUN, DrumCommand
 from washenv.envs.spin_control.observation import SpinObservation
-from washenv.laundry import Laundry, g_level
+from washenv.laundry import ExtractionParams, Laundry, RedistributionParams, g_level
 from washenv.loads import LoadSet, load_set
 from washenv.loads.wet import WetLoad
 from washenv.params import N_LEVELS, MachineParams
@@ -114,15 +116,32 @@ class SpinControlEnv(PlantEnv):
     never pays. **Truncated** only by an explicit shorter TimeLimit.
 
     ## Arguments
-    ``load`` (a WetLoad, a mapping, or a wet load set: ``spin-train`` by default, drawn
-    per reset), ``budget_s`` (60), ``control_period`` (0.3 s: the IMU and drive sample
-    period too), ``history`` (3), ``drive`` (``{accel_rpm_s: 30, decel_rpm_s: 60,
-    plateau_rpm: 93, tumble_rpm: 45, tumble_s: 4, set_points_rpm: [93, 200, ...,
-    1400]}``), ``water`` (washenv.laundry.water's ExtractionParams), ``redistribution``
-    (washenv.laundry.wet_laundry's RedistributionParams), ``max_tilt_deg`` (30), ``max_slip_mm``
-    (None: the score's limit), ``preset``, ``overrides`` (plant parameters), ``score``
-    (``spin-v2``, or None for no score: the limits stay spin-v2's), ``step_loop``,
-    ``render_mode`` ("rgb_array"). ``reset(options={"load": spec})`` fixes the next load.
+    Keyword arguments only; one left out takes ``SpinControlConfig``'s default (below).
+    ``reset(options={"load": spec})`` fixes the next load.
+
+    - ``preset`` (str; default "realistic"): the machine: "realistic" or "paper"
+    - ``load`` (WetLoad, dict or str; default "spin-train"): a wet load, a mapping, or a wet
+      load set drawn per reset
+    - ``budget_s`` (float; default 60): the spin's time budget (s)
+    - ``control_period`` (float; default 0.3): seconds per decision: the IMU and drive
+      sample period too
+    - ``history`` (int; default 3): readings of each sensor in the observation
+    - ``drive`` (DrumDrive or dict; default ``{accel_rpm_s: 30, decel_rpm_s: 60,
+      plateau_rpm: 93, tumble_rpm: 45, tumble_s: 4, set_points_rpm: [93, 200, ..., 1400]}``):
+      the drum's speed drive
+    - ``water`` (ExtractionParams or dict; default washenv.laundry.water's): the extraction
+      model
+    - ``redistribution`` (RedistributionParams or dict; default
+      washenv.laundry.wet_laundry's): what tumbling does to the lumps
+    - ``max_tilt_deg`` (float; default 30): the tilt that ends the spin (tipped)
+    - ``max_slip_mm`` (float or None; default None): a tighter walking limit than the
+      score's (None: the score's)
+    - ``overrides`` (dict; default {}): any plant parameter, nested or dotted keys
+    - ``score`` (str or None; default "spin-v2"): the score's file in ``configs/score/``, or
+      None for no score (the limits stay spin-v2's)
+    - ``step_loop`` (str or None; default $WASHENV_STEP_LOOP or "compiled"): as
+      SpinCycle-v0's
+    - ``render_mode`` (str or None; default None): "rgb_array"
 
     ## Version History
     * v1: the verdict made sound. (1) No placeholder readings: v0's first observation
@@ -143,7 +162,22 @@ class SpinControlEnv(PlantEnv):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
-    def __init__(self, **kwargs: Any) -> None:
+    def __init__(self, *, preset: str = UNSET, load: WetLoad | Mapping[str, Any] | str = UNSET,
+                 budget_s: float = UNSET, control_period: float = UNSET, history: int = UNSET,
+                 drive: DrumDrive | Mapping[str, Any] = UNSET,
+                 water: ExtractionParams | Mapping[str, Any] = UNSET,
+                 redistribution: RedistributionParams | Mapping[str, Any] = UNSET,
+                 max_tilt_deg: float = UNSET, max_slip_mm: float | None = UNSET,
+                 overrides: Mapping[str, Any] = UNSET, score: str | None = UNSET,
+                 step_loop: str | None = UNSET, render_mode: str | None = UNSET,
+                 **unknown: Any) -> None:
+        # **unknown only to refuse a misspelt name with the closest allowed one.
+        kwargs = {**given_arguments({
+            "preset": preset, "load": load, "budget_s": budget_s,
+            "control_period": control_period, "history": history, "drive": drive,
+            "water": water, "redistribution": redistribution, "max_tilt_deg": max_tilt_deg,
+            "max_slip_mm": max_slip_mm, "overrides": overrides, "score": score,
+            "step_loop": step_loop, "render_mode": render_mode}), **unknown}
         self.config, run = resolve_config(kwargs)
         cfg = self.config
         self.render_mode = run["render_mode"]

@@ -8,13 +8,14 @@ reward, episode, info, walking index, action, render, wrappers).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict
 from typing import Any
 
 import numpy as np
 
 from washenv.envs.core.base import PlantEnv
-from washenv.envs.core.env_arguments import draw_load
+from washenv.envs.core.env_arguments import UNSET, draw_load, given_arguments
 from washenv.envs.core.render import CAMERA, FRAME_SIZE, wants_gui
 from washenv.envs.core.signals import (
     ACCEL_RMS_SCALE,
@@ -50,6 +51,7 @@ from washenv.envs.spin_cycle.cycle_reward import PAPER_UNITS, StepReward, termin
 from washenv.loads import LoadSpec
 from washenv.plant import Plant, PlantUnstable
 from washenv.sensors import ImuSample
+from washenv.spin_profiles import SpinProfile
 
 __all__ = [
     "ACCEL_RMS_SCALE", "ACCEL_SCALE", "CAMERA", "ENV_CONFIG_DIR", "FRAME_SIZE", "OBS_CLIP",
@@ -148,23 +150,39 @@ class SpinCycleEnv(PlantEnv):
     period: pass ``max_episode_steps=N`` to ``gym.make``, or -1 for none).
 
     ## Arguments
-    ``config`` (a file of defaults in ``configs/env/``: "paper", or "rl" for a 0.1 s
-    control and IMU period), ``preset`` ("realistic" | "paper"), ``load`` (a LoadSpec,
-    a mapping, a load-set name from ``configs/loads/`` drawn per reset, or "default"),
-    ``profile`` (a SpinProfile, a mapping such as ``{"ramp": {"end_rpm": 1000}}``, or
-    None), ``control_period`` (0.6 s; 0.1 s for RL), ``imu_period`` (0.3 s), ``reward``,
-    ``per_side``, ``history`` (IMU samples in the observation, default 2), ``raw_imu``,
-    ``window_rms``, ``terminate_on`` (default none), ``max_walk``, ``max_lift_off``,
-    ``max_tilt_deg``, ``score`` (the headline score's file in ``configs/score/``, or
-    None), ``step_loop`` ("compiled": numba over Bullet's C API, the default, or
-    "python": pybullet's Python API, for debugging; the same trajectory bit for bit;
-    default from $WASHENV_STEP_LOOP),
-    ``overrides`` (any plant parameter, nested or dotted keys), ``render_mode``
-    ("rgb_array": a 400 x 300 frame of the cabinet frame, tub, drum face with its
-    unbalance, springs, dampers and floor, drawn by PyBullet's TinyRenderer from
-    visual-only shapes, so the dynamics do not depend on it; "human": PyBullet's GUI,
-    or, without a display, a warning and no window). ``reset(options={"load": spec})``
-    fixes the next load.
+    Keyword arguments only; one left out takes ``config``'s file's value, else
+    ``SpinCycleConfig``'s default (below). ``reset(options={"load": spec})`` fixes the
+    next load.
+
+    - ``config`` (str or None; default None): a file of defaults in ``configs/env/``:
+      "paper", or "rl" (0.1 s control and IMU period)
+    - ``preset`` (str; default "realistic"): the machine: "realistic" or "paper"
+    - ``load`` (LoadSpec, dict or str; default "default"): a load, a mapping, or a load set
+      of ``configs/loads/`` drawn per reset
+    - ``profile`` (SpinProfile or dict; default 200-900 rpm ramp in 60 s): e.g. ``{"ramp":
+      {"end_rpm": 1000}}``
+    - ``control_period`` (float; default 0.6): seconds per decision (0.1 for RL)
+    - ``imu_period`` (float; default 0.3): the IMU's host period (s)
+    - ``reward`` (dict[str, float]; default {"j_v": 1.0}): weights of the reward terms
+      (washenv.rewards)
+    - ``per_side`` (bool; default False): one level per damper instead of one for both
+    - ``history`` (int; default 2): IMU samples in the observation
+    - ``raw_imu`` (bool; default False): add the gyro and accelerometer readings
+    - ``window_rms`` (bool; default False): add each sample window's RMS
+    - ``terminate_on`` (list[str]; default ()): "walked", "lift_off", "tub_strike" end the
+      episode
+    - ``max_walk`` (float; default 0.05): m of drift that is "walked"
+    - ``max_lift_off`` (float; default 0.5): s of lift-off that is "lift_off"
+    - ``max_tilt_deg`` (float; default 30): the tilt that always ends an episode (tipped)
+    - ``overrides`` (dict; default {}): any plant parameter, nested or dotted keys
+    - ``score`` (str or None; default "headline-v1"): the headline score's file in
+      ``configs/score/``, or None
+    - ``step_loop`` (str or None; default $WASHENV_STEP_LOOP or "compiled"): "compiled"
+      (numba over Bullet's C API) or "python" (pybullet's API, for debugging): the same
+      trajectory bit for bit
+    - ``render_mode`` (str or None; default None): "rgb_array": a 400 x 300 frame drawn by
+      TinyRenderer from visual-only shapes (the dynamics do not depend on it); "human":
+      PyBullet's GUI, or without a display a warning and no window
 
     ## Version History
     * v0: initial release. Since the verdict revision: whole-profile episodes by default
@@ -182,7 +200,26 @@ class SpinCycleEnv(PlantEnv):
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
 
-    def __init__(self, *, config: str | None = None, **kwargs: Any) -> None:
+    def __init__(self, *, config: str | None = None, preset: str = UNSET,
+                 load: LoadSpec | Mapping[str, Any] | str = UNSET,
+                 profile: SpinProfile | Mapping[str, Any] = UNSET,
+                 control_period: float = UNSET, imu_period: float = UNSET,
+                 reward: Mapping[str, float] = UNSET, per_side: bool = UNSET,
+                 history: int = UNSET, raw_imu: bool = UNSET, window_rms: bool = UNSET,
+                 terminate_on: Sequence[str] = UNSET, max_walk: float = UNSET,
+                 max_lift_off: float = UNSET, max_tilt_deg: float = UNSET,
+                 overrides: Mapping[str, Any] = UNSET, score: str | None = UNSET,
+                 step_loop: str | None = UNSET, render_mode: str | None = UNSET,
+                 **unknown: Any) -> None:
+        # **unknown only to refuse a misspelt name with the closest allowed one.
+        kwargs = {**given_arguments({
+            "preset": preset, "load": load, "profile": profile,
+            "control_period": control_period, "imu_period": imu_period, "reward": reward,
+            "per_side": per_side, "history": history, "raw_imu": raw_imu,
+            "window_rms": window_rms, "terminate_on": terminate_on, "max_walk": max_walk,
+            "max_lift_off": max_lift_off, "max_tilt_deg": max_tilt_deg,
+            "overrides": overrides, "score": score, "step_loop": step_loop,
+            "render_mode": render_mode}), **unknown}
         setup = from_arguments(config, kwargs, self.metadata["render_modes"])
         self.render_mode = setup.render_mode
         self._gui: bool | None = None  # decided when the first world is built

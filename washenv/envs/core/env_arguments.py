@@ -13,6 +13,22 @@ from washenv.loads import LoadSet, LoadSpec
 from washenv.loads.wet import WetLoad
 
 
+class _Unset:
+    """The default of an env argument not given: the config's default (or its file's)
+    applies. A sentinel, not None, because None is a value some arguments take."""
+
+    def __repr__(self) -> str:
+        return "UNSET"
+
+
+UNSET: Any = _Unset()
+
+
+def given_arguments(arguments: Mapping[str, Any]) -> dict[str, Any]:
+    """The arguments a caller gave: those not :data:`UNSET`."""
+    return {k: v for k, v in arguments.items() if v is not UNSET}
+
+
 class UnknownArgument(TypeError, ValueError):
     """An env argument does not take. A TypeError, as Python raises for an
     unexpected keyword, and a ValueError, so that the command line reports it in one
