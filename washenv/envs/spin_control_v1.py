@@ -14,12 +14,13 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from washenv.envs.core.base import PlantEnv
-from washenv.envs.core.env_arguments import UNSET, draw_load, given_arguments
-from washenv.envs.core.signals import SUMMARY_KEY, StepFloorForce, VibrationJG, step_info
-from washenv.envs.core.stepping import TIPPED, Episode, WalkingIndex, simulate
-from washenv.envs.core.time_limit import check_time_limit
+from washenv.envs.core.base import PlantEnv, StepResult
+from washenv.envs.core.env_arguments import UNSET, given_arguments
+from washenv.envs.core.signals import SUMMARY_KEY, VibrationJG, step_info
+from washenv.envs.core.stepping import TIPPED, StepSamples, WalkingIndex, simulate
 from washenv.envs.spin_control.control_config import (
+    CONFIG_FIELDS,
+    RUN_ARGUMENTS,
     DrumDrive,
     SpinControlConfig,
     drum_commands,
@@ -171,13 +172,11 @@ class SpinControlEnv(PlantEnv):
                  overrides: Mapping[str, Any] = UNSET, score: str | None = UNSET,
                  step_loop: str | None = UNSET, render_mode: str | None = UNSET,
                  **unknown: Any) -> None:
-        # **unknown only to refuse a misspelt name with the closest allowed one.
-        kwargs = {**given_arguments({
-            "preset": preset, "load": load, "budget_s": budget_s,
-            "control_period": control_period, "history": history, "drive": drive,
-            "water": water, "redistribution": redistribution, "max_tilt_deg": max_tilt_deg,
-            "max_slip_mm": max_slip_mm, "overrides": overrides, "score": score,
-            "step_loop": step_loop, "render_mode": render_mode}), **unknown}
+        # **unknown only to refuse a misspelt name with the closest allowed one; the
+        # named ones are exactly the config's fields and the run arguments (a test).
+        named = locals()
+        kwargs = {**given_arguments({k: named[k] for k in (*CONFIG_FIELDS, *RUN_ARGUMENTS)}),
+                  **unknown}
         self.config, run = resolve_config(kwargs)
         cfg = self.config
         self.render_mode = run["render_mode"]
@@ -196,7 +195,7 @@ class SpinControlEnv(PlantEnv):
                             else cfg.max_slip_mm)
         self._load_source = self._resolve_load(cfg.load)
         self._physics_steps = int(round(cfg.control_period / self.params.sim.dt))
-        self.episode_steps = int(round(cfg.budget_s / cfg.control_period))
+        self._episode_steps = int(round(cfg.budget_s / cfg.control_period))
         self._whole_steps = self.episode_steps * self._physics_steps
         revolution_s = 60.0 / cfg.drive.plateau_rpm
         self.warmup_steps = cfg.history - 1 + math.ceil(revolution_s / cfg.control_period)
@@ -210,14 +209,13 @@ class SpinControlEnv(PlantEnv):
         self.plant: Plant | None = None
         self.load: WetLoad | None = None
         self.laundry: Laundry | None = None
-        self._episode = Episode()
-        self._walking: WalkingIndex | None = None
-        self._reference: list[Any] = []
+        self._load_type = WetLoad
         self._rng = np.random.default_rng(0)
-        self._prev_score = 0.0
-        self._floor = StepFloorForce()
         self._j_g = VibrationJG()
+        self._step_rpm = (0.0, 0.0)  # the drum speed at this step's start and end
+        self._n_drive = 0  # the drive samples before this step's
         self._last_obs = np.zeros(self.observation_space.shape, np.float32)
+        self._init_core()
 
     @staticmethod
     def _resolve_load(load: Any) -> WetLoad | LoadSet:
@@ -234,14 +232,12 @@ class SpinControlEnv(PlantEnv):
         raise ValueError(f"load = {load!r}: must be a WetLoad, a mapping or the name of a "
                          "wet load set")
 
-    # ------------------------------------------------------------------ Gymnasium
-    def reset(self, *, seed: int | None = None,
-              options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
-        super().reset(seed=seed)
+    # ------------------------------------------------------------------ the core's parts
+    def _timing(self) -> tuple[float, float]:
+        return self.config.budget_s, self.config.control_period
+
+    def _begin(self, load: WetLoad) -> None:
         cfg = self.config
-        check_time_limit(self.time_limit, self.episode_steps, cfg.budget_s,
-                         cfg.control_period, registered=self.time_limit_registered)
-        load = draw_load(self._load_source, options, self.np_random, WetLoad)
         laundry = Laundry(load, cfg.water, cfg.redistribution)
         plant_load = laundry.plant_load(load.foot_mu)
         if self.plant is None or load != self.load:
@@ -259,45 +255,49 @@ class SpinControlEnv(PlantEnv):
         self._drum.reset()
         self._walking = WalkingIndex(plant, plant_load)
         self._warm_up(plant, self._walking)
-        self._episode.start()
         self._water0 = laundry.water_kg
-        self._prev_score = 0.0
-        self._floor.reset()
-        self._last_obs = self._build_observation()
-        return self._last_obs, self._info([], reset=True)
 
-    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        plant, laundry, walking = self.plant, self.laundry, self._walking
-        if not self._episode.running or plant is None or laundry is None or walking is None:
-            raise RuntimeError("step() called before reset() or after the episode ended; "
-                               "call reset() first")
+    def _act(self, plant: Plant, action: Any) -> None:
+        assert self.laundry is not None
         level, command = self._validate(action)
         plant.command(level)
-        rpm0, rpm1 = self._command_drum(plant, laundry, command)
-        n_drive = len(plant.drive_samples)
-        try:
-            samples = simulate(plant, self._physics_steps, self._observation, walking)
-        except PlantUnstable as exc:
-            return self._end(UNSTABLE, detail=str(exc))
-        self._episode.add(samples)
-        self._reference = (self._reference + samples.reference)[-2:]
-        self._observation.push_drive(plant.drive_samples[n_drive:])
+        self._step_rpm = self._command_drum(plant, self.laundry, command)
+        self._n_drive = len(plant.drive_samples)
+
+    def _conclude(self, plant: Plant, samples: StepSamples) -> StepResult:
+        """The water the step extracted; a catastrophe ends the spin, charged; else the
+        core's telescoping score."""
+        assert self.laundry is not None
+        self._observation.push_drive(plant.drive_samples[self._n_drive:])
         # The step's mean g-level: the mean of omega^2 over its linear ramp from rpm0 to rpm1.
+        rpm0, rpm1 = self._step_rpm
         rpm_rms = math.sqrt((rpm0 * rpm0 + rpm0 * rpm1 + rpm1 * rpm1) / 3.0)
-        laundry.extract(self.config.control_period,
-                        g_level(rpm_rms, self.config.water.drum_radius, self.params.sim.gravity))
+        self.laundry.extract(self.config.control_period,
+                             g_level(rpm_rms, self.config.water.drum_radius,
+                                     self.params.sim.gravity))
         catastrophe = self._catastrophe(plant)
         if catastrophe:
             return self._end(catastrophe)
-        self._last_obs = self._build_observation()
-        score = self._score_so_far(laundry.rmc)
-        reward = self._prev_score - score
-        self._prev_score = score
-        terminated = self._episode.control_steps >= self.episode_steps
-        info = self._info([], reward_terms={"score_so_far": score})
-        if terminated:
-            info[SUMMARY_KEY] = self._summary(catastrophe=None)
-        return self._last_obs, reward, terminated, False, info
+        return super()._conclude(plant, samples)
+
+    def _unstable(self, exc: PlantUnstable) -> StepResult:
+        return self._end(UNSTABLE, detail=str(exc))
+
+    def _observe(self) -> np.ndarray:
+        return self._build_observation()
+
+    def _reset_info(self) -> dict[str, Any]:
+        return self._info([], reset=True)
+
+    def _score_now(self) -> float:
+        assert self.laundry is not None
+        return self._score_so_far(self.laundry.rmc)
+
+    def _step_info(self, reward_terms: dict[str, float]) -> dict[str, Any]:
+        return self._info([], reward_terms=reward_terms)
+
+    def _episode_summary(self) -> dict[str, Any]:
+        return self._summary(catastrophe=None)
 
     def action_masks(self) -> np.ndarray:
         """Which actions apply now, flat (12 levels, then the drum commands): sb3-contrib's

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from washenv.envs.core.base import PlantEnv
-from washenv.envs.core.env_arguments import UNSET, draw_load, given_arguments
+from washenv.envs.core.env_arguments import UNSET, given_arguments
 from washenv.envs.core.render import CAMERA, FRAME_SIZE, wants_gui
 from washenv.envs.core.signals import (
     ACCEL_RMS_SCALE,
@@ -25,18 +25,17 @@ from washenv.envs.core.signals import (
     RATE_SCALE,
     SIGNAL_SCALES,
     SUMMARY_KEY,
-    StepFloorForce,
     reset_info,
     step_info,
     unstable_info,
     vibration_j_g,
 )
-from washenv.envs.core.stepping import TIPPED, Episode, WalkingIndex, simulate
+from washenv.envs.core.stepping import TIPPED, StepSamples, WalkingIndex
 from washenv.envs.core.time_limit import (
     EpisodeLengthCheck,
-    check_time_limit,
 )
 from washenv.envs.spin_cycle.cycle_config import (
+    ARGUMENTS,
     ENV_CONFIG_DIR,
     TERMINATIONS,
     SpinCycleConfig,
@@ -211,15 +210,10 @@ class SpinCycleEnv(PlantEnv):
                  overrides: Mapping[str, Any] = UNSET, score: str | None = UNSET,
                  step_loop: str | None = UNSET, render_mode: str | None = UNSET,
                  **unknown: Any) -> None:
-        # **unknown only to refuse a misspelt name with the closest allowed one.
-        kwargs = {**given_arguments({
-            "preset": preset, "load": load, "profile": profile,
-            "control_period": control_period, "imu_period": imu_period, "reward": reward,
-            "per_side": per_side, "history": history, "raw_imu": raw_imu,
-            "window_rms": window_rms, "terminate_on": terminate_on, "max_walk": max_walk,
-            "max_lift_off": max_lift_off, "max_tilt_deg": max_tilt_deg,
-            "overrides": overrides, "score": score, "step_loop": step_loop,
-            "render_mode": render_mode}), **unknown}
+        # **unknown only to refuse a misspelt name with the closest allowed one; the
+        # named ones are exactly ARGUMENTS (a test checks the signature against it).
+        named = locals()
+        kwargs = {**given_arguments({k: named[k] for k in ARGUMENTS[1:]}), **unknown}
         setup = from_arguments(config, kwargs, self.metadata["render_modes"])
         self.render_mode = setup.render_mode
         self._gui: bool | None = None  # decided when the first world is built
@@ -238,13 +232,11 @@ class SpinCycleEnv(PlantEnv):
         self.observation_space = self._observation.space
         self._reward = StepReward(self.config.reward, self.score,
                                   self.episode_steps * self._physics_steps)
-        self._episode = Episode()
+        self._load_type = LoadSpec
         self.plant: Plant | None = None
         self.load: LoadSpec | None = None
-        self._walking: WalkingIndex | None = None
         self._last_obs = np.zeros(self.observation_space.shape, np.float32)
-        self._reference: list[ImuSample] = []  # the reference chain's last two samples
-        self._floor = StepFloorForce()
+        self._init_core()
 
     @property
     def episode_steps(self) -> int:
@@ -256,15 +248,11 @@ class SpinCycleEnv(PlantEnv):
         """The IMU samples the observation is built from, oldest first (physical units)."""
         return self._observation.samples
 
-    def reset(self, *, seed: int | None = None,
-              options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
-        super().reset(seed=seed)
-        limit, registered = self.time_limit, self.time_limit_registered
-        if limit is None and self.spec is not None:  # a TimeLimit without our wrapper
-            limit, registered = self.spec.max_episode_steps, True
-        check_time_limit(limit, self.episode_steps, self.profile.duration,
-                         self.config.control_period, registered=registered)
-        load = draw_load(self._load_source, options, self.np_random, LoadSpec)
+    # ------------------------------------------------------------------ the core's parts
+    def _timing(self) -> tuple[float, float]:
+        return self.profile.duration, self.config.control_period
+
+    def _begin(self, load: LoadSpec) -> None:
         if self.plant is None or load != self.load:
             if self.plant is not None:
                 self.plant.close()
@@ -277,29 +265,28 @@ class SpinCycleEnv(PlantEnv):
         state = plant.reset(np.random.default_rng(self.np_random.integers(2**63)))
         self._observation.reset(state.imu_samples[-1])
         self._reference = [state.reference_samples[-1]] * 2  # for J and G in info
-        self._floor.reset()
-        self._episode.start()
+        self._reset_suspension = state.suspension
         self._reward.reset(plant.truth)
         self._walking = WalkingIndex(plant, self.load)
-        self._last_obs = self._observation.build(plant)
-        info = reset_info(plant, self.profile, self.load, self._observation.samples[-1],
-                          state.suspension)
-        return self._last_obs, info
 
-    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        plant, walking = self.plant, self._walking
-        if not self._episode.running or plant is None or walking is None:
-            raise RuntimeError("step() called before reset() or after the episode ended; "
-                               "call reset() first")
+    def _observe(self) -> np.ndarray:
+        assert self.plant is not None
+        return self._observation.build(self.plant)
+
+    def _reset_info(self) -> dict[str, Any]:
+        assert self.plant is not None
+        return reset_info(self.plant, self.profile, self.load, self._observation.samples[-1],
+                          self._reset_suspension)
+
+    def _act(self, plant: Plant, action: Any) -> None:
         left, right = validate_action(action, self.config.per_side)
         plant.command(left, right if self.config.per_side else None)
-        try:
-            samples = simulate(plant, self._physics_steps, self._observation, walking)
-        except PlantUnstable as exc:
-            return self._end_unstable(exc)
-        self._episode.add(samples)
-        self._reference = (self._reference + samples.reference)[-2:]
-        observation = self._last_obs = self._observation.build(plant)
+
+    def _conclude(self, plant: Plant, samples: StepSamples
+                  ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """SpinCycle's reward weighs several terms (one of them the telescoping headline);
+        an early end (``terminate_on``) is charged for the steps it cuts off."""
+        observation = self._last_obs = self._observe()
         reward, terms = self._reward.step(samples, plant.truth)
         reasons = termination_reasons(plant.truth, self.config)
         # The profile's end is the end of the task (its phase is observed): terminated,
@@ -313,11 +300,16 @@ class SpinCycleEnv(PlantEnv):
             charged, charge = self._reward.charge_rest(self.episode_steps
                                                        - self._episode.control_steps)
             reward += charge
-        info = self._step_info(terms, reasons)
+        info = self._step_info(terms)
+        info["termination"] = reasons
         if terminated:
             info[SUMMARY_KEY] = self._episode.end(plant, self.score, unstable=False,
                                                   charged_steps=charged)
         return observation, reward, terminated, False, info
+
+    def _unstable(self, exc: PlantUnstable
+                  ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        return self._end_unstable(exc)
 
     def _end_unstable(self, exc: PlantUnstable
                       ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
@@ -331,8 +323,7 @@ class SpinCycleEnv(PlantEnv):
         return self._last_obs.copy(), charge, True, False, unstable_info(self.plant, exc,
                                                                          summary)
 
-    def _step_info(self, terms: dict[str, float],
-                   reasons: list[str]) -> dict[str, Any]:
+    def _step_info(self, reward_terms: dict[str, float]) -> dict[str, Any]:
         assert self.plant is not None
         assert self._walking is not None
         plant = self.plant
@@ -344,8 +335,8 @@ class SpinCycleEnv(PlantEnv):
                          j=j, g=g, omega_paper=self._walking.paper(plant.t),
                          omega_measured=self._walking.measured(out))
         info["floor_force_rms_step_n"] = self._floor.step(plant)
-        info["reward_terms"] = terms
-        info["termination"] = reasons
+        info["reward_terms"] = reward_terms
+        info["termination"] = []
         return info
 
 
