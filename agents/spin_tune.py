@@ -185,6 +185,7 @@ def calibrate_spin(split: str = "spin-validation", seed: int = 0, workers: int =
                    score: str = "spin-v2") -> float | None:
     """Measure a score's floor reference (``full``'s mean floor force RMS on ``split``)
     and freeze it; None when it is already calibrated (spin-v2 is: it keeps spin-v1's)."""
+    _refuse_test_split(split)  # before a load is read
     episodes = EPISODES_PER_LOAD * len(_loads.load_set(split))
     return calibrate_floor_reference(score, split, "full", seed=seed, workers=workers,
                                      command=command_for(split, seed), episodes=episodes)

@@ -25,9 +25,9 @@ class KillWorker:
         path = Path(self.marker)
         return [int(x) for x in path.read_text().split()] if path.is_file() else []
 
-    def __call__(self, job: Job) -> Any:
+    def __call__(self, job: Job, built: Any = None) -> Any:
         if (job.policy, job.seed) == (self.policy, self.seed) and len(self.kills()) < self.times:
             with open(self.marker, "a") as f:
                 f.write(f"{os.getpid()}\n")
             os.kill(os.getpid(), signal.SIGKILL)
-        return run_episode(job)
+        return run_episode(job, built)

@@ -66,7 +66,7 @@ def test_tuning_picks_the_best_candidates_of_its_own_episodes(monkeypatch, tmp_p
 
 
 def test_the_oracle_takes_each_loads_best_plan_by_its_mean_over_seeds():
-    grid = oracle_grid(wet=True)
+    grid = oracle_grid("washenv/SpinControl-v1")
     assert len(grid) == 28 and "plan:0@1400" in grid and "plan:0@1400/0@400" in grid
     assert "plan:8<0.12,0.15@1400|93" in grid and "plan:8<0.16@1400|93" in grid
     assert "plan:8<0.12,0.15@800|93" in grid

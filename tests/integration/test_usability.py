@@ -55,7 +55,7 @@ def test_a_failed_run_never_blocks_its_own_rerun(tmp_path):
     config = EvalConfig(policies=("uncontrolled",), load_names=("heavy-1.0kg",),
                         env_kwargs={"profile": {"ramp": {"duration": 1.2}}})
 
-    def broken(job):
+    def broken(job, built=None):
         raise ValueError("the episode failed")
 
     out = tmp_path / "run"

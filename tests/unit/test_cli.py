@@ -39,7 +39,8 @@ def test_shipped_resolves_from_package_data_in_any_directory(tmp_path, monkeypat
     monkeypatch.chdir(MODELS_DIR.parent)
     assert expand_policies(["shipped"]) == tuple(f"ppo:models/{n}" for n in names)
     # on SpinControl's wet loads, only the models trained on it
-    assert expand_policies(["shipped"], wet=True) == tuple(f"ppo:models/{n}" for n in spin)
+    got = expand_policies(["shipped"], env_id="washenv/SpinControl-v1")
+    assert got == tuple(f"ppo:models/{n}" for n in spin)
     monkeypatch.chdir(tmp_path)
     got = expand_policies(["shipped"])
     assert got == tuple(f"ppo:{(MODELS_DIR / n).as_posix()}" for n in names)

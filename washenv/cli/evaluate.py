@@ -10,7 +10,12 @@ import time
 from typing import TYPE_CHECKING
 
 from washenv.cli.arguments import env_kwargs, policy_env_bindings
-from washenv.cli.policies import DEFAULT_POLICIES, SPIN_DEFAULT_POLICIES, expand_policies
+from washenv.cli.policies import (
+    DEFAULT_POLICIES,
+    SPIN_CONTROL_ID,
+    SPIN_DEFAULT_POLICIES,
+    expand_policies,
+)
 
 if TYPE_CHECKING:
     from washenv.evaluation.harness import Outputs
@@ -30,10 +35,12 @@ def evaluate_command(args: argparse.Namespace) -> int:
     from washenv.evaluation.run.oracle import oracle_grid
     from washenv.loads import load_set
 
-    wet = load_set(args.loads).wet
-    requested = args.policy or (SPIN_DEFAULT_POLICIES if wet else DEFAULT_POLICIES)
-    config = EvalConfig(policies=expand_policies(requested, wet=wet),
-                        oracle_grid=tuple(oracle_grid(wet)) if "oracle" in requested else (),
+    env_id = load_set(args.loads).env_id
+    requested = args.policy or (SPIN_DEFAULT_POLICIES if env_id == SPIN_CONTROL_ID
+                                else DEFAULT_POLICIES)
+    config = EvalConfig(policies=expand_policies(requested, env_id=env_id), env_id=env_id,
+                        oracle_grid=tuple(oracle_grid(env_id)) if "oracle" in requested
+                        else (),
                         loads=args.loads, load_names=tuple(args.load or ()),
                         episodes=args.episodes, seed=args.seed, env_kwargs=env_kwargs(args),
                         workers=args.workers, trust_model=args.trust_model,

@@ -42,12 +42,13 @@ def _trained_on(model_dir: Path) -> str:
 
 
 def expand_policies(specs: Sequence[str], models: str | Path = MODELS_DIR,
-                    wet: bool = False) -> tuple[str, ...]:
+                    env_id: str = SPIN_CYCLE_ID) -> tuple[str, ...]:
     """``shipped`` stands for every exported model in ``models`` (default: the shipped
     ones), as ``ppo:DIR``: DIR relative to the working directory when it lies under it
     (``ppo:models/NAME`` run in a checkout), else absolute (an installed wheel's
     site-packages), so the spec resolves from wherever the run started. Warns when
-    ``shipped`` finds no model."""
+    ``shipped`` finds no model. ``env_id``: the run's env (``oracle`` is its grid,
+    ``shipped`` its models)."""
     import warnings
 
     out: list[str] = []
@@ -55,11 +56,11 @@ def expand_policies(specs: Sequence[str], models: str | Path = MODELS_DIR,
         if spec == "oracle":  # the plans it picks from (SpinControl's on wet loads)
             from washenv.evaluation.run.oracle import oracle_grid
 
-            out += oracle_grid(wet)
+            out += oracle_grid(env_id)
         elif spec == "shipped":
             found = [d for d in sorted(Path(models).glob("*")) if (d / "model.json").is_file()
-                     and _trained_on(d) == (SPIN_CONTROL_ID if wet else SPIN_CYCLE_ID)]
-            if not found and not wet:
+                     and _trained_on(d) == env_id]
+            if not found and env_id == SPIN_CYCLE_ID:
                 warnings.warn(f"policy 'shipped': no exported model (DIR/model.json) in "
                               f"{models}; it adds no policy", stacklevel=2)
             for d in found:

@@ -78,8 +78,8 @@ def evaluate(config: EvalConfig, out: Path, *, overwrite: bool = False, resume: 
     once every episode and summary.json are written, before the figures: a caller closes
     its progress display there, and stops treating an interrupt as one that left
     episodes to resume. ``episode_fn`` replaces
-    :func:`~washenv.evaluation.run.episodes.run_episode` (a job in, its result out;
-    picklable) for fault-injection tests.
+    :func:`~washenv.evaluation.run.episodes.run_episode` (a job and the worker's built
+    policies in, its result out; picklable) for fault-injection tests.
     """
     out = Path(out)
     plan = make_plan(config)  # validates policies, envs and loads before touching the disk

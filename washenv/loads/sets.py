@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from washenv import ENV_ID, SPIN_CONTROL_ID
 from washenv.loads.distribution import LoadDistribution
 from washenv.loads.spec import LoadSpec
 from washenv.loads.wet import WetLoad, WetLoadDistribution
@@ -74,6 +75,12 @@ class LoadSet:
         """A set of SpinControl's wet loads (``load: wet`` in its file)."""
         return isinstance(self.distribution, WetLoadDistribution) or bool(
             self.loads and isinstance(self.loads[0], WetLoad))
+
+    @property
+    def env_id(self) -> str:
+        """The env whose loads these are, as the set's file declares (``load: wet``:
+        SpinControl's; dry, the default: SpinCycle's)."""
+        return SPIN_CONTROL_ID if self.wet else ENV_ID
 
     @classmethod
     def from_distribution(cls, dist: LoadDistribution | WetLoadDistribution,

@@ -124,11 +124,6 @@ class WetLoad:
             raise ValueError(f"wet load spec: {exc}") from None
 
 
-def is_wet(data: Mapping[str, Any]) -> bool:
-    """Whether a load mapping (``to_dict``) is a :class:`WetLoad`'s."""
-    return "rmc0" in data
-
-
 #: The features of a WetLoadDistribution, in sampling order (per lump: dry mass, radius,
 #: axial, the axial place at an end of the drum, angle, release).
 WET_FEATURES: tuple[str, ...] = (

@@ -8,7 +8,7 @@ unstable. The episode itself is :func:`washenv.evaluation.run.rollout_loop.run_p
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, MutableMapping
 from typing import Any
 
 import numpy as np
@@ -22,22 +22,37 @@ from washenv.evaluation.run.schema import (
     metric_columns,
 )
 
+#: A worker's policies, built once each: (spec, trust_model) -> Policy.
+BuiltPolicies = MutableMapping[tuple[str, bool], Any]
 
-def run_episode(job: Job) -> tuple[EpisodeRow, dict[str, np.ndarray] | None]:
+
+def run_episode(job: Job, built: BuiltPolicies | None = None
+                ) -> tuple[EpisodeRow, dict[str, np.ndarray] | None]:
     """Run one episode and return its row (and its trace, if asked for): the job says
-    everything, its env (``job.env``, ``job.env_id``) included."""
+    everything, its env (``job.env``, ``job.env_id``) included.
+
+    ``built`` holds the policies this worker has built (None: build afresh): a policy is
+    built once per worker and run from its ``reset(seed, context)`` each episode, which
+    starts it afresh (the same episodes as a policy built for each, bit for bit)."""
     import gymnasium as gym
 
+    from washenv import SPIN_CONTROL_ID
     from washenv.loads import LoadSpec
-    from washenv.loads.wet import WetLoad, is_wet
+    from washenv.loads.wet import WetLoad
     from washenv.policy import make_policy
 
     t0 = time.perf_counter()
-    policy = make_policy(job.policy, trust_model=job.trust_model)
+    key = (job.policy, job.trust_model)
+    policy = None if built is None else built.get(key)
+    if policy is None:
+        policy = make_policy(job.policy, trust_model=job.trust_model)
+        if built is not None:
+            built[key] = policy
     # No TimeLimit: the env ends every episode at its profile's end itself, and other
     # profiles or control periods than the registered default have other lengths.
     env = gym.make(job.env_id, **{"max_episode_steps": -1, **job.env})
-    load = WetLoad.from_dict(job.load) if is_wet(job.load) else LoadSpec.from_dict(job.load)
+    load_type = WetLoad if job.env_id == SPIN_CONTROL_ID else LoadSpec
+    load = load_type.from_dict(job.load)
     trace: dict[str, list] = {k: [] for k in TRACE_KEYS}
 
     def record(steps: int, info: Mapping[str, Any], done: bool) -> None:

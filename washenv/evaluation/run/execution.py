@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from washenv.evaluation.run.episodes import run_episode
+from washenv.evaluation.run.episodes import BuiltPolicies, run_episode
 from washenv.evaluation.run.jobs import EvalConfig, Job
 from washenv.evaluation.run.schema import EpisodeRow
 
@@ -36,8 +36,9 @@ class EpisodeLost(RuntimeError):
 
 #: An episode's row of episodes.csv and its trace (None unless the job records one).
 Result = tuple[EpisodeRow, dict[str, np.ndarray] | None]
-#: :func:`~washenv.evaluation.run.episodes.run_episode` or a stand-in: a job in, its result out.
-EpisodeFn = Callable[[Job], Result]
+#: :func:`~washenv.evaluation.run.episodes.run_episode` or a stand-in: a job and the
+#: worker's built policies in (None: none kept), its result out.
+EpisodeFn = Callable[[Job, BuiltPolicies | None], Result]
 
 
 def run_jobs(jobs: list[Job], config: EvalConfig, *,
@@ -55,8 +56,9 @@ def run_jobs(jobs: list[Job], config: EvalConfig, *,
     if config.backend == "ray":
         yield from _run_on_ray(jobs, config, counts, fn)
     elif config.workers == 1:
+        built: BuiltPolicies = {}
         for job in jobs:
-            yield job, fn(job)
+            yield job, fn(job, built)
     else:
         yield from _run_in_processes(jobs, config, counts, fn)
 
@@ -79,17 +81,19 @@ def _charge(job: Job, config: EvalConfig, counts: dict[tuple[str, str, int], int
 
 
 # In a pool worker: the shared arrays (job index -> pid of the worker that took it; job
-# index -> 1 when its worker ended by SIGTERM) and the job it runs now. A shared array
-# reaches a worker only through the pool's initializer (it cannot be pickled into a
-# task), so each worker process keeps its handles here; the parent never sets them.
+# index -> 1 when its worker ended by SIGTERM), the job it runs now and the policies it
+# has built. A shared array reaches a worker only through the pool's initializer (it
+# cannot be pickled into a task), so each worker process keeps its handles here; the
+# parent never sets them. A pool lives for one run_jobs call, and its policies with it.
 _STARTED: Any = None
 _TERMINATED: Any = None
 _CURRENT: int | None = None
+_BUILT: BuiltPolicies | None = None
 
 
 def _init_worker(started: Any, terminated: Any) -> None:
-    global _STARTED, _TERMINATED
-    _STARTED, _TERMINATED = started, terminated
+    global _STARTED, _TERMINATED, _BUILT
+    _STARTED, _TERMINATED, _BUILT = started, terminated, {}
     # After one worker dies the executor terminates the others (SIGTERM): each marks the
     # job it was running, so the parent tells the dead worker's job from the bystanders'.
     signal.signal(signal.SIGTERM, _on_terminate)
@@ -106,7 +110,7 @@ def _tracked(fn: EpisodeFn, index: int, job: Job) -> Result:
     _CURRENT = index
     _STARTED[index] = os.getpid()
     try:
-        return fn(job)
+        return fn(job, _BUILT)
     finally:
         _CURRENT = None
 
@@ -221,4 +225,5 @@ def _run_on_ray(jobs: list[Job], config: EvalConfig,
 
 
 def _call(fn: EpisodeFn, job: Job) -> Result:
-    return fn(job)
+    # A Ray worker outlives the run (and may serve another's): it keeps no policies.
+    return fn(job, None)

@@ -262,7 +262,7 @@ def make_plan(config: EvalConfig) -> Plan:
     made = {spec: make_policy(spec, trust_model=config.trust_model)
             for spec in config.policies}
     ls = load_set(config.loads)
-    env_id = task_env_id(config, ls.wet)
+    env_id = task_env_id(config, ls.env_id)
     envs: dict[str, dict[str, Any]] = {}
     sources: dict[str, str] = {}
     for spec in config.policies:
@@ -282,16 +282,16 @@ def make_plan(config: EvalConfig) -> Plan:
     return Plan(jobs, envs, sources, env_id)
 
 
-def task_env_id(config: EvalConfig, wet: bool) -> str:
-    """The env id of an evaluation: ``config.env_id``, else the load set's task (a wet
-    set is SpinControl's); ValueError when the two disagree."""
-    from_loads = SPIN_CONTROL_ID if wet else SPIN_CYCLE_ID
+def task_env_id(config: EvalConfig, from_loads: str) -> str:
+    """The env id of an evaluation: ``config.env_id``, else the load set's
+    (``from_loads``: what its file declares); ValueError when the two disagree."""
     env_id = config.env_id or from_loads
     if env_id not in ENV_IDS:
         raise ValueError(f"env_id = {env_id!r}: must be one of {list(ENV_IDS)}")
     if env_id != from_loads:
-        raise ValueError(f"load set {config.loads!r} holds {'wet ' if wet else ''}loads of "
-                         f"{from_loads}, not of {env_id}")
+        wet = "wet " if from_loads == SPIN_CONTROL_ID else ""
+        raise ValueError(f"load set {config.loads!r} holds {wet}loads of {from_loads}, "
+                         f"not of {env_id}")
     return env_id
 
 

@@ -82,9 +82,12 @@ def spin_cycle_plans() -> list[str]:
     return [f"schedule:{lv}@{b},11" for lv in SPIN_CYCLE_LEVELS for b in SPIN_CYCLE_BREAKPOINTS]
 
 
-def oracle_grid(wet: bool) -> list[str]:
-    """The oracle's grid for a run on wet loads (SpinControl) or dry ones (SpinCycle)."""
-    return oracle_plans() if wet else spin_cycle_plans()
+def oracle_grid(env_id: str) -> list[str]:
+    """The oracle's grid for a run of env ``env_id``: SpinControl's plans, or SpinCycle's
+    band profiles."""
+    from washenv import SPIN_CONTROL_ID
+
+    return oracle_plans() if env_id == SPIN_CONTROL_ID else spin_cycle_plans()
 
 
 def is_plan(policy: str, grid: Iterable[str] = ()) -> bool:
