@@ -49,19 +49,42 @@ def atomic_write_text(path: Path, text: str) -> None:
     atomic_write_bytes(path, text.encode())
 
 
+def append_text(path: Path, text: str) -> None:
+    """Append ``text`` (whole lines) to an existing file in one write, flushed to disk.
+
+    A failure (a full disk, an interrupt) truncates the file back to its old size, so it
+    holds whole lines only, and an OSError is raised again naming ``path``."""
+    try:
+        with open(path, "ab") as f:
+            size = f.tell()
+            try:
+                f.write(text.encode())
+                f.flush()
+                os.fsync(f.fileno())
+            except BaseException:
+                f.truncate(size)
+                raise
+    except OSError as exc:
+        if exc.errno is None:
+            raise
+        raise OSError(exc.errno, exc.strerror, str(path)) from exc
+
+
 def atomic_write_npz(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
     buf = io.BytesIO()
     np.savez(buf, **arrays)  # type: ignore[arg-type]  # the stub mistypes **kwds
     atomic_write_bytes(path, buf.getvalue())
 
 
-def rows_to_csv(rows: Iterable[Mapping[str, Any]], columns: Iterable[str]) -> str:
-    """CSV text (a header, then one line per row, "\\n"-terminated) of ``columns`` of
-    ``rows``; KeyError for a row that lacks one."""
+def rows_to_csv(rows: Iterable[Mapping[str, Any]], columns: Iterable[str], *,
+                header: bool = True) -> str:
+    """CSV text (a header unless ``header`` is False, then one line per row,
+    "\\n"-terminated) of ``columns`` of ``rows``; KeyError for a row that lacks one."""
     columns = list(columns)
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")
-    w.writeheader()
+    if header:
+        w.writeheader()
     for r in rows:
         w.writerow({k: r[k] for k in columns})
     return buf.getvalue()

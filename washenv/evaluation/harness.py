@@ -1,9 +1,11 @@
 """The evaluation harness: every policy on the same loads and seeds, the same metrics.
 
 :func:`evaluate` plans the jobs (:mod:`~washenv.evaluation.run.jobs`), runs those not yet in
-``OUT/episodes.csv`` (:mod:`~washenv.evaluation.run.execution`), writes each finished episode
-at once (atomically: a temp file then ``os.replace``), so an interrupted run keeps what
-it finished and ``resume`` skips it, then writes ``summary.json`` and, with ``report``,
+``OUT/episodes.csv`` (:mod:`~washenv.evaluation.run.execution`), appends each finished
+episode's row at once (one write, cut back to whole lines if it fails:
+:func:`washenv.io.append_text`), so an interrupted run keeps what it finished and
+``resume`` skips it; at the end it writes the file again in the plan's order (atomically:
+a temp file then ``os.replace``), then ``summary.json`` and, with ``report``,
 the figures and report.md (and per_seed.md): the files in the order they are made.
 ``washenv evaluate`` is ``evaluate(..., report=True)``; ``washenv report`` is
 :func:`rebuild` (summary.json again from episodes.csv and config.json, then the figures
@@ -53,7 +55,7 @@ from washenv.evaluation.run.outdir import (
 )
 from washenv.evaluation.run.schema import episode_columns, read_episodes, trace_stem
 from washenv.evaluation.stats.summary import write_summary
-from washenv.io import atomic_write_npz, atomic_write_text, rows_to_csv
+from washenv.io import append_text, atomic_write_npz, atomic_write_text, rows_to_csv
 
 
 @dataclass(frozen=True)
@@ -111,11 +113,16 @@ def evaluate(config: EvalConfig, out: Path, *, overwrite: bool = False, resume: 
                 name = f"{trace_stem(job.policy, row.load, job.seed)}.npz"
                 atomic_write_npz(out / "traces" / name, trace)
             rows.append(row.columns())
+            if len(rows) == 1:  # the file, with its header, comes with its first episode
+                atomic_write_text(csv_path, rows_to_csv(rows, columns))
+            else:
+                append_text(csv_path, rows_to_csv(rows[-1:], columns, header=False))
+            if progress is not None:
+                progress(len(rows), len(jobs))
+        if todo:  # the rows in the plan's order, once (they were appended as they came)
             rows.sort(key=lambda r: order.get((r["policy"], r["load"], r["seed"]),
                                               len(order)))
             atomic_write_text(csv_path, rows_to_csv(rows, columns))
-            if progress is not None:
-                progress(len(rows), len(jobs))
         write_summary(out, rows, protocol, retries=retry_record(retries, config))
     if after_episodes is not None:
         after_episodes()
