@@ -38,10 +38,15 @@ def test_the_readmes_results_blocks_are_up_to_date() -> None:
     text = (ROOT / "README.md").read_text()
     blocks = ["SpinCycle-v0"]
     if (ROOT / "docs" / "results" / "spin-test-id" / "summary.json").is_file():
-        blocks += ["SpinControl-v1", "SpinControl-v1:detail"]
+        blocks += ["SpinControl-v1"]
     for block in blocks:
         assert BLOCK_START.format(task=block) in text
     assert readme_with_results(text, ROOT / "docs" / "results") == text
+    # The detail (means, IQMs, worst loads, paired differences) is the leaderboard's.
+    page = (ROOT / "docs" / "leaderboard.md").read_text()
+    assert page == render(ROOT / "docs" / "results")
+    for task in blocks:
+        assert f"### {task}: the detail" in page
 
 
 def test_a_results_block_is_rewritten_and_the_rest_kept(tmp_path: Path) -> None:
@@ -123,7 +128,7 @@ def test_the_committed_spin_cycle_gap_is_within_noise_and_spin_controls_resolved
     """SpinCycle's best baseline is 0.02 % (test-id) and 0.5 % (test) from its oracle: no
     gap closed is printed there; SpinControl's 3-4 % is."""
     page = (ROOT / "docs" / "leaderboard.md").read_text()
-    cycle, spin = page.split("## SpinControl-v1")
+    cycle, spin = page.split("\n## SpinControl-v1")
     assert "Gap closed on `test-id`: within noise" in cycle
     assert "Gap closed on `test`: within noise" in cycle
     assert "gap closed" not in cycle.split("## SpinCycle-v0")[1].splitlines()[2]

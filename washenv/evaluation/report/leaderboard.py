@@ -313,6 +313,7 @@ def render(results: Path) -> str:
         lines.append("")
         lines += [line for s in summaries if summaries[s].get("gap_closed")
                   and s not in resolved for line in (within_noise(summaries[s], s), "")]
+        lines += [f"### {task}: the detail", "", detail(results, task)]
     lines += ["## Adding a row", "",
               "1. Evaluate your policy on both held-out splits of its task, beside the "
               "baselines: add `--policy ppo:models/NAME` (or `ppo:FILE.zip`, which needs its "
