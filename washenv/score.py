@@ -25,7 +25,7 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 from washenv.params import (
     CONFIG_DIR,
@@ -54,7 +54,17 @@ def check_weights(name: str, weights: Mapping[str, float], terms: tuple[str, ...
 
 
 @dataclass(frozen=True, kw_only=True)
-class HeadlineScore:
+class TaskScore:
+    """What every task's score is made of (lower is better): the ground truth's terms,
+    the floor force RMS, the walk and the strikes, each normalised by a reference > 0 and
+    weighted. A task's score adds its own terms (SpinScore: the water left) to
+    :meth:`ground_terms`; ``TERMS`` are its weights' names, ``INPUTS`` the summary keys
+    its :meth:`score` reads, ``LABEL`` how its errors name it."""
+
+    TERMS: ClassVar[tuple[str, ...]] = TERMS
+    INPUTS: ClassVar[tuple[str, ...]] = INPUT_COLUMNS
+    LABEL: ClassVar[str] = "headline score"
+
     name: str
     floor_force_ref_n: float = required(0.0, 1e6, lo_open=True, unit="N")
     walk_tolerance_mm: float = required(0.0, 1e4, lo_open=True, unit="mm")
@@ -63,7 +73,29 @@ class HeadlineScore:
 
     def __post_init__(self) -> None:
         check_bounds(self, self.name)
-        check_weights(self.name, self.weights, TERMS)
+        check_weights(self.name, self.weights, self.TERMS)
+
+    def ground_terms(self, floor_force_rms_n: float, slip_mm: float,
+                     strike_impulse_ns: float) -> dict[str, float]:
+        """The floor, walk and strike terms, weighted and normalised."""
+        w = self.weights
+        return {"floor": w["floor"] * floor_force_rms_n / self.floor_force_ref_n,
+                "walk": w["walk"] * slip_mm / self.walk_tolerance_mm,
+                "strike": w["strike"] * strike_impulse_ns / self.strike_impulse_ref_ns}
+
+    def inputs(self, episode: Mapping[str, Any]) -> list[float]:
+        """The episode's ``INPUTS``; ValueError unless each is finite and >= 0."""
+        vals = [float(episode[c]) for c in self.INPUTS]
+        if not all(math.isfinite(v) and v >= 0 for v in vals):
+            raise ValueError(f"{self.LABEL}: inputs "
+                             f"{dict(zip(self.INPUTS, vals, strict=True))} must be finite "
+                             "and >= 0")
+        return vals
+
+
+@dataclass(frozen=True, kw_only=True)
+class HeadlineScore(TaskScore):
+    """SpinCycle's headline score: the ground truth's three terms alone."""
 
     @classmethod
     def load(cls, name_or_path: str | Path = DEFAULT_SCORE) -> HeadlineScore:
@@ -87,18 +119,11 @@ class HeadlineScore:
     def terms(self, floor_force_rms_n: float, slip_mm: float,
               strike_impulse_ns: float) -> dict[str, float]:
         """The three weighted, normalised terms of one episode."""
-        w = self.weights
-        return {"floor": w["floor"] * floor_force_rms_n / self.floor_force_ref_n,
-                "walk": w["walk"] * slip_mm / self.walk_tolerance_mm,
-                "strike": w["strike"] * strike_impulse_ns / self.strike_impulse_ref_ns}
+        return self.ground_terms(floor_force_rms_n, slip_mm, strike_impulse_ns)
 
     def score(self, episode: Mapping[str, Any]) -> float:
         """The headline score of an episode summary or episodes.csv row."""
-        vals = [float(episode[c]) for c in INPUT_COLUMNS]
-        if not all(math.isfinite(v) and v >= 0 for v in vals):
-            raise ValueError(f"headline score: inputs {dict(zip(INPUT_COLUMNS, vals, strict=True))}"
-                             " must be finite and >= 0")
-        return sum(self.terms(*vals).values())
+        return sum(self.terms(*self.inputs(episode)).values())
 
 
 def write_calibration(path: Path, floor_force_ref_n: float, provenance: Mapping[str, Any]
@@ -153,7 +178,7 @@ class SpinLimits:
 
 
 @dataclass(frozen=True, kw_only=True)
-class SpinScore:
+class SpinScore(TaskScore):
     """SpinControl's task score (``configs/score/spin-v2.yaml``), lower is better:
 
         spin = w_extraction * (rmc_end - rmc_ref) / rmc_scale
@@ -168,19 +193,17 @@ class SpinScore:
     every catastrophe then scores above every whole spin, and failing early never pays.
     """
 
-    name: str
+    TERMS: ClassVar[tuple[str, ...]] = SPIN_TERMS
+    INPUTS: ClassVar[tuple[str, ...]] = SPIN_INPUTS
+    LABEL: ClassVar[str] = "spin score"
+
     rmc_ref: float = required(0.0, 1.0, lo_open=True, unit="kg/kg")
     rmc_scale: float = required(0.0, 1.0, lo_open=True, unit="kg/kg")
-    floor_force_ref_n: float = required(0.0, 1e6, lo_open=True, unit="N")
-    walk_tolerance_mm: float = required(0.0, 1e4, lo_open=True, unit="mm")
-    strike_impulse_ref_ns: float = required(0.0, 1e6, lo_open=True, unit="N s")
     catastrophe_charge: float = required(0.0, 1e6, lo_open=True)
-    weights: Mapping[str, float]
     limits: SpinLimits
 
     def __post_init__(self) -> None:
-        check_bounds(self, self.name)
-        check_weights(self.name, self.weights, SPIN_TERMS)
+        super().__post_init__()
         if self.limits.rmc0 <= self.rmc_ref:
             raise ValueError(f"{self.name}.limits.rmc0 = {self.limits.rmc0}: must be above "
                              f"rmc_ref = {self.rmc_ref}")
@@ -224,11 +247,9 @@ class SpinScore:
 
     def terms(self, rmc_end: float, floor_force_rms_n: float, slip_mm: float,
               strike_impulse_ns: float) -> dict[str, float]:
-        w = self.weights
-        return {"extraction": w["extraction"] * (rmc_end - self.rmc_ref) / self.rmc_scale,
-                "floor": w["floor"] * floor_force_rms_n / self.floor_force_ref_n,
-                "walk": w["walk"] * slip_mm / self.walk_tolerance_mm,
-                "strike": w["strike"] * strike_impulse_ns / self.strike_impulse_ref_ns}
+        extraction = self.weights["extraction"] * (rmc_end - self.rmc_ref) / self.rmc_scale
+        return {"extraction": extraction,
+                **self.ground_terms(floor_force_rms_n, slip_mm, strike_impulse_ns)}
 
     def whole_spin_bound(self) -> float:
         """The worst score a spin that runs its whole budget within ``limits`` can reach:
@@ -252,12 +273,8 @@ class SpinScore:
 
     def score(self, episode: Mapping[str, Any]) -> float:
         """The score of an episode summary (its ``catastrophe`` flag adds the charge)."""
-        vals = [float(episode[c]) for c in SPIN_INPUTS]
-        if not all(math.isfinite(v) and v >= 0 for v in vals):
-            raise ValueError(f"spin score: inputs {dict(zip(SPIN_INPUTS, vals, strict=True))}"
-                             " must be finite and >= 0")
         charge = self.catastrophe_charge if episode.get("catastrophe") else 0.0
-        return sum(self.terms(*vals).values()) + charge
+        return sum(self.terms(*self.inputs(episode)).values()) + charge
 
 
 #: The catastrophes a spin's limits define (SpinScore.past_limits): the cabinet walked
