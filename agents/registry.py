@@ -70,15 +70,27 @@ SPECS: dict[str, str] = {
 }
 FAMILIES = ("uncontrolled", "fixed", "random", "rule", "resonance", "schedule", "full", "cap",
             "plan", "firmware", "ppo", "rllib")
+#: Each task's policies an evaluation runs by default (``shipped``: every shipped model
+#: trained on it) and its oracle's grid.
+TASKS = {
+    "washenv/SpinCycle-v0": (("uncontrolled", "rule", "rule:calibrated", "fixed:best",
+                              "schedule:tuned", "resonance", "shipped"),
+                             "washenv_agents.oracle_grids:spin_cycle_plans"),
+    "washenv/SpinControl-v1": (("full", "cap:best", "firmware", "firmware:vibration",
+                                "firmware:manual", "oracle", "shipped"),
+                               "washenv_agents.oracle_grids:oracle_plans"),
+}
 
 
 def register_policies(registry: Any) -> None:
     """The ``washenv.policies`` entry point (pyproject.toml): this package's families,
-    each built by :func:`make_policy`."""
+    each built by :func:`make_policy`, and each task's default policies and oracle grid."""
     for family in FAMILIES:
         registry.register(family, "washenv_agents.registry:make_policy",
                           {s: what for s, what in SPECS.items()
                            if s.partition(":")[0] == family})
+    for env_id, (defaults, grid) in TASKS.items():
+        registry.register_task(env_id, defaults=defaults, grid=grid)
 
 
 def _tuned(alias: str, build: Callable[[Any], Policy]) -> Policy:

@@ -41,8 +41,8 @@ from typing import Any
 
 import washenv.loads as _loads
 from washenv.baseline_files import BASELINES_DIR, TUNED
-from washenv.evaluation.run.oracle import ORACLE_CAPS
 from washenv.io import atomic_write_text
+from washenv_agents.oracle_grids import ORACLE_CAPS
 from washenv_agents.spin_baselines import RESPONSES, FirmwareParams, VibrationCheck
 from washenv_agents.tune import (
     _refuse_test_split,

@@ -93,12 +93,45 @@ def load_entry_point(entry_point: str) -> Any:
         raise ValueError(f"entry point {entry_point!r}: {exc}") from None
 
 
+@dataclass(frozen=True)
+class TaskPolicies:
+    """What a plugin says of one env's policies: the ones an evaluation runs by default,
+    and its privileged oracle's grid (``"module:callable"`` returning the plans' specs)."""
+
+    env_id: str
+    defaults: tuple[str, ...]
+    grid: str
+
+
 class PolicyRegistry:
-    """Policy families by name; installed plugins are read on first use (``plugins``)."""
+    """Policy families by name, and each task's default policies and oracle grid;
+    installed plugins are read on first use (``plugins``)."""
 
     def __init__(self, *, plugins: bool = True) -> None:
         self._families: dict[str, PolicyFamily] = {}
+        self._tasks: dict[str, TaskPolicies] = {}
         self._plugins_pending = plugins
+
+    def register_task(self, env_id: str, *, defaults: tuple[str, ...], grid: str) -> None:
+        """Say which policies an evaluation of ``env_id`` runs by default and where the
+        oracle's grid comes from; once per env (a second plugin would shadow the first)."""
+        if env_id in self._tasks:
+            raise ValueError(f"task {env_id!r}: its policies are already registered")
+        self._tasks[env_id] = TaskPolicies(env_id, tuple(defaults), grid)
+
+    def task(self, env_id: str) -> TaskPolicies:
+        self.load_plugins()
+        if env_id not in self._tasks:
+            raise ValueError(f"env {env_id!r}: no policy plugin registers its policies; "
+                             f"registered: {sorted(self._tasks)}")
+        return self._tasks[env_id]
+
+    def default_policies(self, env_id: str) -> tuple[str, ...]:
+        return self.task(env_id).defaults
+
+    def oracle_grid(self, env_id: str) -> list[str]:
+        """The specs of the plans the oracle of ``env_id`` picks from, per load."""
+        return list(load_entry_point(self.task(env_id).grid)())
 
     def register(self, family: str, entry_point: str, specs: Mapping[str, str]) -> None:
         """Add a family; a family registered twice is an error (two plugins would
@@ -115,13 +148,13 @@ class PolicyRegistry:
         entry point of one that fails (the next call tries the hooks again)."""
         if not self._plugins_pending:
             return
-        before = dict(self._families)
+        before, tasks = dict(self._families), dict(self._tasks)
         for ep in sorted(metadata.entry_points(group=ENTRY_POINT_GROUP),
                          key=lambda e: e.name):
             try:
                 ep.load()(self)
             except Exception as exc:  # noqa: BLE001 - any failure names its plugin
-                self._families = before  # no half-loaded registry
+                self._families, self._tasks = before, tasks  # no half-loaded registry
                 raise ValueError(f"policy plugin {ep.name!r} ({ep.value}): {exc}") from exc
         self._plugins_pending = False
 

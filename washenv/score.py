@@ -1,4 +1,5 @@
-"""The headline score: one ground-truth number per episode, lower is better.
+"""The tasks' scores: one ground-truth number per episode, lower is better (SpinCycle's
+headline score here; SpinControl's, with the water left, below).
 
 A weighted sum of normalised, non-negative terms over the whole spin profile (see
 ``configs/score/headline-v1.yaml`` for the definition and its frozen constants):

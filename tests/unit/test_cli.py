@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from washenv.cli import DEFAULT_POLICIES, MODELS_DIR, build_parser, expand_policies
+from washenv.cli import MODELS_DIR, build_parser, default_policies, expand_policies
 
 
 def test_shipped_expands_to_every_exported_model(tmp_path):
@@ -19,7 +19,13 @@ def test_shipped_expands_to_every_exported_model(tmp_path):
                    f"ppo:{(tmp_path / 'ppo-b').as_posix()}")
     with pytest.warns(UserWarning, match="no exported model"):
         assert expand_policies(["shipped"], models=str(tmp_path / "none")) == ()
-    assert "shipped" in DEFAULT_POLICIES
+    # The defaults are the policy plugin's: each task's baselines and its shipped models.
+    assert default_policies("washenv/SpinCycle-v0")[-1] == "shipped"
+    assert default_policies("washenv/SpinControl-v1") == (
+        "full", "cap:best", "firmware", "firmware:vibration", "firmware:manual", "oracle",
+        "shipped")
+    with pytest.raises(ValueError, match="no policy plugin registers its policies"):
+        default_policies("washenv/Hopper-v5")
 
 
 def test_shipped_resolves_from_package_data_in_any_directory(tmp_path, monkeypatch):

@@ -11,8 +11,8 @@ over the library; the training commands come from the ``washenv.commands`` entry
 
 from washenv.cli.arguments import env_kwargs, parse_env_pairs
 from washenv.cli.main import build_parser, main
-from washenv.cli.policies import DEFAULT_POLICIES, MODELS_DIR, expand_policies
+from washenv.cli.policies import MODELS_DIR, default_policies, expand_policies
 from washenv.cli.rollout import episode_end
 
-__all__ = ["DEFAULT_POLICIES", "MODELS_DIR", "build_parser", "env_kwargs", "episode_end",
+__all__ = ["MODELS_DIR", "default_policies", "build_parser", "env_kwargs", "episode_end",
            "expand_policies", "main", "parse_env_pairs"]

@@ -10,12 +10,7 @@ import time
 from typing import TYPE_CHECKING
 
 from washenv.cli.arguments import env_kwargs, policy_env_bindings
-from washenv.cli.policies import (
-    DEFAULT_POLICIES,
-    SPIN_CONTROL_ID,
-    SPIN_DEFAULT_POLICIES,
-    expand_policies,
-)
+from washenv.cli.policies import default_policies, expand_policies
 
 if TYPE_CHECKING:
     from washenv.evaluation.harness import Outputs
@@ -36,8 +31,7 @@ def evaluate_command(args: argparse.Namespace) -> int:
     from washenv.loads import load_set
 
     env_id = load_set(args.loads).env_id
-    requested = args.policy or (SPIN_DEFAULT_POLICIES if env_id == SPIN_CONTROL_ID
-                                else DEFAULT_POLICIES)
+    requested = args.policy or default_policies(env_id)
     config = EvalConfig(policies=expand_policies(requested, env_id=env_id), env_id=env_id,
                         oracle_grid=tuple(oracle_grid(env_id)) if "oracle" in requested
                         else (),

@@ -8,7 +8,6 @@ from collections.abc import Sequence
 
 from washenv.cli.arguments import add_env_args
 from washenv.cli.evaluate import evaluate_command, report_command
-from washenv.cli.policies import DEFAULT_POLICIES, SPIN_DEFAULT_POLICIES
 from washenv.cli.rollout import rollout_command
 from washenv.cli.tools import bench_command, leaderboard_command, list_command, plant_command
 
@@ -45,9 +44,9 @@ def build_parser() -> argparse.ArgumentParser:
                          "ppo:FILE.zip (PPO, MaskablePPO or RecurrentPPO, with --trust-model, "
                          "in the env of its rl-zoo3 sidecar FILE/args.yml), rllib:CHECKPOINT "
                          "(washenv train --engine rllib's, with --trust-model), shipped (every "
-                         "model in models/); all: washenv list policies (default: "
-                         f"{', '.join(DEFAULT_POLICIES)}; on spin-* loads: "
-                         f"{', '.join(SPIN_DEFAULT_POLICIES)})")
+                         "model in models/); all: washenv list policies (default: the "
+                         "baselines, the oracle and the shipped models of the loads' task, as "
+                         "the policy plugin names them: washenv list policies)")
     ev.add_argument("--loads", default="test", help="load set name or YAML path")
     ev.add_argument("--load", action="append", default=None, metavar="NAME",
                     help="repeatable: run only this load of the set, with the seed it has "

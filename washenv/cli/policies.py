@@ -6,12 +6,14 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-DEFAULT_POLICIES = ("uncontrolled", "rule", "rule:calibrated", "fixed:best", "schedule:tuned",
-                    "resonance", "shipped")
-#: On SpinControl's wet loads: its baselines, the oracle's plans and the shipped models
-#: trained on it (a model of the other task does not fit the env and is refused).
-SPIN_DEFAULT_POLICIES = ("full", "cap:best", "firmware", "firmware:vibration",
-                         "firmware:manual", "oracle", "shipped")
+
+def default_policies(env_id: str) -> tuple[str, ...]:
+    """What ``washenv evaluate`` runs on ``env_id``'s loads without ``--policy``: the
+    policies the plugin that owns the task's policies names (``shipped``: the shipped
+    models trained on it; a model of the other task does not fit the env)."""
+    from washenv.policy import registry
+
+    return registry.default_policies(env_id)
 
 
 def _shipped_models_dir() -> Path:
