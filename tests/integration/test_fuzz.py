@@ -295,7 +295,7 @@ def test_window_rms_fields_are_finite_and_non_negative(overrides, load, imu_peri
             _check_step(obs, r, info)
             assert np.all(obs[rms] >= 0.0), obs[rms]
             if not info.get("unstable"):
-                for smp in base._samples[-history:]:  # physical units: deg/s and g
+                for smp in base._observation.samples[-history:]:  # deg/s and g
                     phys = np.concatenate([np.asarray(smp.gyro_rms_dps, dtype=float),
                                            np.asarray(smp.accel_rms_g, dtype=float)])
                     assert np.all(np.isfinite(phys)) and np.all(phys >= 0.0), phys

@@ -49,7 +49,6 @@ from washenv.envs.spin_cycle.cycle_observation import Observation
 from washenv.envs.spin_cycle.cycle_reward import PAPER_UNITS, StepReward, termination_reasons
 from washenv.loads import LoadSpec
 from washenv.plant import Plant, PlantUnstable
-from washenv.sensors import ImuSample
 from washenv.spin_profiles import SpinProfile
 
 __all__ = [
@@ -242,11 +241,6 @@ class SpinCycleEnv(PlantEnv):
     def episode_steps(self) -> int:
         """Control steps of a whole-profile episode: ceil(profile duration / control period)."""
         return math.ceil(self.profile.duration / self.config.control_period - 1e-9)
-
-    @property
-    def _samples(self) -> list[ImuSample]:
-        """The IMU samples the observation is built from, oldest first (physical units)."""
-        return self._observation.samples
 
     # ------------------------------------------------------------------ the core's parts
     def _timing(self) -> tuple[float, float]:

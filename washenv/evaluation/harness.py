@@ -36,6 +36,7 @@ Faults, each tested by creating it for real (tests/integration/test_evaluation_f
 
 from __future__ import annotations
 
+import contextlib
 import json
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -107,22 +108,37 @@ def evaluate(config: EvalConfig, out: Path, *, overwrite: bool = False, resume: 
         order = {j.key: i for i, j in enumerate(jobs)}
         columns = episode_columns(plan.env_id)
         retries: dict[tuple[str, str, int], int] = {}
-        for job, (row, trace) in run_jobs(todo, config, retries=retries,
-                                          episode_fn=episode_fn or run_episode):
-            if trace is not None:
-                name = f"{trace_stem(job.policy, row.load, job.seed)}.npz"
-                atomic_write_npz(out / "traces" / name, trace)
-            rows.append(row.columns())
-            if len(rows) == 1:  # the file, with its header, comes with its first episode
-                atomic_write_text(csv_path, rows_to_csv(rows, columns))
-            else:
-                append_text(csv_path, rows_to_csv(rows[-1:], columns, header=False))
-            if progress is not None:
-                progress(len(rows), len(jobs))
-        if todo:  # the rows in the plan's order, once (they were appended as they came)
+        appended = False
+
+        def write_in_plan_order() -> None:
+            # Once, at the end: the rows were appended as they came.
             rows.sort(key=lambda r: order.get((r["policy"], r["load"], r["seed"]),
                                               len(order)))
             atomic_write_text(csv_path, rows_to_csv(rows, columns))
+
+        try:
+            for job, (row, trace) in run_jobs(todo, config, retries=retries,
+                                              episode_fn=episode_fn or run_episode):
+                if trace is not None:
+                    name = f"{trace_stem(job.policy, row.load, job.seed)}.npz"
+                    atomic_write_npz(out / "traces" / name, trace)
+                rows.append(row.columns())
+                if len(rows) == 1:  # the file, with its header, comes with its first row
+                    atomic_write_text(csv_path, rows_to_csv(rows, columns))
+                else:
+                    append_text(csv_path, rows_to_csv(rows[-1:], columns, header=False))
+                appended = True
+                if progress is not None:
+                    progress(len(rows), len(jobs))
+        except BaseException:
+            # A failed run keeps its episodes in the plan's order too; a write that fails
+            # now leaves the appended file and never hides the error that stopped the run.
+            if appended:
+                with contextlib.suppress(OSError):
+                    write_in_plan_order()
+            raise
+        if appended:
+            write_in_plan_order()
         write_summary(out, rows, protocol, retries=retry_record(retries, config))
     if after_episodes is not None:
         after_episodes()

@@ -498,11 +498,6 @@ class Plant:
         self.total_mass = self._built_total + change
         self._geometry[kernel.STATIC_WEIGHT] = self.total_mass * self.params.sim.gravity
 
-    @property
-    def masses(self) -> tuple[float, tuple[float, float, float], tuple[float, ...]]:
-        """The drum link's mass and inertia and the lump links' masses now."""
-        return self._masses
-
     # ------------------------------------------------------------------ analysis helpers
     def displace_tub(self, q: Sequence[float], velocity: Vec = (0.0, 0.0, 0.0)) -> None:
         """Move the tub by q = (dx, dy, dz, rx, ry, rz) (m, rotation vector in rad, world
