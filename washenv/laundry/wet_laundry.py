@@ -34,6 +34,7 @@ import numpy as np
 
 from washenv.laundry.water import ExtractionParams, extract
 from washenv.loads import LoadSpec, UnbalanceLump
+from washenv.loads.spec import PointLump
 from washenv.loads.wet import WetLoad
 from washenv.params import bounded, check_bounds
 
@@ -137,18 +138,19 @@ class Laundry:
         return sum(lp.wet for lp in self.lumps)
 
     # ------------------------------------------------------------------ the plant's view
-    def rotating(self) -> tuple[float, tuple[UnbalanceLump, ...]]:
+    def rotating(self) -> tuple[float, tuple[PointLump, ...]]:
         """(the wet laundry spread on the drum wall, kg; the wet lumps where they lie):
-        what the plant carries now (Plant.set_rotating_masses). The total is the wet
-        mass."""
-        lumps = tuple(UnbalanceLump(lp.wet, lp.radius, lp.axial, lp.angle_deg)
+        what the plant carries now (Plant.set_rotating_masses), every step. The total is
+        the wet mass."""
+        lumps = tuple(PointLump(lp.wet, lp.radius, lp.axial, lp.angle_deg)
                       for lp in self.lumps)
         return self.wet_mass - sum(lp.mass for lp in lumps), lumps
 
     def plant_load(self, foot_mu: float | None) -> LoadSpec:
-        """The laundry now as the LoadSpec a plant is built with."""
+        """The laundry now as the LoadSpec a plant is built with (validated)."""
         spread, lumps = self.rotating()
-        return LoadSpec(spread, lumps, foot_mu, self.load.name)
+        return LoadSpec(spread, tuple(UnbalanceLump(*lp) for lp in lumps), foot_mu,
+                        self.load.name)
 
     # ------------------------------------------------------------------ changes
     def extract(self, dt: float, g: float) -> float:

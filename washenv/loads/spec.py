@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, fields
-from typing import Any
+from typing import Any, NamedTuple
 
 from washenv.params import CabinetParams, bounded, check_bounds, check_keys, check_range
 
@@ -39,6 +39,17 @@ class UnbalanceLump:
     @property
     def angle_rad(self) -> float:
         return math.radians(self.angle_deg)
+
+
+class PointLump(NamedTuple):
+    """A lump as the plant carries it once a step (Plant.set_rotating_masses): mass
+    (kg), radius (m), axial place and angle (deg), as :class:`UnbalanceLump`'s fields.
+    Plain data, not checked again: the load it came from was, when it was made."""
+
+    mass: float
+    radius: float
+    axial: float
+    angle_deg: float
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,7 @@ import numpy as np
 import pybullet as pb
 
 from washenv.loads import LoadSpec, UnbalanceLump
+from washenv.loads.spec import PointLump
 from washenv.metrics import REFERENCE_IMU_PERIOD
 from washenv.params import MachineParams
 from washenv.plant import capi, kernel, stepper
@@ -470,7 +471,8 @@ class Plant:
         one control step of it)."""
         self.set_profile(SpinProfile.segment(self.t, rpm_start, self.t + duration, rpm_end))
 
-    def set_rotating_masses(self, laundry_kg: float, lumps: Sequence[UnbalanceLump]) -> None:
+    def set_rotating_masses(self, laundry_kg: float,
+                            lumps: Sequence[UnbalanceLump | PointLump]) -> None:
         """The rotating load now (``lump_model="forces"``): the laundry spread on the drum
         wall and the lumps where they lie (none while it tumbles). One call a step: the
         drum link's mass and inertia, and the lumps' first moments for their wrench; the

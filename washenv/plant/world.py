@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import pybullet as pb
 
 from washenv.loads import LoadSpec, UnbalanceLump
+from washenv.loads.spec import PointLump
 from washenv.params import MachineParams
 from washenv.plant.kinematics import Vec
 
@@ -70,7 +71,7 @@ def drum_mass_properties(params: MachineParams, load: LoadSpec,
 
 
 def rotating_mass_properties(params: MachineParams, laundry_mass: float,
-                             lumps: Sequence[UnbalanceLump],
+                             lumps: Sequence[UnbalanceLump | PointLump],
                              lump_model: str = "links") -> DrumMassProperties:
     """Drum shell plus evenly spread laundry; lumps as point masses (none while the
     laundry tumbles, with ``"forces"``).
@@ -98,8 +99,9 @@ def rotating_mass_properties(params: MachineParams, laundry_mass: float,
         if lump.radius > r:
             raise ValueError(f"lump.radius = {lump.radius} m: must be at most the drum radius "
                              f"drum.radius = {r} m")
-        positions.append((lump.axial * d.length / 2, lump.radius * math.cos(lump.angle_rad),
-                          lump.radius * math.sin(lump.angle_rad)))
+        angle = math.radians(lump.angle_deg)
+        positions.append((lump.axial * d.length / 2, lump.radius * math.cos(angle),
+                          lump.radius * math.sin(angle)))
     if lump_model == "links":
         return DrumMassProperties(d.mass + m, (axial, transverse, transverse),
                                   tuple(lp.mass for lp in lumps), tuple(positions))
