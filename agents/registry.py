@@ -20,6 +20,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from washenv import ENV_ID, SPIN_CONTROL_ID
 from washenv.baseline_files import TUNED, read_tuned, tuned_path
 from washenv.policy import Policy
 from washenv_agents.baselines import FixedLevel, RandomLevel, ResonanceSwitch, ScheduleLevel
@@ -73,12 +74,11 @@ FAMILIES = ("uncontrolled", "fixed", "random", "rule", "resonance", "schedule", 
 #: Each task's policies an evaluation runs by default (``shipped``: every shipped model
 #: trained on it) and its oracle's grid.
 TASKS = {
-    "washenv/SpinCycle-v0": (("uncontrolled", "rule", "rule:calibrated", "fixed:best",
-                              "schedule:tuned", "resonance", "shipped"),
-                             "washenv_agents.oracle_grids:spin_cycle_plans"),
-    "washenv/SpinControl-v1": (("full", "cap:best", "firmware", "firmware:vibration",
-                                "firmware:manual", "oracle", "shipped"),
-                               "washenv_agents.oracle_grids:oracle_plans"),
+    ENV_ID: (("uncontrolled", "rule", "rule:calibrated", "fixed:best", "schedule:tuned",
+              "resonance", "shipped"), "washenv_agents.oracle_grids:spin_cycle_plans"),
+    SPIN_CONTROL_ID: (("full", "cap:best", "firmware", "firmware:vibration",
+                       "firmware:manual", "oracle", "shipped"),
+                      "washenv_agents.oracle_grids:oracle_plans"),
 }
 
 

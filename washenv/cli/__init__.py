@@ -6,7 +6,7 @@ over the library; the training commands come from the ``washenv.commands`` entry
 - ``policies``: the default policy list and ``shipped``;
 - ``evaluate``: ``evaluate`` and ``report`` (the evaluation harness);
 - ``rollout``: one episode of one policy;
-- ``tools``: ``spin``, ``list``, ``bench``.
+- ``tools``: ``plant``, ``list``, ``bench``.
 """
 
 from washenv.cli.arguments import env_kwargs, parse_env_pairs

@@ -341,8 +341,8 @@ class SpinControlEnv(PlantEnv):
         truth = plant.truth
         if truth.max_tilt > math.radians(self.config.max_tilt_deg):
             return TIPPED
-        past = self._limits_score.past_limits(self._floor_rms_so_far(plant), 1e3 * truth.slip,
-                                              truth.strike_impulse,
+        # The running totals over the whole budget's steps: never more than at its end.
+        past = self._limits_score.past_limits(*truth.score_inputs(self._whole_steps),
                                               slip_mm_limit=self.max_slip_mm)
         return past[0] if past else None
 
@@ -370,19 +370,13 @@ class SpinControlEnv(PlantEnv):
                                        self.plant.levels[0], d.mode != RUN,
                                        d.redistributions, left / self.episode_steps)
 
-    def _floor_rms_so_far(self, plant: Plant) -> float:
-        """The floor force RMS so far over the whole budget's physics steps: the score's
-        floor input if the spin ended now, and never more than at its end."""
-        return plant.truth.floor_force_rms_over(self._whole_steps)
-
     def _score_so_far(self, rmc: float) -> float:
         """S_t: the score of the episode so far (0 without a score)."""
         if self.score is None:
             return 0.0
         assert self.plant is not None
-        truth = self.plant.truth
-        return sum(self.score.terms(rmc, self._floor_rms_so_far(self.plant), 1e3 * truth.slip,
-                                    truth.strike_impulse).values())
+        return sum(self.score.terms(rmc, *self.plant.truth.score_inputs(self._whole_steps))
+                   .values())
 
     def _summary(self, catastrophe: str | None) -> dict[str, Any]:
         assert self.plant is not None and self.laundry is not None and self.load is not None

@@ -66,7 +66,7 @@ class Outputs:
     summary: dict[str, Any]  # summary.json, as the figures and the report read it
     report: Path  # report.md
     per_seed: Path | None  # per_seed.md, when the directory has one (groups of models)
-    figures: list[Path]  # the figures written
+    figures: list[Path]  # the figures it holds
 
 
 def evaluate(config: EvalConfig, out: Path, *, overwrite: bool = False, resume: bool = False,
@@ -108,7 +108,7 @@ def evaluate(config: EvalConfig, out: Path, *, overwrite: bool = False, resume: 
         order = {j.key: i for i, j in enumerate(jobs)}
         columns = episode_columns(plan.env_id)
         retries: dict[tuple[str, str, int], int] = {}
-        appended = False
+        kept = len(rows)
 
         def write_in_plan_order() -> None:
             # Once, at the end: the rows were appended as they came.
@@ -122,22 +122,22 @@ def evaluate(config: EvalConfig, out: Path, *, overwrite: bool = False, resume: 
                 if trace is not None:
                     name = f"{trace_stem(job.policy, row.load, job.seed)}.npz"
                     atomic_write_npz(out / "traces" / name, trace)
-                rows.append(row.columns())
-                if len(rows) == 1:  # the file, with its header, comes with its first row
-                    atomic_write_text(csv_path, rows_to_csv(rows, columns))
+                new = row.columns()
+                if not rows:  # the file, with its header, comes with its first row
+                    atomic_write_text(csv_path, rows_to_csv([new], columns))
                 else:
-                    append_text(csv_path, rows_to_csv(rows[-1:], columns, header=False))
-                appended = True
+                    append_text(csv_path, rows_to_csv([new], columns, header=False))
+                rows.append(new)  # once written: len(rows) > kept means the file grew
                 if progress is not None:
                     progress(len(rows), len(jobs))
         except BaseException:
             # A failed run keeps its episodes in the plan's order too; a write that fails
             # now leaves the appended file and never hides the error that stopped the run.
-            if appended:
+            if len(rows) > kept:
                 with contextlib.suppress(OSError):
                     write_in_plan_order()
             raise
-        if appended:
+        if len(rows) > kept:
             write_in_plan_order()
         write_summary(out, rows, protocol, retries=retry_record(retries, config))
     if after_episodes is not None:
@@ -162,14 +162,13 @@ def rebuild(out: Path) -> Outputs:
     episodes.csv (and config.json). ValueError for a damaged episodes.csv or summary.json
     (a damaged summary.json is left for inspection) or a run without episodes."""
     rows = read_episodes(out / "episodes.csv")
-    check_summary_file(out / "summary.json")  # a damaged one is left for inspection
+    previous = check_summary_file(out / "summary.json")  # a damaged one is left as it is
     if not rows:
         raise ValueError(f"{out / 'episodes.csv'}: no such file or no episodes in it")
     config_path = out / "config.json"
     config = json.loads(config_path.read_text()) if config_path.is_file() else {}
     # The retries happened while the episodes ran; rebuilding from them keeps the record.
-    previous = out / "summary.json"
-    retries = json.loads(previous.read_text()).get("retries") if previous.is_file() else None
+    retries = previous.get("retries") if previous is not None else None
     write_summary(out, rows, config, retries=retries)
     write_figures(out)
     write_report(out)

@@ -107,6 +107,12 @@ class GroundTruth:
         return math.hypot(math.sqrt(float(a[k.SUM_FLOOR_V2]) / steps),
                           math.sqrt(float(a[k.SUM_FLOOR_H2]) / steps))
 
+    def score_inputs(self, steps: int) -> tuple[float, float, float]:
+        """What every task's score reads of the episode so far, in its order: the floor
+        force RMS over ``steps`` physics steps (:meth:`floor_force_rms_over`), the slip
+        (mm) and the strike impulse (N s)."""
+        return self.floor_force_rms_over(steps), 1e3 * self.slip, self.strike_impulse
+
     def floor_sums(self) -> tuple[float, float]:
         """The physics steps so far and the sum of the squared dynamic floor force over
         them (vertical plus horizontal)."""

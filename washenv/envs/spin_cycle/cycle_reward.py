@@ -53,9 +53,7 @@ class StepReward:
         episode's physics steps (0 without a score)."""
         if self._score is None:
             return 0.0
-        floor_rms = truth.floor_force_rms_over(self._whole_steps)
-        return sum(self._score.terms(floor_rms, 1e3 * truth.slip,
-                                     truth.strike_impulse).values())
+        return sum(self._score.terms(*truth.score_inputs(self._whole_steps)).values())
 
     def step(self, samples: StepSamples, truth: GroundTruth) -> tuple[float, dict[str, float]]:
         """This step's reward and its terms (all of them, weighted or not)."""

@@ -27,11 +27,12 @@ from pathlib import Path
 from typing import Any
 
 
-def check_summary_file(path: Path) -> None:
-    """ValueError naming ``path`` when it exists but is not a JSON object (truncated or
-    damaged): it is left as it is for inspection, and is rebuilt once removed."""
+def check_summary_file(path: Path) -> dict[str, Any] | None:
+    """The summary at ``path`` (None when there is none); ValueError naming ``path`` when
+    it exists but is not a JSON object (truncated or damaged): it is left as it is for
+    inspection, and is rebuilt once removed."""
     if not path.is_file():
-        return
+        return None
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except (ValueError, UnicodeDecodeError) as exc:
@@ -40,6 +41,7 @@ def check_summary_file(path: Path) -> None:
     if not isinstance(data, dict):
         raise ValueError(f"{path}: not a JSON object; left as it is: it is rebuilt from "
                          "episodes.csv once you remove it")
+    return data
 
 
 LOCK_NAME = ".lock"
