@@ -28,6 +28,9 @@ from dataclasses import asdict, dataclass
 from multiprocessing import get_context
 from typing import Any
 
+from washenv import ENV_ID as SPIN_CYCLE_ID
+from washenv import SPIN_CONTROL_ID
+
 IMPORT_SCRIPT = (
     "import sys, time; t = time.perf_counter(); import washenv; "
     "print(time.perf_counter() - t, 'torch' in sys.modules, 'pybullet' in sys.modules)"
@@ -49,7 +52,6 @@ class BenchConfig:
             raise ValueError(f"workers = {self.workers}: allowed 1 to 64")
 
 
-SPIN_CONTROL_ID = "washenv/SpinControl-v1"
 #: SpinControl's bench load: spin-validation's lightest (it never walks under `full`, so
 #: every episode runs its whole budget).
 SPIN_BENCH_LOAD = "spin-validation-02"
@@ -62,7 +64,7 @@ def rss_mb() -> float:
     return pages * os.sysconf("SC_PAGE_SIZE") / 2**20
 
 
-def _make_env(env_id: str = "washenv/SpinCycle-v0", **kwargs: Any):
+def _make_env(env_id: str = SPIN_CYCLE_ID, **kwargs: Any):
     import gymnasium as gym
 
     import washenv  # noqa: F401  (registers the env)
@@ -103,7 +105,7 @@ def _start_engine_clock(plant: Any) -> None:
 
 
 def run_env(sim_seconds: float, *, time_steps: bool = False, step_loop: str = "compiled",
-            state_stream: bool = True, env_id: str = "washenv/SpinCycle-v0",
+            state_stream: bool = True, env_id: str = SPIN_CYCLE_ID,
             **env_kwargs: Any) -> dict:
     """Run the env for ``sim_seconds`` simulated seconds (episodes back to back).
 
@@ -319,7 +321,7 @@ def run_benchmark(config: BenchConfig, log: Callable[[str], None] = print) -> di
     # (and its 1.5 s warm-up) against SpinCycle's 60 s ramp.
     log("a whole episode of each ...")
     figures["spin_episode_s"] = episode_seconds(SPIN_CONTROL_ID)
-    figures["cycle_episode_s"] = episode_seconds("washenv/SpinCycle-v0")
+    figures["cycle_episode_s"] = episode_seconds(SPIN_CYCLE_ID)
     figures["spin_episode_over_cycle"] = figures["spin_episode_s"] / figures["cycle_episode_s"]
     log(f"{config.resets} resets ...")
     figures.update(reset_figures(config.resets))

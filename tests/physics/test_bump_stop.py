@@ -11,6 +11,7 @@ import pytest
 from washenv.loads import LoadSpec, UnbalanceLump
 from washenv.params import MachineParams
 from washenv.plant import Plant, kernel
+from washenv.plant.analysis.displace import displace_tub
 from washenv.plant.analysis.energy import mechanical_energy
 from washenv.plant.suspension import BodyState
 from washenv.spin_profiles import SpinProfile
@@ -35,7 +36,7 @@ def _free_plant(extra: dict | None = None) -> Plant:
 
 def _launch(plant: Plant, speed: float, offset: float = CLEARANCE - 0.002) -> None:
     """Put the tub ``offset`` to the left of its design position, moving left."""
-    plant.displace_tub((0.0, offset, 0.0, 0.0, 0.0, 0.0), velocity=(0.0, speed, 0.0))
+    displace_tub(plant, (0.0, offset, 0.0, 0.0, 0.0, 0.0), velocity=(0.0, speed, 0.0))
 
 
 def _tub_velocity_y(plant: Plant) -> float:

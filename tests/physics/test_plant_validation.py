@@ -14,6 +14,7 @@ import pytest
 from washenv.loads import LoadSpec, UnbalanceLump
 from washenv.params import MachineParams
 from washenv.plant import Plant
+from washenv.plant.analysis.displace import displace_tub
 from washenv.plant.analysis.energy import mechanical_energy
 from washenv.plant.analysis.quasistatic import (
     FourFootMachine,
@@ -122,7 +123,7 @@ def test_free_vibration_frequencies_match_linear_model():
         plant.reset(np.random.default_rng(0))
         phi = modes.shapes[:, j]
         scale = 1e-3 / max(np.max(np.abs(phi[:3])), 0.3 * np.max(np.abs(phi[3:])))
-        plant.displace_tub(phi * scale)
+        displace_tub(plant, phi * scale)
         ts, eta = [], []
         for _ in range(2000):  # 2 s at 1 ms
             plant.advance(plant.dt)
@@ -143,7 +144,7 @@ def _energy_deviation(dt: float) -> tuple[float, float, float]:
                            "gasket.rotational_damping": 0.0, "sim.dt": dt})
     f_max = float(plant_modes(plant).frequencies_hz.max())
     e_rest = mechanical_energy(plant)
-    plant.displace_tub([0.004, -0.006, 0.005, 0.01, -0.008, 0.012])
+    displace_tub(plant, [0.004, -0.006, 0.005, 0.01, -0.008, 0.012])
     e0 = mechanical_energy(plant)
     swing = e0 - e_rest
     energies = []

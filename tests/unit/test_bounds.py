@@ -14,7 +14,7 @@ from washenv.envs.spin_control.control_config import DrumDrive
 from washenv.laundry import ExtractionParams, RedistributionParams
 from washenv.loads.spec import UnbalanceLump
 from washenv.loads.wet import WetLump
-from washenv.params.checks import Bound, field_bound
+from washenv.params.checks import Bound
 
 SECTIONS = {p.CabinetParams: "cabinet", p.TubParams: "tub", p.DrumParams: "drum",
             p.SpringParams: "spring", p.DamperParams: "damper", p.GasketParams: "gasket",
@@ -47,7 +47,6 @@ def test_default_lies_within_its_bound(cls: type, name: str, bound: Bound) -> No
     assert default is not None or bound.optional
     for v in values:
         assert (v > bound.lo if bound.lo_open else v >= bound.lo) and v <= bound.hi, v
-    assert field_bound(cls, name) is bound
 
 
 @pytest.mark.parametrize("cls,name,bound", _cases(),
@@ -70,8 +69,3 @@ def test_a_vector_of_the_wrong_length_is_refused() -> None:
     with pytest.raises(ValueError, match="must be a list of 3 numbers or null"):
         p.CabinetParams(inertia=(1.0,))
     assert p.CabinetParams(inertia=None).inertia is None
-
-
-def test_field_bound_names_a_field_without_one() -> None:
-    with pytest.raises(KeyError, match="DamperParams.mode has no declared bound"):
-        field_bound(p.DamperParams, "mode")

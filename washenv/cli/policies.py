@@ -6,6 +6,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+from washenv import ENV_ID as SPIN_CYCLE_ID
+
 
 def default_policies(env_id: str) -> tuple[str, ...]:
     """What ``washenv evaluate`` runs on ``env_id``'s loads without ``--policy``: the
@@ -24,10 +26,6 @@ def _shipped_models_dir() -> Path:
 
 
 MODELS_DIR = _shipped_models_dir()
-
-
-SPIN_CYCLE_ID = "washenv/SpinCycle-v0"
-SPIN_CONTROL_ID = "washenv/SpinControl-v1"
 
 
 def _trained_on(model_dir: Path) -> str:

@@ -46,14 +46,6 @@ def required(lo: float, hi: float, *, lo_open: bool = False, unit: str = "") -> 
     return bounded(dataclasses.MISSING, lo, hi, lo_open=lo_open, unit=unit)
 
 
-def field_bound(cls: Any, name: str) -> Bound:
-    """The declared bound of field ``name`` of dataclass ``cls``; KeyError if it has none."""
-    for f in dataclasses.fields(cls):
-        if f.name == name and "bound" in f.metadata:
-            return f.metadata["bound"]
-    raise KeyError(f"{cls.__name__}.{name} has no declared bound")
-
-
 def check_bounds(obj: Any, section: str) -> None:
     """Check every field of ``obj`` declared with :func:`bounded`, in declaration order,
     naming each as ``section.field`` (``field`` where section is empty)."""

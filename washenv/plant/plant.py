@@ -206,9 +206,7 @@ class Plant:
         self.step_count = 0
         self.motor.reset(initial_level)
         self.levels = self.motor.update(0.0)
-        cab, tub = self.body_states()
-        self._raw = (cab.pos, cab.quat, cab.vel, cab.omega, tub.pos, tub.quat, tub.vel,
-                     tub.omega)
+        cab, tub = self.reload_bodies()
         self.truth = GroundTruth(cab)
         self.truth.acc[kernel.IMU_PREV_VEL:kernel.IMU_PREV_VEL + 3] = \
             self._imu_point_velocity(cab)
@@ -404,6 +402,14 @@ class Plant:
         tv, tw = pb.getBaseVelocity(ids.tub, **kw)
         return BodyState(cp, cq, cv, cw), BodyState(tp, tq, tv, tw)
 
+    def reload_bodies(self) -> tuple[BodyState, BodyState]:
+        """Take the bodies' state from PyBullet again (after ``reset`` or an outside
+        change, e.g. plant.analysis.displace_tub), and return it as body_states does."""
+        cab, tub = self.body_states()
+        self._raw = (cab.pos, cab.quat, cab.vel, cab.omega, tub.pos, tub.quat, tub.vel,
+                     tub.omega)
+        return cab, tub
+
     # ------------------------------------------------------------------ internals
     def _apply(self, cab_pos: Vec, tub_pos: Vec, out: np.ndarray) -> None:
         """Apply the wrenches of a kernel output (world frame, at each body's COM)."""
@@ -499,24 +505,3 @@ class Plant:
         self.suspended_mass = self._built_suspended + change
         self.total_mass = self._built_total + change
         self._geometry[kernel.STATIC_WEIGHT] = self.total_mass * self.params.sim.gravity
-
-    # ------------------------------------------------------------------ analysis helpers
-    def displace_tub(self, q: Sequence[float], velocity: Vec = (0.0, 0.0, 0.0)) -> None:
-        """Move the tub by q = (dx, dy, dz, rx, ry, rz) (m, rotation vector in rad, world
-        frame, about its COM) and give it ``velocity`` (m/s, world frame; default: stop
-        it): the initial condition of a free vibration or of a strike."""
-        kw = {"physicsClientId": self.client}
-        _, tub = self.body_states()
-        r = q[3:]
-        angle = math.sqrt(sum(v * v for v in r))
-        axis = [v / angle for v in r] if angle > 0 else [1.0, 0.0, 0.0]
-        dq = pb.getQuaternionFromAxisAngle(axis, angle)
-        _, q0 = pb.getBasePositionAndOrientation(self.ids.tub, **kw)
-        _, q_new = pb.multiplyTransforms((0, 0, 0), dq, (0, 0, 0), q0)
-        pos = tuple(float(a + b) for a, b in zip(tub.pos, q[:3], strict=True))
-        pb.resetBasePositionAndOrientation(self.ids.tub, pos, q_new, **kw)
-        pb.resetBaseVelocity(self.ids.tub, velocity, (0, 0, 0), **kw)
-        cab, tub = self.body_states()
-        self._raw = (cab.pos, cab.quat, cab.vel, cab.omega, tub.pos, tub.quat, tub.vel,
-                     tub.omega)
-

@@ -15,14 +15,15 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from washenv import ENV_ID, SPIN_CONTROL_ID
 from washenv.evaluation.report.markdown import format_ci
 from washenv.evaluation.report.tables import gap_unresolved_reason
 from washenv.evaluation.run.schema import BASELINES
 
 #: task -> (its env id, its splits in the order shown: in-distribution, then extrapolation)
 TASKS: dict[str, tuple[str, tuple[str, ...]]] = {
-    "SpinCycle-v0": ("washenv/SpinCycle-v0", ("test-id", "test")),
-    "SpinControl-v1": ("washenv/SpinControl-v1", ("spin-test-id", "spin-test")),
+    ENV_ID.split("/")[1]: (ENV_ID, ("test-id", "test")),
+    SPIN_CONTROL_ID.split("/")[1]: (SPIN_CONTROL_ID, ("spin-test-id", "spin-test")),
 }
 ORACLE = "oracle"
 

@@ -30,11 +30,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from washenv import ENV_ID as SPIN_CYCLE_ID
+from washenv import SPIN_CONTROL_ID
 from washenv.baseline_files import tuned_choices
 
 BACKENDS = ("process", "ray")
-SPIN_CYCLE_ID = "washenv/SpinCycle-v0"
-SPIN_CONTROL_ID = "washenv/SpinControl-v1"
 ENV_IDS = (SPIN_CYCLE_ID, SPIN_CONTROL_ID)
 
 #: Env arguments that fix what a policy observes and when it acts: the policy's, never the
@@ -62,7 +62,7 @@ class Job:
     seed: int
     record_trace: bool = False
     env: Mapping[str, Any] = field(default_factory=dict)  # gym.make's keyword arguments
-    env_id: str = "washenv/SpinCycle-v0"
+    env_id: str = SPIN_CYCLE_ID
     trust_model: bool = False  # the policy may unpickle code (an SB3 .zip)
 
     @property

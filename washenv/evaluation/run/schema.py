@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TypedDict
 
-from washenv import metrics
+from washenv import SPIN_CONTROL_ID, metrics
 
 #: The simulator's ground truth over the whole episode (GroundTruth.summary()).
 GROUND_TRUTH_COLUMNS = (
@@ -35,7 +35,6 @@ SPIN_COLUMNS = ("rmc0", "rmc_end", "water_removed_kg", "top_rpm", "redistributio
                 "unbalance0_kgm", "unbalance_end_kgm", "couple0_kgm", "couple_end_kgm")
 SPIN_EPISODE_COLUMNS = (*EPISODE_COLUMNS[:-4], *SPIN_COLUMNS, *EPISODE_COLUMNS[-4:])
 SPIN_METRIC_COLUMNS = SPIN_EPISODE_COLUMNS[3:-4]
-SPIN_CONTROL_ID = "washenv/SpinControl-v1"
 
 
 class EpisodeDetail(TypedDict):
