@@ -39,7 +39,10 @@ def test_the_ripple_rms_of_one_lump_at_the_plateau_is_m_g_r_over_root_2():
     plant.attach_drive_sensor()
     plant.reset(np.random.default_rng(0))
     plant.advance(3.0)  # past the start's transient
-    plant.advance(6.0)
+    before = len(plant.drive_samples)
+    state = plant.advance(6.0)
+    # Fed like the IMU's: the advance's new samples, in order, in its state.
+    assert state.drive_samples == plant.drive_samples[before:] and len(state.drive_samples) >= 20
     ripple = np.array([s.ripple_rms_nm for s in plant.drive_samples[-20:]])
     windows = [s.window_s for s in plant.drive_samples[-20:]]
     plant.close()

@@ -20,7 +20,7 @@ from washenv.envs.core.stepping import WalkingIndex
 from washenv.loads import LoadSpec, UnbalanceLump
 from washenv.params import N_LEVELS, MachineParams
 from washenv.plant import Plant, PlantUnstable
-from washenv.sensors import ImuSample
+from washenv.sensors import DriveSample, ImuSample
 from washenv.spin_profiles import SpinProfile
 
 CONTROL_PERIOD = 0.1
@@ -36,6 +36,9 @@ class _Window:
 
     def push(self, sample: ImuSample) -> None:
         self.samples = (self.samples + [sample])[-2:]
+
+    def push_drive(self, sample: DriveSample) -> None:
+        raise AssertionError("the toy task's plant has no drive sensor")
 
 
 class FloorTask(PlantEnv):

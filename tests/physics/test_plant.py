@@ -12,8 +12,7 @@ import pytest
 from washenv.loads import LoadSpec, UnbalanceLump
 from washenv.params import ActuatorParams, MachineParams
 from washenv.plant import Plant, PlantUnstable
-from washenv.plant.actuator import StepMotor
-from washenv.plant.dampers import DamperBank
+from washenv.plant.damper_drive import DamperBank, StepMotor
 from washenv.spin_profiles import SpinProfile
 
 TRAJECTORY_SCRIPT = """

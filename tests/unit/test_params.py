@@ -12,7 +12,7 @@ from washenv.spin_profiles import SpinProfile
 def test_table1_levels_are_the_printed_table():
     assert TABLE1_LEFT_N == (120, 105, 95, 86, 76, 65, 55, 39, 28, 21, 18, 16)
     assert TABLE1_RIGHT_N == (112, 105, 90, 81, 72, 61, 51, 39, 28, 19, 13, 11)
-    from washenv.plant.dampers import DamperBank
+    from washenv.plant.damper_drive import DamperBank
 
     p = MachineParams.from_preset()
     bank = DamperBank(p.damper, p.sim)

@@ -213,7 +213,6 @@ class SpinControlEnv(PlantEnv):
         self._rng = np.random.default_rng(0)
         self._j_g = VibrationJG()
         self._step_rpm = (0.0, 0.0)  # the drum speed at this step's start and end
-        self._n_drive = 0  # the drive samples before this step's
         self._last_obs = np.zeros(self.observation_space.shape, np.float32)
         self._init_core()
 
@@ -262,13 +261,11 @@ class SpinControlEnv(PlantEnv):
         level, command = self._validate(action)
         plant.command(level)
         self._step_rpm = self._command_drum(plant, self.laundry, command)
-        self._n_drive = len(plant.drive_samples)
 
     def _conclude(self, plant: Plant, samples: StepSamples) -> StepResult:
         """The water the step extracted; a catastrophe ends the spin, charged; else the
         core's telescoping score."""
         assert self.laundry is not None
-        self._observation.push_drive(plant.drive_samples[self._n_drive:])
         # The step's mean g-level: the mean of omega^2 over its linear ramp from rpm0 to rpm1.
         rpm0, rpm1 = self._step_rpm
         rpm_rms = math.sqrt((rpm0 * rpm0 + rpm0 * rpm1 + rpm1 * rpm1) / 3.0)
@@ -312,7 +309,6 @@ class SpinControlEnv(PlantEnv):
         simulation that blows up here raises PlantUnstable from ``reset`` (there is no
         real reading to observe): the harness records the episode as unstable."""
         self._observation.reset()
-        plant.drive_samples = []
         for _ in range(self.warmup_steps):
             try:
                 st = simulate(plant, self._physics_steps, self._observation, walking)
@@ -320,7 +316,6 @@ class SpinControlEnv(PlantEnv):
                 self._episode.running = False
                 raise PlantUnstable(f"during the warm-up before the episode: {exc}") from None
             self._reference = (self._reference + st.reference)[-2:]
-        self._observation.push_drive(plant.drive_samples)
         plant.restart_truth()
 
     def _command_drum(self, plant: Plant, laundry: Laundry, command: int) -> tuple[float, float]:

@@ -44,7 +44,7 @@ def advance_interpreted(plant: Any, n: int, new_samples: list[ImuSample],
     get_contacts, motor_control, step = (pb.getContactPoints, pb.setJointMotorControl2,
                                          pb.stepSimulation)
     velocity_control = pb.VELOCITY_CONTROL
-    motor_update, force_limits = plant.motor.update, plant.dampers.applied
+    motor_update, force_limits = plant.dampers.motor.update, plant.dampers.applied
     rad_s_at = plant.profile.rad_s_at
     lumps, drum, wrench = plant._lumps, plant._drum, plant._wrench
     lump_wrench = kernel.lump_wrench

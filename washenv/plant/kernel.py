@@ -206,7 +206,7 @@ def suspension_kernel(c, cp, cq, cv, cw, tp, tq, tv, tw, f_left, f_right, bump,
                     + (tv[2] + tw[0] * rb1 - tw[1] * rb0 - cv[2] - cw[0] * ra1 + cw[1] * ra0)
                     * n2)
             fmax = f_left if j == 0 else f_right
-            # Not a mode switch (plant/dampers.py hands zero limits to released dampers and a
+            # Not a mode switch (plant/damper_drive.py hands zero limits to released dampers and a
             # locked suspension): it keeps a zero limit's friction an exact +0.0, where
             # -0.0 * tanh(rate) is -0.0 for a positive rate (NaN for a non-finite one), which
             # would change the outputs' bits.

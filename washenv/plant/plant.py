@@ -23,8 +23,7 @@ from washenv.loads.spec import PointLump
 from washenv.metrics import REFERENCE_IMU_PERIOD
 from washenv.params import MachineParams
 from washenv.plant import capi, kernel, stepper
-from washenv.plant.actuator import StepMotor
-from washenv.plant.dampers import RELEASED, DamperBank
+from washenv.plant.damper_drive import RELEASED, DamperDrive
 from washenv.plant.interpreted import advance_interpreted
 from washenv.plant.kinematics import Vec, cross, rot
 from washenv.plant.suspension import BodyState, Suspension, SuspensionOutput, output_from_array
@@ -66,6 +65,8 @@ class PlantState:
     imu_samples: list[ImuSample] = field(default_factory=list)
     #: The reference chain's new samples (the same objects when both periods agree).
     reference_samples: list[ImuSample] = field(default_factory=list)
+    #: The drive sensor's new samples (none without one: SpinCycle).
+    drive_samples: list[DriveSample] = field(default_factory=list)
 
 
 def resolve_step_loop(step_loop: str | None) -> str:
@@ -99,8 +100,7 @@ class Plant:
             self.total_mass = self.suspended_mass + params.cabinet.mass
             self.suspension = Suspension(params, self.ids.cab_com, self.ids.tub_com,
                                          self.suspended_mass * params.sim.gravity)
-            self.motor = StepMotor(params.actuator)
-            self.dampers = DamperBank(params.damper, params.sim)
+            self.dampers = DamperDrive(params.actuator, params.damper, params.sim)
             # One sensor, two hosts: the policy's reads every imu.sample_period, the
             # reference chain every REFERENCE_IMU_PERIOD, which every reported metric
             # (J_v, J_omega, G) is computed from whatever a policy observes. The noise is
@@ -204,8 +204,7 @@ class Plant:
         pb.resetJointState(ids.tub, ids.drum_joint, self.drum_angle0, omega0, **kw)
         self.t = 0.0
         self.step_count = 0
-        self.motor.reset(initial_level)
-        self.levels = self.motor.update(0.0)
+        self.levels = self.dampers.reset(initial_level)
         cab, tub = self.reload_bodies()
         self.truth = GroundTruth(cab)
         self.truth.acc[kernel.IMU_PREV_VEL:kernel.IMU_PREV_VEL + 3] = \
@@ -260,23 +259,25 @@ class Plant:
 
     # ------------------------------------------------------------------ stepping
     def command(self, left: int, right: int | None = None) -> None:
-        self.motor.command(self.t, left, right)
+        self.dampers.command(self.t, left, right)
 
     def advance(self, duration: float) -> PlantState:
         """Run ``duration`` seconds of physics (rounded to whole steps)."""
         n = max(1, int(round(duration / self.dt)))
         if self.client is None:  # the compiled loop would use a freed C handle
             raise RuntimeError("advance() on a closed plant")
-        if self.step_loop == "compiled":
-            return self._advance_compiled(n)
+        drive0 = len(self.drive_samples)
         samples: list[ImuSample] = []
         reference: list[ImuSample] = []
-        speed2 = advance_interpreted(self, n, samples, reference)
-        if speed2 is not None:
-            raise PlantUnstable.too_fast(speed2, self.params.sim.max_body_speed, self.t)
+        if self.step_loop == "compiled":
+            self._advance_compiled(n, samples, reference)
+        else:
+            speed2 = advance_interpreted(self, n, samples, reference)
+            if speed2 is not None:
+                raise PlantUnstable.too_fast(speed2, self.params.sim.max_body_speed, self.t)
         self.imu_samples.extend(samples)
         self.reference_samples.extend(reference)
-        return self.snapshot(samples, reference)
+        return self.snapshot(samples, reference, self.drive_samples[drive0:])
 
     def _init_compiled(self) -> None:
         # CompiledLoop.open keeps any client but a DIRECT one (the GUI) on processed reads.
@@ -301,32 +302,15 @@ class Plant:
                           "interpreted one", RuntimeWarning, stacklevel=3)
             self.step_loop = "python"
 
-    def _force_schedule(self, n: int) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int]]]:
-        """The damper force limits of the next n steps, and their levels: the motor is
-        advanced to each step's start time exactly as the interpreted loop does."""
-        motor, t, dt = self.motor, self.t, self.dt
-        if motor.idle_through(t + n * dt):
-            levels = motor.update(t)
-            f_left, f_right = self.dampers.applied(levels)
-            return np.full(n, f_left), np.full(n, f_right), [levels]
-        fl, fr, all_levels = np.empty(n), np.empty(n), []
-        for k in range(n):
-            levels = motor.update(t)
-            fl[k], fr[k] = self.dampers.applied(levels)
-            all_levels.append(levels)
-            t += dt
-        return fl, fr, all_levels
-
-    def _advance_compiled(self, n: int) -> PlantState:
+    def _advance_compiled(self, n: int, new_samples: list[ImuSample],
+                          new_reference: list[ImuSample]) -> None:
         sim = self.params.sim
-        f_left, f_right, levels = self._force_schedule(n)
+        f_left, f_right, levels = self.dampers.schedule(self.t, n, self.dt)
         assert self.loop is not None
         state = self.loop.state
         raw = state.raw
         raw[:] = [v for part in self._raw for v in part]
         gyro, accel = self._gyro_buf, self._accel_buf
-        new_samples: list[ImuSample] = []
-        new_reference: list[ImuSample] = []
         t, row, done = self.t, self._buf_i, 0
         while done < n:
             k, code, t, row, speed2 = stepper.run_steps(state, n - done, t, row,
@@ -350,9 +334,6 @@ class Plant:
                      (v[10], v[11], v[12]), (v[13], v[14], v[15]), (v[16], v[17], v[18], v[19]),
                      (v[20], v[21], v[22]), (v[23], v[24], v[25]))
         self._buf_i = row
-        self.imu_samples.extend(new_samples)
-        self.reference_samples.extend(new_reference)
-        return self.snapshot(new_samples, new_reference)
 
     def _read_imu(self, gyro: np.ndarray, accel: np.ndarray, samples: list[ImuSample],
                   reference: list[ImuSample]) -> None:
@@ -373,10 +354,11 @@ class Plant:
         """The suspension forces and element states the last physics step was taken with."""
         return output_from_array(self._out)
 
-    def snapshot(self, samples: list[ImuSample],
-                 reference: list[ImuSample] | None = None) -> PlantState:
+    def snapshot(self, samples: list[ImuSample], reference: list[ImuSample] | None = None,
+                 drive: list[DriveSample] | None = None) -> PlantState:
         return PlantState(self.t, self.levels, self.drum_rpm(), self.last_output, self.truth,
-                          samples, samples if reference is None else reference)
+                          samples, samples if reference is None else reference,
+                          [] if drive is None else drive)
 
     @property
     def steps_to_next_imu_sample(self) -> int:

@@ -27,13 +27,16 @@ from washenv import metrics
 from washenv.loads import LoadSpec
 from washenv.plant import Plant
 from washenv.plant.suspension import SuspensionOutput
-from washenv.sensors import ImuSample
+from washenv.sensors import DriveSample, ImuSample
 
 
 class SampleWindow(Protocol):
-    """Where the policy's IMU samples go (an env's observation)."""
+    """Where the sensors' new samples go (an env's observation): the IMU's of the policy's
+    period, and the drive sensor's where the plant has one."""
 
     def push(self, sample: ImuSample) -> None: ...
+
+    def push_drive(self, sample: DriveSample) -> None: ...
 
 
 class StepSamples(NamedTuple):
@@ -49,9 +52,9 @@ class StepSamples(NamedTuple):
 
 def simulate(plant: Plant, physics_steps: int, observation: SampleWindow,
              walking: WalkingIndex) -> StepSamples:
-    """Run ``physics_steps`` steps, stopping at each IMU sample to hand the policy's to the
-    observation's window and to record the reference chain's; PlantUnstable propagates
-    (the window keeps what came before)."""
+    """Run ``physics_steps`` steps, stopping at each IMU sample to hand the sensors' new
+    samples to the observation's window and to record the reference chain's; PlantUnstable
+    propagates (the window keeps what came before)."""
     omegas_p: list[float] = []
     omegas_m: list[float] = []
     thetas: list[np.ndarray] = []
@@ -64,6 +67,8 @@ def simulate(plant: Plant, physics_steps: int, observation: SampleWindow,
         done_steps += chunk
         for smp in st.imu_samples:
             observation.push(smp)
+        for drv in st.drive_samples:
+            observation.push_drive(drv)
         for smp in st.reference_samples:
             reference.append(smp)
             thetas.append(np.asarray(smp.theta_deg))

@@ -60,8 +60,9 @@ class SpinObservation:
         """Called by the simulation for each new IMU sample of the policy's period."""
         self.samples = (self.samples + [sample])[-self.history:]
 
-    def push_drive(self, samples: list[DriveSample]) -> None:
-        self.drive = (self.drive + samples)[-self.history:]
+    def push_drive(self, sample: DriveSample) -> None:
+        """Called by the simulation for each new drive sample (the policy's period too)."""
+        self.drive = (self.drive + [sample])[-self.history:]
 
     @property
     def full(self) -> bool:

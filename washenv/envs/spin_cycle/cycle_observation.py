@@ -10,7 +10,7 @@ from washenv.envs.core.signals import OBS_CLIP, finish, sample_names, sample_val
 from washenv.envs.spin_cycle.cycle_config import SpinCycleConfig
 from washenv.params import N_LEVELS
 from washenv.plant import Plant
-from washenv.sensors import ImuSample
+from washenv.sensors import DriveSample, ImuSample
 
 
 def observation_names(config: SpinCycleConfig) -> list[str]:
@@ -40,6 +40,9 @@ class Observation:
 
     def push(self, sample: ImuSample) -> None:
         self.samples = (self.samples + [sample])[-self._kept:]
+
+    def push_drive(self, sample: DriveSample) -> None:
+        raise RuntimeError("SpinCycle observes no drive sensor; its plant has none attached")
 
     def build(self, plant: Plant) -> np.ndarray:
         vals = sample_values(self.samples[-self._history:], self._raw_imu, self._window_rms)

@@ -1,9 +1,16 @@
-"""The step motor that moves the dampers' bracelets.
+"""The semi-active dampers and the step motor that sets them: the plant's one actuator.
 
 One motor drives both dampers (the paper's single drive module): a commanded level is
 reached one level per pulse at ``step_rate_hz``, starting ``latency_s`` after the command
 (the measurement-to-actuation delay). In per-side mode each side has its own target and
 moves independently at the same rate.
+
+The damper bank is the one place that knows which modes take the dampers' friction away:
+released dampers (``damper.mode = "released"``) have none at any level, and a locked
+suspension (``sim.suspension_locked``: the tub welded to the cabinet) exerts none. The
+plant takes the force limits of its physics steps from :meth:`DamperDrive.schedule`; the
+paper's walking index (eq. 19) reads :meth:`DamperDrive.commanded`, the forces the levels
+ask for, which a locked suspension still commands.
 """
 
 from __future__ import annotations
@@ -12,7 +19,7 @@ from collections import deque
 
 import numpy as np
 
-from washenv.params import N_LEVELS, ActuatorParams
+from washenv.params import N_LEVELS, ActuatorParams, DamperParams, SimParams
 
 
 def validate_level(value: object, name: str = "level") -> int:
@@ -86,3 +93,76 @@ class StepMotor:
                 if self.params.per_side or side == 0:  # one motor pulse moves both sides
                     self.pulses += 1
         return self.level[0], self.level[1]
+
+
+#: No friction on either side (N; left, right): released dampers, as while settling.
+RELEASED: tuple[float, float] = (0.0, 0.0)
+
+
+class DamperBank:
+    """Level -> per-side friction force limit (N), looked up in tables built once."""
+
+    __slots__ = ("_applied_left", "_applied_right", "_commanded_left", "_commanded_right")
+
+    def __init__(self, damper: DamperParams, sim: SimParams) -> None:
+        left = tuple(float(f) for f in damper.left_forces)
+        right = tuple(float(f) for f in damper.right_forces)
+        if damper.mode == "released":
+            left = (RELEASED[0],) * len(left)
+            right = (RELEASED[1],) * len(right)
+        self._commanded_left, self._commanded_right = left, right
+        if sim.suspension_locked:
+            left = (RELEASED[0],) * len(left)
+            right = (RELEASED[1],) * len(right)
+        self._applied_left, self._applied_right = left, right
+
+    def applied(self, levels: tuple[int, int]) -> tuple[float, float]:
+        """The force limits (left, right) the dampers act with at ``levels``."""
+        return self._applied_left[levels[0]], self._applied_right[levels[1]]
+
+    def commanded(self, levels: tuple[int, int]) -> tuple[float, float]:
+        """The force limits (left, right) ``levels`` command: Table 1 (or the preset's
+        tables) unless the dampers are released."""
+        return self._commanded_left[levels[0]], self._commanded_right[levels[1]]
+
+
+class DamperDrive:
+    """The step motor and the damper bank it moves: commands in, each physics step's
+    friction force limits out."""
+
+    __slots__ = ("motor", "bank")
+
+    def __init__(self, actuator: ActuatorParams, damper: DamperParams, sim: SimParams) -> None:
+        self.motor = StepMotor(actuator)
+        self.bank = DamperBank(damper, sim)
+
+    def reset(self, level: int = 0) -> tuple[int, int]:
+        """Both sides at ``level``, nothing pending; the levels at time 0."""
+        self.motor.reset(level)
+        return self.motor.update(0.0)
+
+    def command(self, t: float, left: int, right: int | None = None) -> None:
+        self.motor.command(t, left, right)
+
+    def applied(self, levels: tuple[int, int]) -> tuple[float, float]:
+        return self.bank.applied(levels)
+
+    def commanded(self, levels: tuple[int, int]) -> tuple[float, float]:
+        return self.bank.commanded(levels)
+
+    def schedule(self, t: float, n: int,
+                 dt: float) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int]]]:
+        """The force limits of the n physics steps from ``t``, and their levels: the motor
+        is advanced to each step's start time exactly as the interpreted loop does."""
+        motor, bank = self.motor, self.bank
+        if motor.idle_through(t + n * dt):
+            levels = motor.update(t)
+            f_left, f_right = bank.applied(levels)
+            return np.full(n, f_left), np.full(n, f_right), [levels]
+        fl, fr, all_levels = np.empty(n), np.empty(n), []
+        for k in range(n):
+            levels = motor.update(t)
+            fl[k], fr[k] = bank.applied(levels)
+            all_levels.append(levels)
+            t += dt
+        return fl, fr, all_levels
