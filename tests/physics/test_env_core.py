@@ -14,9 +14,8 @@ import numpy as np
 import pytest
 from gymnasium import spaces
 
-from washenv.envs.core.base import PlantEnv, StepResult
+from washenv.envs.core.base import PlantEnv, StepResult, WalkingIndex
 from washenv.envs.core.signals import SUMMARY_KEY
-from washenv.envs.core.stepping import WalkingIndex
 from washenv.loads import LoadSpec, UnbalanceLump
 from washenv.params import N_LEVELS, MachineParams
 from washenv.plant import Plant, PlantUnstable

@@ -13,7 +13,7 @@ import pybullet as pb
 import pytest
 
 import washenv  # noqa: F401  (registers the ids)
-from washenv.envs.core.stepping import TIPPED
+from washenv.envs.core.base import TIPPED
 from washenv.envs.spin_control_v1 import SpinControlEnv
 from washenv.loads.wet import WetLoad, WetLump
 from washenv.score import SpinScore

@@ -14,10 +14,16 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from washenv.envs.core.base import PlantEnv, StepResult
+from washenv.envs.core.base import (
+    TIPPED,
+    PlantEnv,
+    StepResult,
+    StepSamples,
+    WalkingIndex,
+    simulate,
+)
 from washenv.envs.core.env_arguments import UNSET, given_arguments
 from washenv.envs.core.signals import SUMMARY_KEY, VibrationJG, step_info
-from washenv.envs.core.stepping import TIPPED, StepSamples, WalkingIndex, simulate
 from washenv.envs.spin_control.control_config import (
     CONFIG_FIELDS,
     RUN_ARGUMENTS,

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from washenv.envs.core.base import PlantEnv
+from washenv.envs.core.base import TIPPED, PlantEnv, StepSamples, WalkingIndex
 from washenv.envs.core.env_arguments import UNSET, given_arguments
 from washenv.envs.core.render import CAMERA, FRAME_SIZE, wants_gui
 from washenv.envs.core.signals import (
@@ -30,7 +30,6 @@ from washenv.envs.core.signals import (
     unstable_info,
     vibration_j_g,
 )
-from washenv.envs.core.stepping import TIPPED, StepSamples, WalkingIndex
 from washenv.envs.core.time_limit import (
     EpisodeLengthCheck,
 )

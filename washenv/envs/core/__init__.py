@@ -1,14 +1,13 @@
 """The env core both tasks are built on, one idea a module.
 
-- :mod:`~washenv.envs.core.base`: ``PlantEnv``, what every env does with its plant
-  (render, close) and its TimeLimit.
+- :mod:`~washenv.envs.core.base`: ``PlantEnv``, which owns reset and the skeleton of step
+  (one control step of physics, the walking indices, the episode's record and summary),
+  render, close and the TimeLimit check.
 - :mod:`~washenv.envs.core.time_limit`: the episode length against Gymnasium's
   TimeLimit, checked at reset.
 - :mod:`~washenv.envs.core.env_arguments`: an unknown keyword argument refused with the
   closest allowed name; the next episode's load drawn from a fixed load, a set or the
   reset's options.
-- :mod:`~washenv.envs.core.stepping`: one control step of physics, the walking indices,
-  the episode's record and summary.
 - :mod:`~washenv.envs.core.signals`: the IMU part of the observation (names, scales,
   clipping) and the per-step ``info``.
 - :mod:`~washenv.envs.core.render`: rgb_array frames, the motion view and the GUI.

@@ -10,8 +10,8 @@ from collections.abc import Mapping
 import numpy as np
 
 from washenv import metrics
+from washenv.envs.core.base import TIPPED, StepSamples
 from washenv.envs.core.signals import SIGNAL_SCALES
-from washenv.envs.core.stepping import TIPPED, StepSamples
 from washenv.envs.spin_cycle.cycle_config import SpinCycleConfig
 from washenv.plant.truth import GroundTruth
 from washenv.rewards import failure_cost, j_v_term, walk_term
