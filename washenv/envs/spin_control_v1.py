@@ -22,11 +22,11 @@ from washenv.envs.core.base import (
     WalkingIndex,
     simulate,
 )
-from washenv.envs.core.env_arguments import UNSET, given_arguments
+from washenv.envs.core.env_arguments import RUN_ARGUMENTS, UNSET, given_arguments
 from washenv.envs.core.signals import SUMMARY_KEY, VibrationJG, step_info
 from washenv.envs.spin_control.control_config import (
     CONFIG_FIELDS,
-    RUN_ARGUMENTS,
+    RENDER_MODES,
     DrumDrive,
     SpinControlConfig,
     drum_commands,
@@ -39,7 +39,6 @@ from washenv.loads import LoadSet, load_set
 from washenv.loads.wet import WetLoad
 from washenv.params import N_LEVELS, MachineParams
 from washenv.plant import Plant, PlantUnstable
-from washenv.plant.plant import resolve_step_loop
 from washenv.score import SPIN_SCORE, SpinScore
 from washenv.spin_profiles import SpinProfile
 
@@ -167,7 +166,7 @@ class SpinControlEnv(PlantEnv):
     * v0: initial release (SpinControl-v0, score spin-v1).
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+    metadata = {"render_modes": list(RENDER_MODES), "render_fps": 10}
 
     def __init__(self, *, preset: str = UNSET, load: WetLoad | Mapping[str, Any] | str = UNSET,
                  budget_s: float = UNSET, control_period: float = UNSET, history: int = UNSET,
@@ -183,12 +182,9 @@ class SpinControlEnv(PlantEnv):
         named = locals()
         kwargs = {**given_arguments({k: named[k] for k in (*CONFIG_FIELDS, *RUN_ARGUMENTS)}),
                   **unknown}
-        self.config, run = resolve_config(kwargs)
+        self.config, run = resolve_config(kwargs, self.metadata["render_modes"])
         cfg = self.config
-        self.render_mode = run["render_mode"]
-        if self.render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode = {self.render_mode!r}: must be 'rgb_array' or None")
-        self.step_loop = resolve_step_loop(run["step_loop"])
+        self.render_mode, self.step_loop = run.render_mode, run.step_loop
         overrides = {**dict(cfg.overrides), "imu.sample_period": cfg.control_period,
                      "drum.max_rpm": max(1600.0, cfg.drive.max_rpm)}
         self.params = MachineParams.from_preset(cfg.preset, overrides)

@@ -79,6 +79,10 @@ def resolve_step_loop(step_loop: str | None) -> str:
 
 
 class Plant:
+    #: The bodies' state after the last step: cabinet then tub, each position, quaternion,
+    #: velocity and angular velocity (the compiled loop's start of the next step).
+    _raw: tuple[tuple[float, ...], ...]
+
     def __init__(self, params: MachineParams, load: LoadSpec,
                  profile: SpinProfile, *, gui: bool = False,
                  step_loop: str | None = None, lump_model: str = "links") -> None:

@@ -1,11 +1,13 @@
-"""What both tasks do with their keyword arguments and reset options: refuse an unknown
-argument with the closest allowed name, and draw the next episode's load."""
+"""What both tasks do with their keyword arguments and reset options: split them into the
+config's and the run's (refusing an unknown name with the closest allowed one, and a render
+mode the env does not draw), check the fields both configs have, and draw the next
+episode's load."""
 
 from __future__ import annotations
 
 import difflib
 from collections.abc import Mapping, Sequence
-from typing import Any, TypeVar
+from typing import Any, NamedTuple, TypeVar
 
 import numpy as np
 
@@ -46,6 +48,45 @@ def unknown_argument(unknown: Sequence[str], allowed: Sequence[str]) -> UnknownA
     hint = f" ({'; '.join(hints)})" if hints else ""
     return UnknownArgument(f"unknown env argument(s) {list(unknown)}{hint}; allowed: "
                            f"{', '.join(allowed)}")
+
+
+#: The arguments of a run rather than of the task: how to step and how to draw it.
+RUN_ARGUMENTS = ("step_loop", "render_mode")
+
+
+class RunArguments(NamedTuple):
+    """How an env steps (``step_loop``, resolved) and draws (``render_mode``)."""
+
+    step_loop: str
+    render_mode: str | None
+
+
+def split_arguments(kwargs: Mapping[str, Any], config_fields: Sequence[str],
+                    render_modes: Sequence[str], *,
+                    listed: Sequence[str] | None = None) -> tuple[dict[str, Any], RunArguments]:
+    """An env's keyword arguments as its config's (those given of ``config_fields``) and
+    the run's. An unknown name is refused with the closest of ``listed`` (default: the
+    config's fields and the run arguments); a render mode must be one of
+    ``render_modes`` or None."""
+    allowed = (*config_fields, *RUN_ARGUMENTS)
+    unknown = sorted(set(kwargs) - set(allowed))
+    if unknown:
+        raise unknown_argument(unknown, allowed if listed is None else listed)
+    render_mode = kwargs.get("render_mode")
+    if render_mode not in (None, *render_modes):
+        raise ValueError(f"render_mode = {render_mode!r}: must be one of "
+                         f"{list(render_modes)} or None")
+    # Imported here: the config modules stay free of PyBullet and numba until an env runs.
+    from washenv.plant.plant import resolve_step_loop
+
+    run = RunArguments(resolve_step_loop(kwargs.get("step_loop")), render_mode)
+    return {k: v for k, v in kwargs.items() if k in config_fields}, run
+
+
+def check_history(history: Any) -> None:
+    """The observation's history: how many control periods it stacks."""
+    if isinstance(history, bool) or not isinstance(history, int) or not 1 <= history <= 64:
+        raise ValueError(f"history = {history!r}: must be an integer in [1, 64]")
 
 
 Spec = TypeVar("Spec", LoadSpec, WetLoad)

@@ -10,10 +10,11 @@ Light on purpose (no PyBullet): the command line reads the defaults from here.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, fields
 from typing import Any
 
+from washenv.envs.core.env_arguments import RunArguments, check_history, split_arguments
 from washenv.laundry import ExtractionParams, RedistributionParams
 from washenv.params import bounded, check_bounds, check_range, check_section
 from washenv.score import SPIN_SCORE
@@ -98,7 +99,8 @@ class SpinControlConfig:
 
 
 CONFIG_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(SpinControlConfig))
-RUN_ARGUMENTS = ("step_loop", "render_mode")
+#: What SpinControl draws: rgb_array frames (no GUI).
+RENDER_MODES = ("rgb_array",)
 _NESTED = {"drive": DrumDrive, "water": ExtractionParams,
            "redistribution": RedistributionParams}
 
@@ -119,16 +121,11 @@ def _nested(name: str, value: Any) -> Any:
     return dataclasses.replace(cls(), **out)
 
 
-def resolve_config(kwargs: Mapping[str, Any]) -> tuple[SpinControlConfig, dict[str, Any]]:
+def resolve_config(kwargs: Mapping[str, Any], render_modes: Sequence[str] = RENDER_MODES,
+                   ) -> tuple[SpinControlConfig, RunArguments]:
     """The config of ``kwargs`` (defaults: SpinControlConfig's) and the run arguments;
     ValueError naming the first bad one."""
-    from washenv.envs.core.env_arguments import unknown_argument
-
-    allowed = (*CONFIG_FIELDS, *RUN_ARGUMENTS)
-    unknown = sorted(set(kwargs) - set(allowed))
-    if unknown:
-        raise unknown_argument(unknown, allowed)
-    given = {k: v for k, v in kwargs.items() if k in CONFIG_FIELDS}
+    given, run = split_arguments(kwargs, CONFIG_FIELDS, render_modes)
     for name in _NESTED:
         if name in given:
             given[name] = _nested(name, given[name])
@@ -141,12 +138,9 @@ def resolve_config(kwargs: Mapping[str, Any]) -> tuple[SpinControlConfig, dict[s
 
         limit = SpinScore.load(config.score or SPIN_SCORE).limits.slip_mm
         check_range("max_slip_mm", config.max_slip_mm, 0.0, limit, lo_open=True, unit="mm")
-    h = config.history
-    if isinstance(h, bool) or not isinstance(h, int) or not 1 <= h <= 64:
-        raise ValueError(f"history = {h!r}: must be an integer in [1, 64]")
+    check_history(config.history)
     steps = config.budget_s / config.control_period
     if abs(steps - round(steps)) > 1e-6:
         raise ValueError(f"budget_s = {config.budget_s}: must be a whole number of "
                          f"control periods (control_period = {config.control_period} s)")
-    run = {k: kwargs.get(k) for k in RUN_ARGUMENTS}
     return config, run

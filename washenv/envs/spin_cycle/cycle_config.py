@@ -1,26 +1,21 @@
-"""What SpinCycle is made with: its config and defaults files, the keyword arguments
-checked and resolved, where its loads come from, and its action space.
-
-Light on purpose (no PyBullet, no numba): the command line reads the defaults here.
-
-What SpinCycle is made with: ``SpinCycleConfig``, the one source of the env's
-defaults, and the files of defaults in ``configs/env/``.
+"""What SpinCycle is made with: ``SpinCycleConfig``, the one source of the env's defaults,
+the files of defaults in ``configs/env/``, the keyword arguments checked and resolved into
+an :class:`EnvSetup`, where its loads come from, and its action space.
 
 Light on purpose (no PyBullet, no numba): the command line reads the defaults from here.
 
-SpinCycle's keyword arguments, checked and resolved into an :class:`EnvSetup`.
+The allowed names and their defaults come from ``SpinCycleConfig``'s fields plus the run
+arguments (``step_loop``, ``render_mode``: ``washenv.envs.core.env_arguments``, which
+splits them off for both tasks). Every error starts with the argument's name
+(``history = 2.5: ...``), so that a bad value from an env config file is reported with the
+file's path.
 
-The allowed names and their defaults come from ``SpinCycleConfig``'s fields
-plus ``step_loop`` and ``render_mode``, which are not part of what the env simulates.
-Every error starts with the argument's name (``history = 2.5: ...``), so that a bad
-value from an env config file is reported with the file's path.
-
-Where SpinCycle's loads come from: one fixed load, or a load set drawn at each reset
+Loads come from one fixed load, or a load set drawn at each reset
 (``washenv.envs.core.env_arguments.draw_load``; ``reset(options={"load": spec})`` fixes the
 next load instead).
 
-SpinCycle's action: one damper level for both sides, or one per side (Table 1's
-levels, 0 = stiffest), and its checking.
+The action: one damper level for both sides, or one per side (Table 1's levels,
+0 = stiffest), and its checking.
 """
 
 from __future__ import annotations
@@ -33,7 +28,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from washenv.envs.core.env_arguments import unknown_argument
+from washenv.envs.core.env_arguments import RUN_ARGUMENTS, check_history, split_arguments
 from washenv.loads import LoadSet, LoadSpec, load_set
 from washenv.params import CONFIG_DIR, N_LEVELS, MachineParams, config_file, read_yaml_mapping
 from washenv.rewards import resolve_weights
@@ -96,8 +91,6 @@ def load_env_config(name_or_path: str) -> dict[str, Any]:
     return read_yaml_mapping(env_config_path(name_or_path), "env arguments")
 
 
-#: Arguments besides the config's fields: how to run the plant and how to show it.
-RUN_ARGUMENTS = ("step_loop", "render_mode")
 #: Every keyword SpinCycleEnv takes, ``config`` (a file of defaults) first.
 ARGUMENTS = ("config", *CONFIG_FIELDS, *RUN_ARGUMENTS)
 # (name, upper bound): numbers in (0, bound].
@@ -138,14 +131,8 @@ def from_arguments(config: str | None, kwargs: Mapping[str, Any],
 def resolve(kwargs: Mapping[str, Any], render_modes: Sequence[str]) -> EnvSetup:
     """Check every argument (defaults: SpinCycleConfig's) and resolve them, in a fixed
     order, so that the first bad one is the one reported."""
-    unknown = sorted(set(kwargs) - set(ARGUMENTS[1:]))
-    if unknown:
-        raise unknown_argument(unknown, ARGUMENTS)
-    a = {**default_arguments(), **dict.fromkeys(RUN_ARGUMENTS), **kwargs}
-    render_mode = a["render_mode"]
-    if render_mode not in (None, *render_modes):
-        raise ValueError(f"render_mode = {render_mode!r}: must be one of "
-                         f"{render_modes} or None")
+    given, run = split_arguments(kwargs, CONFIG_FIELDS, render_modes, listed=ARGUMENTS)
+    a = {**default_arguments(), **given}
     control_period, imu_period, history = a["control_period"], a["imu_period"], a["history"]
     all_overrides = dict(a["overrides"] or {})
     all_overrides["imu.sample_period"] = imu_period
@@ -158,8 +145,7 @@ def resolve(kwargs: Mapping[str, Any], render_modes: Sequence[str]) -> EnvSetup:
         raise ValueError(f"control_period = {control_period!r}: must be a whole number of "
                          f"physics steps (sim.dt = {dt}) and at least imu_period = "
                          f"{imu_period}")
-    if isinstance(history, bool) or not isinstance(history, int) or not 1 <= history <= 64:
-        raise ValueError(f"history = {history!r}: must be an integer in [1, 64]")
+    check_history(history)
     for name, hi in _BOUNDED:
         v = a[name]
         if isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v <= hi:
@@ -173,10 +159,6 @@ def resolve(kwargs: Mapping[str, Any], render_modes: Sequence[str]) -> EnvSetup:
         if not isinstance(a[name], bool):
             raise ValueError(f"{name} = {a[name]!r}: must be true or false")
     score = None if a["score"] is None else HeadlineScore.load(a["score"])
-    # Imported here: the rest of this module stays free of PyBullet and numba.
-    from washenv.plant.plant import resolve_step_loop
-
-    step_loop = resolve_step_loop(a["step_loop"])
     profile = SpinProfile.from_spec(a["profile"])
     load = a["load"]
     load_source = resolve_load_source(load)
@@ -192,7 +174,7 @@ def resolve(kwargs: Mapping[str, Any], render_modes: Sequence[str]) -> EnvSetup:
         score=None if score is None else score.name)
     if "headline" in config.reward and score is None:
         raise ValueError("reward 'headline' needs a score; score = None was given")
-    return EnvSetup(config, params, score, load_source, step_loop, render_mode)
+    return EnvSetup(config, params, score, load_source, run.step_loop, run.render_mode)
 
 
 LoadSource = LoadSpec | LoadSet
