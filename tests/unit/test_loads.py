@@ -207,3 +207,36 @@ def test_an_evaluation_runs_each_fixed_load_once_or_ten_draws_by_default():
     assert [ld.name for ld in TEST.evaluation_loads(None, 3)] == [ld.name for ld in TEST.loads]
     assert len(TRAIN.evaluation_loads(None, 3)) == 10
     assert TRAIN.evaluation_loads(4, 3) == TRAIN.loads_for(4, 3)
+
+
+# ---- one family: dry and wet loads --------------------------------------------------------
+
+@pytest.mark.parametrize("field,value,message", [
+    ("foot_mu", 0.0, r"^load\.foot_mu"),
+    ("name", "", r"^load\.name = '': must be a non-empty string$"),
+    ("lumps", (), r"^load\.lumps: must be a list of 1 to \d lumps$"),
+])
+def test_a_dry_and_a_wet_load_refuse_a_shared_field_in_the_same_words(field, value, message):
+    from washenv.loads.wet import WetLoad
+
+    for load_type in (LoadSpec, WetLoad):
+        with pytest.raises(ValueError, match=message):
+            load_type(**{field: value})
+
+
+def test_the_static_unbalance_of_a_wet_load_is_its_wet_lumps_first_moment():
+    import math
+
+    from washenv.loads.spec import UnbalanceLump
+    from washenv.loads.wet import WetLoad, WetLump
+
+    # Two lumps 90 degrees apart: |m1 r1 + i m2 r2| with each lump's wet mass.
+    lumps = (WetLump(dry_mass=0.4, radius=0.2, angle_deg=0.0),
+             WetLump(dry_mass=0.3, radius=0.1, angle_deg=90.0))
+    wet = WetLoad(dry_mass=4.0, rmc0=1.5, lumps=lumps)
+    expected = math.hypot(0.4 * 2.5 * 0.2, 0.3 * 2.5 * 0.1)
+    assert wet.unbalance_moment() == pytest.approx(expected, rel=1e-12)
+    dry = LoadSpec(lumps=(UnbalanceLump(mass=1.0, radius=0.2, angle_deg=0.0),
+                          UnbalanceLump(mass=0.75, radius=0.1, angle_deg=90.0)))
+    assert dry.unbalance_moment() == pytest.approx(math.hypot(0.2, 0.075), rel=1e-12)
+    assert set(wet.to_dict()) == {"dry_mass", "rmc0", "lumps", "foot_mu", "name"}

@@ -1,4 +1,6 @@
-"""Laundry loads: typed, bounded load specs (laundry mass and lumped unbalance masses).
+"""Laundry loads: typed, bounded load specs (laundry mass and lumped unbalance masses), and
+what the two tasks' loads share (:class:`LoadFamily`: the lumps, the floor, the name, the
+static unbalance and the dict form; SpinControl's wet load is ``washenv.loads.wet``).
 
 A lump's ``axial`` position runs from -1 (back of the drum) to +1 (front, the door);
 its ``angle_deg`` is its angular position in the drum's y-z plane at t = 0, measured
@@ -8,7 +10,7 @@ from +y towards +z.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import asdict, dataclass, fields
 from typing import Any, NamedTuple
 
@@ -52,8 +54,46 @@ class PointLump(NamedTuple):
     angle_deg: float
 
 
+def static_unbalance(lumps: Iterable[tuple[float, Any]]) -> float:
+    """|sum m r e^{i angle}| (kg m) of (mass, lump) pairs, each lump with ``radius`` and
+    ``angle_deg``: the first moment that turns the drum's centre of mass off its axis."""
+    pairs = list(lumps)
+    re = sum(m * lp.radius * math.cos(math.radians(lp.angle_deg)) for m, lp in pairs)
+    im = sum(m * lp.radius * math.sin(math.radians(lp.angle_deg)) for m, lp in pairs)
+    return math.hypot(re, im)
+
+
+class LoadFamily:
+    """What every load shares, dry (:class:`LoadSpec`) or wet (``WetLoad``): its lumps,
+    each placed by ``radius``, ``axial`` and ``angle_deg``; the floor it stands on
+    (``foot_mu``, None: the machine's); its name; and its dict form. A mixin of the two
+    frozen dataclasses (each keeps its own fields, in its own order)."""
+
+    lumps: tuple[Any, ...]
+    foot_mu: float | None
+    name: str
+
+    def _check_shared(self, lump_type: type, max_lumps: int) -> None:
+        """The shared fields' checks (ValueError naming the field); the lumps become a
+        tuple."""
+        if not isinstance(self.lumps, tuple | list) or not 1 <= len(self.lumps) <= max_lumps:
+            raise ValueError(f"load.lumps: must be a list of 1 to {max_lumps} lumps")
+        if not all(isinstance(lp, lump_type) for lp in self.lumps):
+            raise ValueError(f"load.lumps: every entry must be of type {lump_type.__name__}")
+        object.__setattr__(self, "lumps", tuple(self.lumps))
+        if self.foot_mu is not None:
+            check_range("load.foot_mu", self.foot_mu, 0.0, 3.0, lo_open=True)
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError(f"load.name = {self.name!r}: must be a non-empty string")
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)  # type: ignore[call-overload]
+        d["lumps"] = [asdict(lp) for lp in self.lumps]
+        return d
+
+
 @dataclass(frozen=True)
-class LoadSpec:
+class LoadSpec(LoadFamily):
     """One load: evenly spread laundry plus one or more lumped unbalance masses.
 
     ``foot_mu`` optionally overrides the machine's foot friction for this load (the floor
@@ -67,16 +107,7 @@ class LoadSpec:
 
     def __post_init__(self) -> None:
         check_range("load.laundry_mass", self.laundry_mass, 0.0, PLANT_MAX_LAUNDRY_KG, unit="kg")
-        if not isinstance(self.lumps, tuple | list) or \
-                not 1 <= len(self.lumps) <= PLANT_MAX_LUMPS:
-            raise ValueError(f"load.lumps: must be a list of 1 to {PLANT_MAX_LUMPS} lumps")
-        if not all(isinstance(lp, UnbalanceLump) for lp in self.lumps):
-            raise ValueError("load.lumps: every entry must be an UnbalanceLump")
-        object.__setattr__(self, "lumps", tuple(self.lumps))
-        if self.foot_mu is not None:
-            check_range("load.foot_mu", self.foot_mu, 0.0, 3.0, lo_open=True)
-        if not isinstance(self.name, str) or not self.name:
-            raise ValueError(f"load.name = {self.name!r}: must be a non-empty string")
+        self._check_shared(UnbalanceLump, PLANT_MAX_LUMPS)
 
     @property
     def unbalance_mass(self) -> float:
@@ -84,14 +115,7 @@ class LoadSpec:
 
     def unbalance_moment(self) -> float:
         """|sum m r e^{i angle}|: the static unbalance (kg m) of the lumps."""
-        re = sum(lp.mass * lp.radius * math.cos(lp.angle_rad) for lp in self.lumps)
-        im = sum(lp.mass * lp.radius * math.sin(lp.angle_rad) for lp in self.lumps)
-        return math.hypot(re, im)
-
-    def to_dict(self) -> dict[str, Any]:
-        d = asdict(self)
-        d["lumps"] = [asdict(lp) for lp in self.lumps]
-        return d
+        return static_unbalance((lp.mass, lp) for lp in self.lumps)
 
     def check_spin_cycle(self) -> LoadSpec:
         """Itself, if it is a SpinCycle load (1-4 lumps, at most 10 kg of laundry);

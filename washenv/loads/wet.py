@@ -30,13 +30,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from washenv.loads.distribution import ChoiceFeature, UniformFeature, draw_name, parse_features
-from washenv.loads.spec import DEFAULT_FOOT_MU, parse_lumps
+from washenv.loads.spec import DEFAULT_FOOT_MU, LoadFamily, parse_lumps, static_unbalance
 from washenv.params import bounded, check_bounds, check_keys, check_range
 from washenv.rng import as_rng
 
@@ -61,7 +61,7 @@ class WetLump:
 
 
 @dataclass(frozen=True)
-class WetLoad:
+class WetLoad(LoadFamily):
     dry_mass: float = 4.0
     rmc0: float = 1.0
     lumps: tuple[WetLump, ...] = (WetLump(),)
@@ -71,28 +71,16 @@ class WetLoad:
     def __post_init__(self) -> None:
         check_range("load.dry_mass", self.dry_mass, 0.0, CAPACITY_KG, lo_open=True, unit="kg")
         check_range("load.rmc0", self.rmc0, 0.3, 3.0, unit="kg/kg")
-        if not isinstance(self.lumps, tuple | list) or not 1 <= len(self.lumps) <= MAX_WET_LUMPS:
-            raise ValueError(f"load.lumps: must be a list of 1 to {MAX_WET_LUMPS} lumps")
-        if not all(isinstance(lp, WetLump) for lp in self.lumps):
-            raise ValueError("load.lumps: every entry must be a WetLump")
-        object.__setattr__(self, "lumps", tuple(self.lumps))
+        self._check_shared(WetLump, MAX_WET_LUMPS)
         in_lumps = sum(lp.dry_mass for lp in self.lumps)
         if in_lumps >= self.dry_mass:
             raise ValueError(f"load.lumps: {in_lumps:g} kg of dry lumps must be less than "
                              f"load.dry_mass = {self.dry_mass:g} kg (the rest is spread)")
-        if self.foot_mu is not None:
-            check_range("load.foot_mu", self.foot_mu, 0.0, 3.0, lo_open=True)
-        if not isinstance(self.name, str) or not self.name:
-            raise ValueError(f"load.name = {self.name!r}: must be a non-empty string")
 
     def unbalance_moment(self) -> float:
         """|sum m r e^{i angle}| of the wet lumps at the start (kg m)."""
         wet = 1.0 + self.rmc0
-        re = sum(lp.dry_mass * wet * lp.radius * math.cos(math.radians(lp.angle_deg))
-                 for lp in self.lumps)
-        im = sum(lp.dry_mass * wet * lp.radius * math.sin(math.radians(lp.angle_deg))
-                 for lp in self.lumps)
-        return math.hypot(re, im)
+        return static_unbalance((lp.dry_mass * wet, lp) for lp in self.lumps)
 
     def couple_moment(self) -> float:
         """|sum m r a e^{i angle}| of the wet lumps at the start (kg m at the drum's ends;
@@ -106,11 +94,6 @@ class WetLoad:
     def couple_dominated(self) -> bool:
         """Whether the couple exceeds the static unbalance (what the torque ripple reads)."""
         return self.couple_moment() > self.unbalance_moment()
-
-    def to_dict(self) -> dict[str, Any]:
-        d = asdict(self)
-        d["lumps"] = [asdict(lp) for lp in self.lumps]
-        return d
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> WetLoad:
