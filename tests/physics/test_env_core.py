@@ -122,3 +122,21 @@ def test_a_task_of_parts_gets_the_loop_the_end_and_a_return_of_minus_its_score()
         assert stiff != rewards
     finally:
         env.close()
+
+
+def test_the_core_checks_an_integer_action_part_by_part():
+    from washenv.envs.core.base import ActionPart, integer_action
+
+    parts = (ActionPart("damper level", 12), ActionPart("drum command", 3, "hold, up, down"))
+    assert integer_action(np.array([11, 2]), parts) == (11, 2)
+    with pytest.raises(ValueError, match=r"the drum command must be in \[0, 2\] \(hold, up, "):
+        integer_action(np.array([0, 3]), parts)
+    with pytest.raises(ValueError, match=r"must be 2 integers \(damper level in \[0, 11\], "
+                                         r"drum command in \[0, 2\]: hold, up, down; got dtype "
+                                         r"float64"):
+        integer_action(np.array([0.0, 1.0]), parts)
+    one = (ActionPart("damper level", 12),)
+    assert integer_action(np.int64(4), one, scalar=True) == (4,)
+    for bad in (True, np.array([1, 2]), 12, -1):
+        with pytest.raises(ValueError, match=r"^action = "):
+            integer_action(bad, one, scalar=True)

@@ -16,10 +16,12 @@ from gymnasium import spaces
 
 from washenv.envs.core.base import (
     TIPPED,
+    ActionPart,
     PlantEnv,
     StepResult,
     StepSamples,
     WalkingIndex,
+    integer_action,
     simulate,
 )
 from washenv.envs.core.env_arguments import RUN_ARGUMENTS, UNSET, given_arguments
@@ -203,6 +205,9 @@ class SpinControlEnv(PlantEnv):
         self.warmup_steps = cfg.history - 1 + math.ceil(revolution_s / cfg.control_period)
         self._drum = DrumCommand(cfg.drive, cfg.control_period)
         self.drum_commands = self._drum.names
+        self._action_parts = (ActionPart("damper level", N_LEVELS),
+                              ActionPart("drum command", len(self.drum_commands),
+                                         ", ".join(self.drum_commands)))
         self.action_space = spaces.MultiDiscrete([N_LEVELS, len(self.drum_commands)])
         self._observation = SpinObservation(cfg.history)
         self.observation_names = self._observation.names
@@ -260,7 +265,7 @@ class SpinControlEnv(PlantEnv):
 
     def _act(self, plant: Plant, action: Any) -> None:
         assert self.laundry is not None
-        level, command = self._validate(action)
+        level, command = integer_action(action, self._action_parts)
         plant.command(level)
         self._step_rpm = self._command_drum(plant, self.laundry, command)
 
@@ -342,22 +347,6 @@ class SpinControlEnv(PlantEnv):
         past = self._limits_score.past_limits(*truth.score_inputs(self._whole_steps),
                                               slip_mm_limit=self.max_slip_mm)
         return past[0] if past else None
-
-    def _validate(self, action: Any) -> tuple[int, int]:
-        arr = np.asarray(action)
-        n = len(self.drum_commands)
-        if arr.shape != (2,) or not np.issubdtype(arr.dtype, np.integer):
-            raise ValueError(f"action = {action!r}: must be 2 integers (damper level in "
-                             f"[0, {N_LEVELS - 1}], drum command in [0, {n - 1}]: "
-                             f"{', '.join(self.drum_commands)})")
-        level, command = int(arr[0]), int(arr[1])
-        if not 0 <= level < N_LEVELS:
-            raise ValueError(f"action = {action!r}: the damper level must be in "
-                             f"[0, {N_LEVELS - 1}]")
-        if not 0 <= command < n:
-            raise ValueError(f"action = {action!r}: the drum command must be in "
-                             f"[0, {n - 1}] ({', '.join(self.drum_commands)})")
-        return level, command
 
     def _build_observation(self) -> np.ndarray:
         assert self.plant is not None

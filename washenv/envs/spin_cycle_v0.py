@@ -14,7 +14,14 @@ from typing import Any
 
 import numpy as np
 
-from washenv.envs.core.base import TIPPED, PlantEnv, StepSamples, WalkingIndex
+from washenv.envs.core.base import (
+    TIPPED,
+    ActionPart,
+    PlantEnv,
+    StepSamples,
+    WalkingIndex,
+    integer_action,
+)
 from washenv.envs.core.env_arguments import UNSET, given_arguments
 from washenv.envs.core.render import CAMERA, FRAME_SIZE, wants_gui
 from washenv.envs.core.signals import (
@@ -42,11 +49,11 @@ from washenv.envs.spin_cycle.cycle_config import (
     env_config_path,
     from_arguments,
     load_env_config,
-    validate_action,
 )
 from washenv.envs.spin_cycle.cycle_observation import Observation
 from washenv.envs.spin_cycle.cycle_reward import PAPER_UNITS, StepReward, termination_reasons
 from washenv.loads import LoadSpec
+from washenv.params import N_LEVELS
 from washenv.plant import Plant, PlantUnstable
 from washenv.spin_profiles import SpinProfile
 
@@ -225,6 +232,9 @@ class SpinCycleEnv(PlantEnv):
         self._load_source = setup.load_source
         self._physics_steps = int(round(self.config.control_period / self.params.sim.dt))
         self.action_space = action_space(self.config.per_side)
+        self._action_parts = ((ActionPart("left level", N_LEVELS),
+                               ActionPart("right level", N_LEVELS)) if self.config.per_side
+                              else (ActionPart("damper level", N_LEVELS),))
         self._observation = Observation(self.config)
         self.observation_names = self._observation.names
         self.observation_space = self._observation.space
@@ -272,8 +282,9 @@ class SpinCycleEnv(PlantEnv):
                           self._reset_suspension)
 
     def _act(self, plant: Plant, action: Any) -> None:
-        left, right = validate_action(action, self.config.per_side)
-        plant.command(left, right if self.config.per_side else None)
+        per_side = self.config.per_side
+        levels = integer_action(action, self._action_parts, scalar=not per_side)
+        plant.command(levels[0], levels[1] if per_side else None)
 
     def _conclude(self, plant: Plant, samples: StepSamples
                   ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:

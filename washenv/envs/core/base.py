@@ -36,7 +36,7 @@ signals and walking indices, and its summary. Each task adds its own reward and 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any, NamedTuple, Protocol
 
 import gymnasium as gym
@@ -199,6 +199,38 @@ class Episode:
             summary["headline"] = score.score(summary)
         summary["charged_steps"] = charged_steps
         return summary
+
+
+class ActionPart(NamedTuple):
+    """One integer of an action: what it sets, how many choices it has, and their names
+    (for the error), e.g. ("damper level", 12) or ("drum command", 16, "hold, ...")."""
+
+    name: str
+    size: int
+    choices: str = ""
+
+
+def integer_action(action: Any, parts: Sequence[ActionPart], *,
+                   scalar: bool = False) -> tuple[int, ...]:
+    """The integers of ``action``, one per part, each in its range; ValueError naming
+    what is allowed otherwise. ``scalar``: one part, given as one integer (a Discrete
+    space's action)."""
+    arr = np.asarray(action)
+    shapes = ((), (1,)) if scalar else ((len(parts),),)
+    if isinstance(action, bool) or arr.shape not in shapes or \
+            not np.issubdtype(arr.dtype, np.integer):
+        count = "one integer" if scalar else f"{len(parts)} integers"
+        allowed = ", ".join(f"{p.name} in [0, {p.size - 1}]" + (f": {p.choices}" if p.choices
+                                                               else "") for p in parts)
+        raise ValueError(f"action = {action!r}: must be {count} ({allowed}; got dtype "
+                         f"{arr.dtype}, shape {arr.shape})")
+    values = tuple(int(v) for v in arr.reshape(-1))
+    for value, part in zip(values, parts, strict=True):
+        if not 0 <= value < part.size:
+            raise ValueError(f"action = {action!r}: the {part.name} must be in "
+                             f"[0, {part.size - 1}]"
+                             + (f" ({part.choices})" if part.choices else ""))
+    return values
 
 
 StepResult = tuple[np.ndarray, float, bool, bool, dict[str, Any]]
