@@ -6,7 +6,8 @@ the physics of one control step.
 
 - ``_begin(load)``: (re)build and reset the plant for the drawn load, and the task's own
   parts (``reset`` then starts the episode, the score, the floor meter, the observation);
-- ``_act(plant, action)``: check the action and command the plant;
+- ``_act(plant, action)``: check the action (:func:`integer_action`, part by part) and
+  command the plant;
 - ``_observe()``, ``_score_now()``, ``_step_info(reward_terms)``, ``_episode_summary()``:
   what the agent is handed, the task's score of the episode so far (0 without a score),
   the info and the end-of-episode summary;
