@@ -18,6 +18,7 @@ from collections import defaultdict
 from pathlib import Path
 
 import gymnasium as gym
+import numpy as np
 
 import washenv
 
@@ -29,7 +30,9 @@ def step_files(env_id: str, seed: int = 0) -> dict[str, list[str]]:
     env = gym.make(env_id)
     try:
         env.reset(seed=seed)
-        action = env.action_space.sample()
+        # A fixed action (the stiffest level; SpinControl's "hold"), so the count is of one
+        # step the same every run, not of whatever a random action's branch enters.
+        action = np.zeros(env.action_space.shape, dtype=np.int64)
         env.step(action)
         profiler = cProfile.Profile()
         profiler.enable()
@@ -40,7 +43,7 @@ def step_files(env_id: str, seed: int = 0) -> dict[str, list[str]]:
     touched: dict[str, set[str]] = defaultdict(set)
     for filename, _line, function in pstats.Stats(profiler).stats:  # type: ignore[attr-defined]
         path = Path(filename).resolve()
-        if path.is_relative_to(root):
+        if path.is_file() and path.is_relative_to(root):  # not cProfile's "~" or "<string>"
             touched[str(path.relative_to(root))].add(function)
     return {name: sorted(functions) for name, functions in sorted(touched.items())}
 

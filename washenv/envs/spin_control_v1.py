@@ -41,6 +41,7 @@ from washenv.loads import LoadSet, load_set
 from washenv.loads.wet import WetLoad
 from washenv.params import N_LEVELS, MachineParams
 from washenv.plant import Plant, PlantUnstable
+from washenv.plant.plant import resolve_step_loop
 from washenv.score import SPIN_SCORE, SpinScore
 from washenv.spin_profiles import SpinProfile
 
@@ -186,7 +187,8 @@ class SpinControlEnv(PlantEnv):
                   **unknown}
         self.config, run = resolve_config(kwargs, self.metadata["render_modes"])
         cfg = self.config
-        self.render_mode, self.step_loop = run.render_mode, run.step_loop
+        self.render_mode = run.render_mode
+        self.step_loop = resolve_step_loop(run.step_loop)
         overrides = {**dict(cfg.overrides), "imu.sample_period": cfg.control_period,
                      "drum.max_rpm": max(1600.0, cfg.drive.max_rpm)}
         self.params = MachineParams.from_preset(cfg.preset, overrides)

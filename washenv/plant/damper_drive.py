@@ -8,9 +8,11 @@ moves independently at the same rate.
 The damper bank is the one place that knows which modes take the dampers' friction away:
 released dampers (``damper.mode = "released"``) have none at any level, and a locked
 suspension (``sim.suspension_locked``: the tub welded to the cabinet) exerts none. The
-plant takes the force limits of its physics steps from :meth:`DamperDrive.schedule`; the
-paper's walking index (eq. 19) reads :meth:`DamperDrive.commanded`, the forces the levels
-ask for, which a locked suspension still commands.
+plant takes the force limits of its physics steps from :meth:`DamperDrive.schedule` (the
+compiled loop: every step of one ``advance`` at once) or :meth:`DamperDrive.at` (the
+interpreted loop: step by step, the same numbers); the paper's walking index (eq. 19)
+reads :meth:`DamperDrive.commanded`, the forces the levels ask for, which a locked
+suspension still commands.
 """
 
 from __future__ import annotations
@@ -149,6 +151,11 @@ class DamperDrive:
 
     def commanded(self, levels: tuple[int, int]) -> tuple[float, float]:
         return self.bank.commanded(levels)
+
+    def at(self, t: float) -> tuple[tuple[int, int], tuple[float, float]]:
+        """One physics step's levels, the motor advanced to ``t``, and their force limits."""
+        levels = self.motor.update(t)
+        return levels, self.bank.applied(levels)
 
     def schedule(self, t: float, n: int,
                  dt: float) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int]]]:

@@ -44,15 +44,15 @@ def advance_interpreted(plant: Any, n: int, new_samples: list[ImuSample],
     get_contacts, motor_control, step = (pb.getContactPoints, pb.setJointMotorControl2,
                                          pb.stepSimulation)
     velocity_control = pb.VELOCITY_CONTROL
-    motor_update, force_limits = plant.dampers.motor.update, plant.dampers.applied
+    drive_at = plant.dampers.at
     rad_s_at = plant.profile.rad_s_at
     lumps, drum, wrench = plant._lumps, plant._drum, plant._wrench
     lump_wrench = kernel.lump_wrench
     cp, cq, cv, cw, tp, tq, tv, tw = plant._raw
     t = plant.t
     for _ in range(n):
-        plant.levels = levels = motor_update(t)
-        f_left, f_right = force_limits(levels)
+        levels, (f_left, f_right) = drive_at(t)
+        plant.levels = levels
         suspension_kernel(constants, cp, cq, cv, cw, tp, tq, tv, tw, f_left, f_right, bump,
                           out)
         if lumps is not None:  # stepper.run_steps' order, operation for operation

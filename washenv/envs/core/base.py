@@ -244,7 +244,7 @@ class PlantEnv(gym.Env, EpisodeLengthAware):
     A task's ``__init__`` sets ``_load_source`` and ``_load_type`` (where loads come
     from, and their class), ``_physics_steps`` (per control step), ``_episode_steps``
     (or overrides ``episode_steps``),
-    ``_observation`` (where the IMU samples go) and ``_last_obs``, and calls
+    ``_observation`` (where the sensors' samples go) and ``_last_obs``, and calls
     :meth:`_init_core`.
     """
 

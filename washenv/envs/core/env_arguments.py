@@ -55,9 +55,10 @@ RUN_ARGUMENTS = ("step_loop", "render_mode")
 
 
 class RunArguments(NamedTuple):
-    """How an env steps (``step_loop``, resolved) and draws (``render_mode``)."""
+    """How an env steps (``step_loop`` as given: ``plant.resolve_step_loop`` resolves it
+    where the plant is imported anyway) and draws (``render_mode``, checked)."""
 
-    step_loop: str
+    step_loop: str | None
     render_mode: str | None
 
 
@@ -67,7 +68,7 @@ def split_arguments(kwargs: Mapping[str, Any], config_fields: Sequence[str],
     """An env's keyword arguments as its config's (those given of ``config_fields``) and
     the run's. An unknown name is refused with the closest of ``listed`` (default: the
     config's fields and the run arguments); a render mode must be one of
-    ``render_modes`` or None."""
+    ``render_modes`` or None. Light: nothing here imports the engine."""
     allowed = (*config_fields, *RUN_ARGUMENTS)
     unknown = sorted(set(kwargs) - set(allowed))
     if unknown:
@@ -76,10 +77,7 @@ def split_arguments(kwargs: Mapping[str, Any], config_fields: Sequence[str],
     if render_mode not in (None, *render_modes):
         raise ValueError(f"render_mode = {render_mode!r}: must be one of "
                          f"{list(render_modes)} or None")
-    # Imported here: the config modules stay free of PyBullet and numba until an env runs.
-    from washenv.plant.plant import resolve_step_loop
-
-    run = RunArguments(resolve_step_loop(kwargs.get("step_loop")), render_mode)
+    run = RunArguments(kwargs.get("step_loop"), render_mode)
     return {k: v for k, v in kwargs.items() if k in config_fields}, run
 
 

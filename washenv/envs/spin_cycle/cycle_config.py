@@ -14,8 +14,8 @@ Loads come from one fixed load, or a load set drawn at each reset
 (``washenv.envs.core.env_arguments.draw_load``; ``reset(options={"load": spec})`` fixes the
 next load instead).
 
-The action: one damper level for both sides, or one per side (Table 1's levels,
-0 = stiffest), and its checking.
+The action space: one damper level for both sides, or one per side (Table 1's levels,
+0 = stiffest; ``envs.core.base.integer_action`` checks an action).
 """
 
 from __future__ import annotations
@@ -158,6 +158,10 @@ def resolve(kwargs: Mapping[str, Any], render_modes: Sequence[str]) -> EnvSetup:
         if not isinstance(a[name], bool):
             raise ValueError(f"{name} = {a[name]!r}: must be true or false")
     score = None if a["score"] is None else HeadlineScore.load(a["score"])
+    # Imported here: the rest of this module stays free of PyBullet and numba.
+    from washenv.plant.plant import resolve_step_loop
+
+    step_loop = resolve_step_loop(run.step_loop)
     profile = SpinProfile.from_spec(a["profile"])
     load = a["load"]
     load_source = resolve_load_source(load)
@@ -173,7 +177,7 @@ def resolve(kwargs: Mapping[str, Any], render_modes: Sequence[str]) -> EnvSetup:
         score=None if score is None else score.name)
     if "headline" in config.reward and score is None:
         raise ValueError("reward 'headline' needs a score; score = None was given")
-    return EnvSetup(config, params, score, load_source, run.step_loop, run.render_mode)
+    return EnvSetup(config, params, score, load_source, step_loop, run.render_mode)
 
 
 LoadSource = LoadSpec | LoadSet

@@ -42,7 +42,8 @@ class Observation:
         self.samples = (self.samples + [sample])[-self._kept:]
 
     def push_drive(self, sample: DriveSample) -> None:
-        raise RuntimeError("SpinCycle observes no drive sensor; its plant has none attached")
+        """Nothing: SpinCycle's observation has no drive part, so a torque sensor attached
+        to its plant (Plant.attach_drive_sensor) is read but not observed."""
 
     def build(self, plant: Plant) -> np.ndarray:
         vals = sample_values(self.samples[-self._history:], self._raw_imu, self._window_rms)
