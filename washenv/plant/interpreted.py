@@ -44,7 +44,7 @@ def advance_interpreted(plant: Any, n: int, new_samples: list[ImuSample],
     get_contacts, motor_control, step = (pb.getContactPoints, pb.setJointMotorControl2,
                                          pb.stepSimulation)
     velocity_control = pb.VELOCITY_CONTROL
-    drive_at = plant.dampers.at
+    drive_at = plant.damper_drive.at
     rad_s_at = plant.profile.rad_s_at
     lumps, drum, wrench = plant._lumps, plant._drum, plant._wrench
     lump_wrench = kernel.lump_wrench

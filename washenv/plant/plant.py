@@ -104,7 +104,7 @@ class Plant:
             self.total_mass = self.suspended_mass + params.cabinet.mass
             self.suspension = Suspension(params, self.ids.cab_com, self.ids.tub_com,
                                          self.suspended_mass * params.sim.gravity)
-            self.dampers = DamperDrive(params.actuator, params.damper, params.sim)
+            self.damper_drive = DamperDrive(params.actuator, params.damper, params.sim)
             # One sensor, two hosts: the policy's reads every imu.sample_period, the
             # reference chain every REFERENCE_IMU_PERIOD, which every reported metric
             # (J_v, J_omega, G) is computed from whatever a policy observes. The noise is
@@ -208,7 +208,7 @@ class Plant:
         pb.resetJointState(ids.tub, ids.drum_joint, self.drum_angle0, omega0, **kw)
         self.t = 0.0
         self.step_count = 0
-        self.levels = self.dampers.reset(initial_level)
+        self.levels = self.damper_drive.reset(initial_level)
         cab, tub = self.reload_bodies()
         self.truth = GroundTruth(cab)
         self.truth.acc[kernel.IMU_PREV_VEL:kernel.IMU_PREV_VEL + 3] = \
@@ -234,7 +234,7 @@ class Plant:
         self.imu_samples: list[ImuSample] = [first]
         self.reference_samples: list[ImuSample] = [first]
         self._bump[:] = 0.0
-        self.suspension.compute_into(self._out, cab, tub, *self.dampers.applied(self.levels),
+        self.suspension.compute_into(self._out, cab, tub, *self.damper_drive.applied(self.levels),
                                      self._bump)
         return self.snapshot([first], [first])
 
@@ -263,7 +263,7 @@ class Plant:
 
     # ------------------------------------------------------------------ stepping
     def command(self, left: int, right: int | None = None) -> None:
-        self.dampers.command(self.t, left, right)
+        self.damper_drive.command(self.t, left, right)
 
     def advance(self, duration: float) -> PlantState:
         """Run ``duration`` seconds of physics (rounded to whole steps)."""
@@ -309,7 +309,7 @@ class Plant:
     def _advance_compiled(self, n: int, new_samples: list[ImuSample],
                           new_reference: list[ImuSample]) -> None:
         sim = self.params.sim
-        f_left, f_right, levels = self.dampers.schedule(self.t, n, self.dt)
+        f_left, f_right, levels = self.damper_drive.schedule(self.t, n, self.dt)
         assert self.loop is not None
         state = self.loop.state
         raw = state.raw

@@ -125,7 +125,7 @@ class WalkingIndex:
     def paper(self, t: float) -> float:
         """Eq. 19 at time ``t`` with the forces the current levels command."""
         plant = self._plant
-        f_left, f_right = plant.dampers.commanded(plant.levels)
+        f_left, f_right = plant.damper_drive.commanded(plant.levels)
         return metrics.omega_walk_paper(t, f_left, f_right, plant.params.paper_index,
                                         plant.params.sim.gravity)
 
