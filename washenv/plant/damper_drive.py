@@ -160,16 +160,13 @@ class DamperDrive:
     def schedule(self, t: float, n: int,
                  dt: float) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int]]]:
         """The force limits of the n physics steps from ``t``, and their levels: the motor
-        is advanced to each step's start time exactly as the interpreted loop does."""
-        motor, bank = self.motor, self.bank
-        if motor.idle_through(t + n * dt):
-            levels = motor.update(t)
-            f_left, f_right = bank.applied(levels)
+        is advanced to each step's start time by :meth:`at`, as the interpreted loop does."""
+        if self.motor.idle_through(t + n * dt):
+            levels, (f_left, f_right) = self.at(t)
             return np.full(n, f_left), np.full(n, f_right), [levels]
         fl, fr, all_levels = np.empty(n), np.empty(n), []
         for k in range(n):
-            levels = motor.update(t)
-            fl[k], fr[k] = bank.applied(levels)
+            levels, (fl[k], fr[k]) = self.at(t)
             all_levels.append(levels)
             t += dt
         return fl, fr, all_levels
