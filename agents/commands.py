@@ -94,7 +94,11 @@ def _ship(args: argparse.Namespace) -> int:
 
 def _tune(args: argparse.Namespace) -> int:
     if args.task == "spin":
-        from washenv_agents.spin_tune import DEFAULT_RESULTS, calibrate_spin, tune_spin
+        from washenv_agents.spin_control.control_tune import (
+            DEFAULT_RESULTS,
+            calibrate_spin,
+            tune_spin,
+        )
 
         split = args.split if args.split != "validation" else "spin-validation"
         ref = calibrate_spin(split, args.seed, args.workers)
@@ -105,7 +109,7 @@ def _tune(args: argparse.Namespace) -> int:
                                       results_dir=results).items():
             print(f"  {alias:16s} {value}")
         return 0
-    from washenv_agents.tune import calibrate_headline, tune_baselines
+    from washenv_agents.spin_cycle.cycle_tune import calibrate_headline, tune_baselines
 
     ref = calibrate_headline(args.split, args.seed, args.workers)
     if ref is not None:

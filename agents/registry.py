@@ -2,12 +2,13 @@
 
 ``uncontrolled`` | ``fixed:K`` | ``random`` | ``rule`` | ``rule:bin=W`` | ``resonance``
 | ``resonance:margin=M`` | ``schedule:L0@R1,L1@R2,...,Ln`` (level L0 below R1 rpm, L1
-from R1 to R2, ..., Ln above Rn; see :class:`washenv_agents.baselines.ScheduleLevel`) |
-``ppo:PATH``.
+from R1 to R2, ..., Ln above Rn; see :class:`washenv_agents.damper_schedules.ScheduleLevel`)
+| ``ppo:PATH``.
 
 Tuned baselines, chosen on the validation split by ``washenv tune --split validation
---seed 0`` (:func:`washenv_agents.tune.tune_baselines`) and read from ``configs/baselines/``
-(:data:`washenv.baseline_files.BASELINES_DIR`); each keeps the alias as its ``name``:
+--seed 0`` (:func:`washenv_agents.spin_cycle.cycle_tune.tune_baselines`) and read from
+``configs/baselines/`` (:data:`washenv.baseline_files.BASELINES_DIR`); each keeps the
+alias as its ``name``:
 
 - ``rule:calibrated``: the Table 1 rule with ``bin_width`` from ``rule-calibrated.yaml``;
 - ``fixed:best``: the fixed level ``level`` from ``fixed-best.yaml``;
@@ -23,8 +24,9 @@ from typing import Any
 from washenv import ENV_ID, SPIN_CONTROL_ID
 from washenv.baseline_files import TUNED, read_tuned, tuned_path
 from washenv.policy import Policy
-from washenv_agents.baselines import FixedLevel, RandomLevel, ResonanceSwitch, ScheduleLevel
-from washenv_agents.rule import GradientRule
+from washenv_agents.damper_schedules import ScheduleLevel
+from washenv_agents.spin_cycle.cycle_baselines import FixedLevel, RandomLevel, ResonanceSwitch
+from washenv_agents.spin_cycle.rule import GradientRule
 
 #: Every spec form this package's families accept -> what it means (``washenv list
 #: policies`` prints them; an unknown spec's error lists them).
@@ -122,7 +124,12 @@ def _schedule(value: Any) -> ScheduleLevel:
 
 
 def _spin_baseline(spec: str, kind: str, arg: str) -> Policy:
-    from washenv_agents.spin_baselines import DEFAULT_DAMPERS, Firmware, FirmwareParams, SpinPlan
+    from washenv_agents.spin_control.control_baselines import (
+        DEFAULT_DAMPERS,
+        Firmware,
+        FirmwareParams,
+        SpinPlan,
+    )
 
     if spec == "full":
         return _named(SpinPlan(0, 1400.0), spec)

@@ -1,7 +1,7 @@
 """The tuned baselines' choices: one YAML file each in ``configs/baselines/``.
 
-``washenv tune --split validation --seed 0`` (washenv_agents.tune) writes them; the policy
-aliases ``rule:calibrated``, ``fixed:best`` and ``schedule:tuned`` read them, and
+``washenv tune --split validation --seed 0`` (washenv_agents.spin_cycle.cycle_tune) writes
+them; the policy aliases ``rule:calibrated``, ``fixed:best`` and ``schedule:tuned`` read them, and
 ``washenv list policies`` shows them. Reading lives here, beside the other config files,
 so that listing them needs no policy code.
 """
@@ -21,7 +21,8 @@ TUNE_COMMAND = "washenv tune --split validation --seed 0"
 TUNED = {"rule:calibrated": ("rule-calibrated", "bin_width"),
          "fixed:best": ("fixed-best", "level"),
          "schedule:tuned": ("schedule-tuned", "schedule"),
-         # SpinControl's, written by `washenv tune --task spin` (washenv_agents.spin_tune)
+         # SpinControl's, written by `washenv tune --task spin`
+         # (washenv_agents.spin_control.control_tune)
          "cap:best": ("spin-cap-best", "cap_rpm"),
          "firmware": ("spin-firmware", "params"),
          "firmware:vibration": ("spin-firmware-vibration", "params")}

@@ -4,14 +4,15 @@ arXiv:1812.06298).
 
 Two bases:
 
-- **a speed schedule** (SpinCycle; :class:`washenv_agents.baselines.ScheduleLevel`,
+- **a speed schedule** (SpinCycle; :class:`washenv_agents.damper_schedules.ScheduleLevel`,
   latency compensation included), e.g. ``schedule:tuned``'s spec. Action ``a`` in
   ``0 .. 2*span`` is the offset ``a - span``, and the level sent to the dampers is
   ``clip(base + offset, 0, 11)``.
-- **the firmware** (SpinControl; :class:`washenv_agents.spin_baselines.Firmware` with
-  explicit parameters, ``firmware:KEY=VALUE,...``). The action is a pair: the damper
-  offset as above (``span`` may be 0: the firmware's dampers), and the drum choice, 0 =
-  the firmware's own command, ``1 + c`` = drum command ``c`` instead (SpinControl-v1's
+- **the firmware** (SpinControl;
+  :class:`washenv_agents.spin_control.control_baselines.Firmware` with explicit
+  parameters, ``firmware:KEY=VALUE,...``). The action is a pair: the damper offset as
+  above (``span`` may be 0: the firmware's dampers), and the drum choice, 0 = the
+  firmware's own command, ``1 + c`` = drum command ``c`` instead (SpinControl-v1's
   drum commands: hold, a set-point, redistribute). The firmware sees every observation,
   whatever was chosen, so its measurement and its cap follow what the drum really did.
 
@@ -34,7 +35,7 @@ import numpy as np
 
 from washenv.params import N_LEVELS
 from washenv.policy import PolicyContext
-from washenv_agents.baselines import SCHEDULE_GRAMMAR, ScheduleLevel, parse_schedule
+from washenv_agents.damper_schedules import SCHEDULE_GRAMMAR, ScheduleLevel, parse_schedule
 
 RESIDUAL_KEYS = ("base", "span")
 FIRMWARE_PREFIX = "firmware:"
@@ -64,7 +65,7 @@ class ResidualSpec:
     def __post_init__(self) -> None:
         explicit = ("so that a model keeps its base when the tuned file changes")
         if isinstance(self.base, str) and self.base.startswith(FIRMWARE_PREFIX):
-            from washenv_agents.spin_baselines import FirmwareParams
+            from washenv_agents.spin_control.control_baselines import FirmwareParams
 
             try:
                 FirmwareParams.from_pairs(self.base[len(FIRMWARE_PREFIX):])
@@ -144,7 +145,7 @@ class ResidualMap:
         self.schedule: ScheduleLevel | None = None
         self.firmware: Any = None
         if spec.kind == "firmware":
-            from washenv_agents.spin_baselines import Firmware, FirmwareParams
+            from washenv_agents.spin_control.control_baselines import Firmware, FirmwareParams
 
             self.firmware = Firmware(FirmwareParams.from_pairs(
                 spec.base[len(FIRMWARE_PREFIX):]))

@@ -1,4 +1,4 @@
-# schedule:tuned: written by `washenv tune --split validation --seed 0` (agents/tune.py, tune_baselines) on 2026-12-13.
+# schedule:tuned: written by `washenv tune --split validation --seed 0` (agents/spin_cycle/cycle_tune.py, tune_baselines) on 2026-12-13.
 # Selected on the validation split only; rerun the command rather than editing by hand.
 schedule: 2@270,11
 selected_on: validation

@@ -1,4 +1,4 @@
-# cap:best: written by `washenv tune --task spin --split spin-validation --seed 0` (agents/spin_tune.py) on 2026-12-22.
+# cap:best: written by `washenv tune --task spin --split spin-validation --seed 0` (agents/spin_control/control_tune.py) on 2026-12-22.
 # Selected on the spin-validation split only; rerun the command rather than editing by hand.
 cap_rpm: 93.0
 selected_on: spin-validation

@@ -1,4 +1,4 @@
-# firmware:vibration: written by `washenv tune --task spin --split spin-validation --seed 0` (agents/spin_tune.py) on 2026-12-22.
+# firmware:vibration: written by `washenv tune --task spin --split spin-validation --seed 0` (agents/spin_control/control_tune.py) on 2026-12-22.
 # Selected on the spin-validation split only; rerun the command rather than editing by hand.
 params:
   measure_steps: 1

@@ -1,6 +1,6 @@
 # In-distribution test loads: a FIXED list of 12 loads drawn once from the training
 # distribution (configs/loads/train.yaml), held out like the test set: never used for
-# training, model selection or baseline tuning (agents/tune.py refuses any split whose
+# training, model selection or baseline tuning (agents/spin_cycle/cycle_tune.py refuses any split whose
 # name starts with "test"). Unlike configs/loads/test.yaml, every load here lies INSIDE
 # the training support; none coincides with a validation or a test load
 # (tests/unit/test_load_split.py checks all three), so it measures generalisation to fresh draws

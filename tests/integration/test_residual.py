@@ -14,7 +14,7 @@ from _support import TINY_PPO, make_env
 pytest.importorskip("stable_baselines3")
 
 from washenv.policy import PolicyContext  # noqa: E402
-from washenv_agents.baselines import ScheduleLevel  # noqa: E402
+from washenv_agents.damper_schedules import ScheduleLevel  # noqa: E402
 from washenv_agents.ppo import FORMAT, FORMAT_RESIDUAL, load_ppo_policy  # noqa: E402
 from washenv_agents.ppo.residual import ResidualMap, ResidualSpec, residual_actions  # noqa: E402
 from washenv_agents.training.run import train  # noqa: E402
@@ -227,7 +227,7 @@ def test_a_residual_base_must_match_the_env():
 def test_choice_zero_is_the_firmware_bit_for_bit_and_other_choices_override_the_drum():
     """Drum choice 0 and offset 0 reproduce the firmware's episode exactly (its
     redistribution included); choice 1 + c sends drum command c instead."""
-    from washenv_agents.spin_baselines import Firmware, FirmwareParams
+    from washenv_agents.spin_control.control_baselines import Firmware, FirmwareParams
 
     spec = ResidualSpec(FIRMWARE, 1)
     assert str(spec.action_space()) == "MultiDiscrete([ 3 17])"
@@ -274,7 +274,7 @@ def test_a_firmware_residual_run_exports_a_policy_that_loads_and_acts(tmp_path: 
     assert meta["action_space"] == {"type": "MultiDiscrete", "nvec": [1, 17]}
     # zero_logit 20 keeps the briefly trained policy on the firmware's choices: its
     # episode is the firmware's, step for step.
-    from washenv_agents.spin_baselines import Firmware, FirmwareParams
+    from washenv_agents.spin_control.control_baselines import Firmware, FirmwareParams
 
     policy = load_ppo_policy(out / "final", trust_model=False, name="ppo:fw")
     firmware = Firmware(FirmwareParams.from_pairs(FIRMWARE.partition(":")[2]))

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-import washenv_agents.spin_tune as spin_tune
+import washenv_agents.spin_control.control_tune as spin_tune
 from washenv.evaluation.run.oracle import ORACLE, oracle_grid, oracle_rows
 
 
@@ -148,7 +148,7 @@ def test_a_fallback_plan_stays_at_the_plateau_only_when_the_unbalance_stays_high
 
 def test_a_privileged_plan_names_its_fields_and_its_env():
     from washenv_agents.registry import make_policy
-    from washenv_agents.spin_baselines import _true_unbalance
+    from washenv_agents.spin_control.control_baselines import _true_unbalance
 
     for bad in ("plan:2<0@400", "plan:2<x@400", "plan:2<2@400", "plan:2@400|93",
                 "plan:2<0.1@400|0", "plan:2<0.1@400|x", "plan:2<0.1,0@400",

@@ -1,5 +1,5 @@
-"""Baseline selection (agents/tune.py): calibration, selection, the YAML files it writes,
-and that it never reads a test load."""
+"""SpinCycle's baseline selection (agents/spin_cycle/cycle_tune.py): calibration,
+selection, the YAML files it writes, and that it never reads a test load."""
 
 from __future__ import annotations
 
@@ -11,9 +11,10 @@ import yaml
 
 import washenv.loads
 from washenv import baseline_files as tuned
-from washenv_agents import tune
-from washenv_agents.baselines import ScheduleLevel
+from washenv_agents import tuning
+from washenv_agents.damper_schedules import ScheduleLevel
 from washenv_agents.registry import make_policy
+from washenv_agents.spin_cycle import cycle_tune as tune
 
 COMMAND = "washenv tune --split validation --seed 0"
 PROVENANCE = ("selected_on", "seeds", "date", "command", "criterion", "scores")
@@ -38,7 +39,7 @@ def test_calibrate_rule_bin_width_exact():
     assert w == pytest.approx(95.05 / 11, rel=1e-12)
     assert tune.calibrate_rule_bin_width([11.0] * 7) == pytest.approx(1.0)
     # the uncontrolled machine's G then spans the 12 levels
-    from washenv_agents.rule import table1_level
+    from washenv_agents.spin_cycle.rule import table1_level
 
     assert {table1_level(x, w) for x in np.arange(1.0, 101.0)} == set(range(12))
 
@@ -50,12 +51,12 @@ def test_calibrate_rule_bin_width_refuses_no_positive_g(bad):
 
 
 def test_select_picks_the_minimum_and_breaks_ties_by_order():
-    assert tune.select({"a": 3.0, "b": 1.0, "c": 2.0}) == "b"
-    assert tune.select({"a": 2.0, "b": 1.0, "c": 1.0}) == "b"
-    assert tune.select({"c": 1.0, "b": 1.0, "a": 1.0}) == "c"
-    assert tune.select({"a": None, "b": float("nan"), "c": 5.0}) == "c"  # disqualified
+    assert tuning.select({"a": 3.0, "b": 1.0, "c": 2.0}) == "b"
+    assert tuning.select({"a": 2.0, "b": 1.0, "c": 1.0}) == "b"
+    assert tuning.select({"c": 1.0, "b": 1.0, "a": 1.0}) == "c"
+    assert tuning.select({"a": None, "b": float("nan"), "c": 5.0}) == "c"  # disqualified
     with pytest.raises(ValueError, match="no candidate"):
-        tune.select({"a": None})
+        tuning.select({"a": None})
 
 
 def _fake_rows(policies, split, seed, n_loads=8, unstable=()):
@@ -212,7 +213,7 @@ def test_tune_never_reads_a_test_load(tmp_path, monkeypatch):
 
 def test_atomic_write_yaml_replaces_without_leaving_temp_files(tmp_path):
     path = tmp_path / "sub" / "a.yaml"
-    tune.atomic_write_yaml(path, {"x": 1}, "# header\n")
-    tune.atomic_write_yaml(path, {"x": 2, "scores": {"schedule:0@300,11": None}})
+    tuning.atomic_write_yaml(path, {"x": 1}, "# header\n")
+    tuning.atomic_write_yaml(path, {"x": 2, "scores": {"schedule:0@300,11": None}})
     assert yaml.safe_load(path.read_text()) == {"x": 2, "scores": {"schedule:0@300,11": None}}
     assert [p.name for p in path.parent.iterdir()] == ["a.yaml"]

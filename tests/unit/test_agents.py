@@ -13,15 +13,14 @@ from washenv.params import MachineParams
 from washenv.plant.linear import plant_modes
 from washenv.policy import PolicyContext
 from washenv_agents import registry
-from washenv_agents.baselines import (
+from washenv_agents.damper_schedules import ScheduleLevel, parse_schedule
+from washenv_agents.registry import make_policy
+from washenv_agents.spin_cycle.cycle_baselines import (
     FixedLevel,
     ResonanceSwitch,
-    ScheduleLevel,
-    parse_schedule,
     resonance_band_rpm,
 )
-from washenv_agents.registry import make_policy
-from washenv_agents.rule import GradientRule, table1_level
+from washenv_agents.spin_cycle.rule import GradientRule, table1_level
 
 
 @pytest.mark.parametrize("level", range(12))

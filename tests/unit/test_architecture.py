@@ -164,9 +164,12 @@ def test_nothing_imports_the_folder_name_agents():
     assert not bad, bad
 
 
-#: Each task's modules: its env file and its package; what they share is envs/core.
-TASKS = {"SpinCycle": ("washenv.envs.spin_cycle_v0", "washenv.envs.spin_cycle"),
-         "SpinControl": ("washenv.envs.spin_control_v1", "washenv.envs.spin_control")}
+#: Each task's modules: its env file, its package and its controllers' package; what they
+#: share is envs/core (and, for the controllers, the modules at agents/'s top).
+TASKS = {"SpinCycle": ("washenv.envs.spin_cycle_v0", "washenv.envs.spin_cycle",
+                       "washenv_agents.spin_cycle"),
+         "SpinControl": ("washenv.envs.spin_control_v1", "washenv.envs.spin_control",
+                         "washenv_agents.spin_control")}
 
 
 def _task(module: str) -> str | None:
@@ -175,9 +178,10 @@ def _task(module: str) -> str | None:
 
 
 def test_no_task_imports_another_tasks_modules():
-    """A task's env file and package import envs/core, never the other task's."""
+    """A task's env file and packages import envs/core and agents/'s shared modules, never
+    the other task's."""
     graph = _graph()
-    assert all(any(_task(m) == t for m in graph) for t in TASKS)
+    assert all(any(_in_package(m, p) for m in graph) for pkgs in TASKS.values() for p in pkgs)
     bad = sorted(f"{m} -> {d}" for m, deps in graph.items() for d in deps
                  if _task(m) is not None and _task(d) is not None and _task(m) != _task(d))
     assert not bad, bad
@@ -216,7 +220,7 @@ def test_the_checks_catch_a_cycle_and_an_upward_import():
     graph = {"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}
     assert _cycles(graph) == [["a", "b", "c"]]
     assert (_layer("washenv.io") < _layer("washenv.evaluation.harness")
-            < _layer("washenv_agents.rule"))
+            < _layer("washenv_agents.spin_cycle.rule"))
 
 
 @pytest.mark.parametrize("folder", [*PACKAGES, "tests"])

@@ -32,7 +32,7 @@ def test_a_ppo_config_trains_and_selects_on_no_test_split(path: Path):
 def test_a_residual_base_is_a_baseline_tuned_on_validation(path: Path):
     """The base is copied into the config (a model keeps its base when the tuned file is
     rewritten), so it must be what the validation-only tuner chose or scored."""
-    from washenv_agents.spin_baselines import FirmwareParams
+    from washenv_agents.spin_control.control_baselines import FirmwareParams
 
     spec = TrainConfig.from_yaml(path).residual_spec
     assert spec is not None

@@ -58,7 +58,7 @@ def test_the_installed_plugin_provides_the_agents_families():
     specs = registry.specs()
     for spec in ("uncontrolled", "fixed:K", "rule:calibrated", "schedule:tuned", "ppo:DIR"):
         assert spec in specs
-    assert type(make_policy("fixed:3")).__module__ == "washenv_agents.baselines"
+    assert type(make_policy("fixed:3")).__module__ == "washenv_agents.spin_cycle.cycle_baselines"
 
 
 def test_importing_washenv_policy_imports_no_agents_module():

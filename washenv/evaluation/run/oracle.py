@@ -9,8 +9,8 @@ the oracle from the plans' episodes (:func:`oracle_rows`) and reports it as the 
 reference, marked privileged and never ranked.
 
 The grids are the agents' (``washenv_agents.oracle_grids``, registered with the policy
-registry). SpinControl's plans (washenv_agents.spin_baselines.SpinPlan) know what the
-physics uses:
+registry). SpinControl's plans (washenv_agents.spin_control.control_baselines.SpinPlan)
+know what the physics uses:
 
 - ``plan:0@R[/L@B]``: no redistribution, straight to set-point R (R = 93 never leaves the
   distribution plateau), the dampers at schedule:tuned's levels (2 below 270 rpm, 11

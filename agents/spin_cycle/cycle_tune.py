@@ -1,4 +1,5 @@
-"""Baseline selection on the validation split: ``washenv tune --split validation --seed 0``.
+"""SpinCycle's baselines selected on the validation split:
+``washenv tune --split validation --seed 0``.
 
 Three tuned baselines, each written to ``configs/baselines/<name>.yaml`` with its
 provenance and read back by :mod:`washenv_agents.registry`:
@@ -27,12 +28,18 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 import washenv.loads as _loads
 from washenv.baseline_files import BASELINES_DIR, TUNED
 from washenv.params import N_LEVELS
-from washenv_agents.baselines import ScheduleLevel, parse_schedule
+from washenv_agents.damper_schedules import ScheduleLevel, parse_schedule
+from washenv_agents.tuning import (
+    atomic_write_yaml,
+    calibrate_floor_reference,
+    refuse_test_split,
+    score_candidates,
+    select,
+)
 
 EvaluateFn = Callable[[Sequence[str], str, int], list[dict[str, Any]]]
 CollectGFn = Callable[[str, int, Mapping[str, Any]], np.ndarray]
@@ -129,9 +136,9 @@ def collect_uncontrolled_g(load_set_name: str, seed: int,
     import gymnasium as gym
 
     from washenv.policy import PolicyContext
-    from washenv_agents.baselines import FixedLevel
+    from washenv_agents.spin_cycle.cycle_baselines import FixedLevel
 
-    _refuse_test_split(load_set_name)
+    refuse_test_split(load_set_name)
     ls = _loads.load_set(load_set_name)
     if ls.kind != "fixed":
         raise ValueError(f"load set {load_set_name!r} is a distribution; G is collected on "
@@ -153,73 +160,6 @@ def collect_uncontrolled_g(load_set_name: str, seed: int,
         finally:
             env.close()
     return np.asarray(out, dtype=float)
-
-
-# ---------------------------------------------------------------- scoring and selection
-def _truthy(value: Any) -> bool:
-    if isinstance(value, str):
-        return value.strip().lower() in ("true", "1", "yes")
-    return bool(value)
-
-
-def score_candidates(rows: Iterable[Mapping[str, Any]], candidates: Sequence[str],
-                     criterion: str = "headline") -> dict[str, float | None]:
-    """candidate -> mean of ``criterion`` over its episodes, or None (disqualified) when
-    any of its episodes is unstable. ValueError when a candidate has no row or the
-    column is missing or not a number."""
-    by: dict[str, list[Mapping[str, Any]]] = {c: [] for c in candidates}
-    for r in rows:
-        if r["policy"] in by:
-            by[r["policy"]].append(r)
-    scores: dict[str, float | None] = {}
-    for c in candidates:
-        rs = by[c]
-        if not rs:
-            raise ValueError(f"candidate {c!r}: no episode in the evaluation's rows")
-        if any(_truthy(r.get("unstable")) for r in rs):
-            scores[c] = None
-            continue
-        if criterion not in rs[0]:
-            raise ValueError(f"criterion column {criterion!r} is not in the evaluation's "
-                             f"rows; columns: {sorted(rs[0])}")
-        try:
-            vals = [float(r[criterion]) for r in rs]
-        except (TypeError, ValueError):
-            raise ValueError(f"candidate {c!r}: column {criterion!r} is not a number in "
-                             "every stable episode") from None
-        scores[c] = float(np.mean(vals))
-    return scores
-
-
-def select(scores: Mapping[str, float | None]) -> str:
-    """The candidate with the lowest score (lower is better); ties go to the earlier
-    candidate in ``scores``' order. None or NaN scores (disqualified) are skipped."""
-    best: str | None = None
-    best_score = math.inf
-    for cand, s in scores.items():
-        if s is None or math.isnan(s):
-            continue
-        if best is None or s < best_score:
-            best, best_score = cand, s
-    if best is None:
-        raise ValueError(f"no candidate qualifies (every one disqualified or unscored): "
-                         f"{list(scores)}")
-    return best
-
-
-# ---------------------------------------------------------------- writing
-def _refuse_test_split(split: str) -> None:
-    if _loads.is_test_split(split):
-        raise ValueError(f"split {split!r}: baselines are selected on validation only; a "
-                         "split whose name starts with 'test' is held out")
-
-
-def atomic_write_yaml(path: Path, data: Mapping[str, Any], header: str = "") -> None:
-    """Write YAML so that readers see the old file or the new one, never a part."""
-    from washenv.io import atomic_write_text
-
-    text = header + yaml.safe_dump(dict(data), sort_keys=False, default_flow_style=False)
-    atomic_write_text(Path(path), text)
 
 
 def _harness_evaluate(workers: int, env_kwargs: Mapping[str, Any],
@@ -258,9 +198,9 @@ def tune_baselines(split: str = "validation", seed: int = 0,
     :func:`collect_uncontrolled_g`) are parameters so tests can inject fakes.
     Returns ``{"rule:calibrated": W, "fixed:best": level, "schedule:tuned": spec}``.
     """
-    _refuse_test_split(split)
+    refuse_test_split(split)
     ls = _loads.load_set(split)
-    _refuse_test_split(ls.name)  # a path whose set is named test* (its loads unused)
+    refuse_test_split(ls.name)  # a path whose set is named test* (its loads unused)
     if ls.kind != "fixed":
         raise ValueError(f"split {split!r}: must be a fixed load set (e.g. validation), "
                          f"not a {ls.kind}")
@@ -317,7 +257,7 @@ def tune_baselines(split: str = "validation", seed: int = 0,
     out = Path(out_dir)
     for alias, data in files.items():
         stem = TUNED[alias][0]
-        header = (f"# {alias}: written by `{common['command']}` (agents/tune.py, "
+        header = (f"# {alias}: written by `{common['command']}` (agents/spin_cycle/cycle_tune.py, "
                   f"tune_baselines) on {common['date']}.\n"
                   f"# Selected on the {ls.name} split only; rerun the command rather "
                   "than editing by hand.\n")
@@ -336,39 +276,3 @@ def calibrate_headline(split: str = "validation", seed: int = 0, workers: int = 
     """
     return calibrate_floor_reference(score, split, "uncontrolled", seed=seed, workers=workers,
                                      command=command_for(split, seed))
-
-
-def calibrate_floor_reference(score: str, split: str, policy: str, *, seed: int, workers: int,
-                              command: str, episodes: int | None = None) -> float | None:
-    """Freeze score ``score``'s floor reference: ``policy``'s mean ``floor_force_rms_n``
-    over ``episodes`` episodes on ``split`` (default: one per load; episode seeds
-    seed + i), with the env's score switched off; ``command`` is recorded as what wrote
-    it. None when it is already calibrated."""
-    import tempfile
-
-    from washenv.evaluation.harness import evaluate
-    from washenv.evaluation.run.jobs import EvalConfig
-    from washenv.params import config_file, read_yaml_mapping
-    from washenv.score import SCORE_DIR, write_calibration
-
-    _refuse_test_split(split)
-    path = config_file(score, SCORE_DIR, "score")
-    if read_yaml_mapping(path, "score constants").get("floor_force_ref_n") is not None:
-        return None
-    ls = _loads.load_set(split)
-    _refuse_test_split(ls.name)
-    cfg = EvalConfig(policies=(policy,), loads=split, seed=seed, workers=workers,
-                     episodes=episodes, trace_seeds=0, env_kwargs={"score": None})
-    with tempfile.TemporaryDirectory() as tmp:
-        rows = evaluate(cfg, Path(tmp) / "eval", overwrite=True)
-    values = [float(r["floor_force_rms_n"]) for r in rows if not _truthy(r["unstable"])]
-    if len(values) != len(rows) or not values:
-        raise ValueError(f"calibrating {score}: {len(rows) - len(values)} of {len(rows)} "
-                         f"`{policy}` episodes on {split} were unstable")
-    ref = float(np.mean(values))
-    write_calibration(path, ref, {
-        "measured_on": ls.name, "policy": policy, "episodes": len(rows),
-        "seeds": f"{seed}..{seed + len(rows) - 1}",
-        "per_episode_n": "[" + ", ".join(f"{v:.2f}" for v in values) + "]",
-        "date": _dt.datetime.now(_dt.UTC).date().isoformat(), "command": command})
-    return ref

@@ -41,7 +41,7 @@ import numpy as np
 
 from washenv.params import check_keys, check_range, check_section
 from washenv.policy import PolicyContext
-from washenv_agents.baselines import ScheduleLevel
+from washenv_agents.damper_schedules import ScheduleLevel
 
 DEFAULT_DAMPERS = "schedule:2@270,11"
 GRAVITY = 9.81

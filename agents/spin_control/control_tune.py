@@ -43,11 +43,11 @@ import washenv.loads as _loads
 from washenv.baseline_files import BASELINES_DIR, TUNED
 from washenv.io import atomic_write_text
 from washenv_agents.oracle_grids import ORACLE_CAPS
-from washenv_agents.spin_baselines import RESPONSES, FirmwareParams, VibrationCheck
-from washenv_agents.tune import (
-    _refuse_test_split,
+from washenv_agents.spin_control.control_baselines import RESPONSES, FirmwareParams, VibrationCheck
+from washenv_agents.tuning import (
     atomic_write_yaml,
     calibrate_floor_reference,
+    refuse_test_split,
     score_candidates,
     select,
 )
@@ -185,7 +185,7 @@ def calibrate_spin(split: str = "spin-validation", seed: int = 0, workers: int =
                    score: str = "spin-v2") -> float | None:
     """Measure a score's floor reference (``full``'s mean floor force RMS on ``split``)
     and freeze it; None when it is already calibrated (spin-v2 is: it keeps spin-v1's)."""
-    _refuse_test_split(split)  # before a load is read
+    refuse_test_split(split)  # before a load is read
     episodes = EPISODES_PER_LOAD * len(_loads.load_set(split))
     return calibrate_floor_reference(score, split, "full", seed=seed, workers=workers,
                                      command=command_for(split, seed), episodes=episodes)
@@ -216,9 +216,9 @@ def tune_spin(split: str = "spin-validation", seed: int = 0, workers: int = 2,
     """Select cap:best, firmware and firmware:vibration on ``split`` (module docstring);
     write their files. ``evaluate_fn(policies, split, seed) -> rows`` (default: the
     harness, each load of the split ``EPISODES_PER_LOAD`` times) lets tests inject a fake."""
-    _refuse_test_split(split)
+    refuse_test_split(split)
     ls = _loads.load_set(split)
-    _refuse_test_split(ls.name)
+    refuse_test_split(ls.name)
     cache = None if results_dir is None else Path(results_dir) / CACHE
     scores = _Scores(evaluate_fn or _harness(workers), split, seed, cache)
     caps = [f"cap:{c:g}" for c in CAPS]
@@ -256,7 +256,8 @@ def tune_spin(split: str = "spin-validation", seed: int = 0, workers: int = 2,
                                     **vib_scores}}
     out = Path(out_dir)
     for alias, data in files.items():
-        header = (f"# {alias}: written by `{common['command']}` (agents/spin_tune.py) on "
+        header = (f"# {alias}: written by `{common['command']}` "
+                  "(agents/spin_control/control_tune.py) on "
                   f"{common['date']}.\n# Selected on the {ls.name} split only; rerun the "
                   "command rather than editing by hand.\n")
         atomic_write_yaml(out / f"{TUNED[alias][0]}.yaml", data, header)
