@@ -59,7 +59,7 @@ train-all: TRAIN_SPECS = headline:0,1,2,3,4 j_v:0,1,2,3,4 j_omega:0,1,2 \
 #   nohup make train-spin > train-spin.log 2>&1 &
 train-spin: TRAIN_SPECS = spin:0,1,2,3,4
 
-# SpinControl-v1's learner study (docs/learners.md): PPO, MaskablePPO, RecurrentPPO and
+# SpinControl-v1's learner study (docs/training.md): PPO, MaskablePPO, RecurrentPPO and
 # the residual around firmware:vibration, 307,200 steps each, seed 0 of every learner
 # first, then seeds 1 and 2, into $(STUDY)/CONFIG/seedN, resumable like train-all:
 #   nohup make train-spin-study > train-spin-study.log 2>&1 &
