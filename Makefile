@@ -9,7 +9,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
 .PHONY: evaluate test setup lint typecheck ci wheel-smoke bench train-all train-spin \
-	train-spin-study clean
+	train-spin-study search-spin clean
 
 $(STAMP): pyproject.toml constraints.txt
 	@if [ -z "$(PYTHON)" ]; then echo "washenv needs Python 3.11 or newer and found none on" \
@@ -79,6 +79,12 @@ train-all train-spin train-spin-study: $(STAMP)
 	    $(BIN)/washenv train --config $$config --seed $$seed --out $(RUNS) $$resume; \
 	  done; \
 	done
+
+# The learners' hyperparameter search (configs/search/spin.yaml): 24 short trials on
+# spin-train and spin-validation, resumable; its tables go to docs/results/search/spin/:
+#   nohup make search-spin > search-spin.log 2>&1 &
+search-spin: $(STAMP)
+	$(BIN)/washenv search --spec spin --out $(RUNS)/search --quiet
 
 bench: $(STAMP)
 	$(BIN)/washenv bench

@@ -1,5 +1,5 @@
-"""The training commands of the ``washenv`` CLI: ``train``, ``ship``, ``curves``, ``tune``
-and ``probe``.
+"""The training commands of the ``washenv`` CLI: ``train``, ``search``, ``ship``, ``curves``,
+``tune`` and ``probe``.
 
 :func:`register_commands` is this package's ``washenv.commands`` entry point
 (pyproject.toml): washenv's CLI calls it with its subparsers and never imports agents
@@ -58,6 +58,33 @@ def _train(args: argparse.Namespace) -> int:
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
+    return 0
+
+
+def _search(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from washenv_agents.training.interruption import StopFlag
+    from washenv_agents.training.run import train
+    from washenv_agents.training.search import SearchSpec, run_search
+
+    spec = SearchSpec.from_yaml(args.spec)
+    stop = StopFlag()
+    previous = stop.install()
+    try:
+        rows = run_search(spec, Path(args.out), tables=Path(args.results),
+                          only=tuple(args.config or ()),
+                          train_fn=lambda *a, **kw: train(*a, stop=stop, **kw),
+                          progress=not args.quiet)
+    except KeyboardInterrupt as exc:
+        print(f"washenv: {exc}", file=sys.stderr)
+        return 130
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    print((Path(args.results) / spec.name / "search.md").read_text())
+    print(f"{len(rows)} trials in {Path(args.out) / spec.name}; tables in "
+          f"{Path(args.results) / spec.name}")
     return 0
 
 
@@ -192,6 +219,20 @@ def register_commands(sub: Any) -> None:
                     help="--engine rllib: save a checkpoint every K training iterations")
     tr.add_argument("--quiet", action="store_true")
     tr.set_defaults(func=_train)
+
+    se = sub.add_parser("search", help="a small hyperparameter search (configs/search/): "
+                        "short runs on training and validation splits, ranked as model "
+                        "selection ranks checkpoints; resumable")
+    se.add_argument("--spec", default="spin", help="a name in configs/search/ or a YAML path")
+    se.add_argument("--out", default="runs/search",
+                    help="trials go to OUT/SEARCH/CONFIG/TRIAL/seedN")
+    se.add_argument("--results", default="docs/results/search",
+                    help="search.csv and search.md go to RESULTS/SEARCH")
+    se.add_argument("--config", action="append",
+                    help="train only this config's trials (repeatable); the tables keep "
+                    "every finished trial")
+    se.add_argument("--quiet", action="store_true")
+    se.set_defaults(func=_search)
 
     sh = sub.add_parser("ship", help="copy finished runs' best models into models/")
     sh.add_argument("run", nargs="+", help="run directories (runs/CONFIG/seedN)")

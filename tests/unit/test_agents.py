@@ -299,16 +299,19 @@ def test_the_pipeline_points_down_from_training_to_ppo():
 def test_register_commands_adds_train_ship_curves_tune_and_probe():
     import argparse
 
-    from washenv_agents.commands import _probe, _ship, _train, _tune, register_commands
+    from washenv_agents.commands import _probe, _search, _ship, _train, _tune, register_commands
 
     parser = argparse.ArgumentParser(prog="washenv")
     sub = parser.add_subparsers(dest="command", required=True)
     register_commands(sub)
-    assert set(sub.choices) == {"train", "ship", "curves", "tune", "probe"}
+    assert set(sub.choices) == {"train", "search", "ship", "curves", "tune", "probe"}
     args = parser.parse_args(["train", "--seed", "1", "--seed", "2", "--timesteps", "640"])
     assert args.func is _train and args.seed == [1, 2] and args.timesteps == 640
     assert args.config == "j_v" and args.out == "runs" and args.backend == "process"
     assert parser.parse_args(["ship", "runs/x"]).func is _ship
+    search = parser.parse_args(["search", "--config", "spin"])
+    assert search.func is _search and search.spec == "spin" and search.config == ["spin"]
+    assert (search.out, search.results) == ("runs/search", "docs/results/search")
     tune = parser.parse_args(["tune"])
     assert tune.func is _tune and tune.split == "validation" and tune.workers == 2
     probe = parser.parse_args(["probe", "--model", "models/x"])

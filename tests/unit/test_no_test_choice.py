@@ -1,5 +1,6 @@
-"""No choice uses a test load: every shipped PPO config trains and selects on training
-and validation splits only, and a residual's base is a baseline tuned on validation."""
+"""No choice uses a test load: every shipped PPO config and every hyperparameter search
+trains and selects on training and validation splits only, and a residual's base is a
+baseline tuned on validation."""
 
 from __future__ import annotations
 
@@ -25,6 +26,24 @@ def test_a_ppo_config_trains_and_selects_on_no_test_split(path: Path):
                        ("validation_loads", config.validation_loads)):
         assert not is_test_split(split), f"{path.name}: {key} = {split}"
         assert not any(is_test_split(ld.name) for ld in load_set(split).loads), key
+
+
+SEARCHES = sorted((ROOT / "configs" / "search").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", SEARCHES, ids=lambda p: p.stem)
+def test_a_hyperparameter_search_trains_and_ranks_on_no_test_split(path: Path):
+    """Every trial of a search (washenv search) trains on its config's loads and is ranked
+    on its validation split: neither may be a test split."""
+    from washenv_agents.training.search import SearchSpec
+
+    spec = SearchSpec.from_yaml(path)
+    for name in spec.configs:
+        for trial in spec.trials(TrainConfig.from_yaml(name)):
+            for key, split in (("env.load", trial.env.get("load", "train")),
+                               ("validation_loads", trial.validation_loads)):
+                assert not is_test_split(split), f"{path.name} {trial.name}: {key}"
+                assert not any(is_test_split(ld.name) for ld in load_set(split).loads), key
 
 
 @pytest.mark.parametrize("path", [p for p in CONFIGS if "residual" in yaml.safe_load(
