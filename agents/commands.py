@@ -73,7 +73,7 @@ def _search(args: argparse.Namespace) -> int:
     previous = stop.install()
     try:
         rows = run_search(spec, Path(args.out), tables=Path(args.results),
-                          only=tuple(args.config or ()),
+                          only=tuple(args.config or ()), train=not args.tables_only,
                           train_fn=lambda *a, **kw: train(*a, stop=stop, **kw),
                           progress=not args.quiet)
     except KeyboardInterrupt as exc:
@@ -231,6 +231,8 @@ def register_commands(sub: Any) -> None:
     se.add_argument("--config", action="append",
                     help="train only this config's trials (repeatable); the tables keep "
                     "every finished trial")
+    se.add_argument("--tables-only", action="store_true",
+                    help="train nothing: write the tables of the trials finished so far")
     se.add_argument("--quiet", action="store_true")
     se.set_defaults(func=_search)
 

@@ -111,14 +111,15 @@ def trial_score(summary: Mapping[str, Any], select_on: str) -> tuple[float, int]
 
 def run_search(spec: SearchSpec, out: Path, *, tables: Path | None = None,
                only: tuple[str, ...] = (), train_fn: TrainFn | None = None,
-               progress: bool = False) -> list[dict[str, Any]]:
+               progress: bool = False, train: bool = True) -> list[dict[str, Any]]:
     """Train (or read back) every trial of ``spec`` under ``out/<spec>/``; write
     ``search.csv`` and ``search.md`` to ``tables/<spec>/`` (default: beside the trials)
-    and return the rows. ``only`` restricts the training to some of the spec's configs;
-    ``train_fn`` (``training.run.train``'s signature) lets a test stand in for training."""
+    and return the rows. ``only`` restricts the training to some of the spec's configs,
+    ``train=False`` trains none (the tables of a search in progress); ``train_fn``
+    (``training.run.train``'s signature) lets a test stand in for training."""
     if train_fn is None:
-        from washenv_agents.training.run import train
-    run = train_fn if train_fn is not None else train
+        from washenv_agents.training.run import train as train_run
+    run = train_fn if train_fn is not None else train_run
     unknown = set(only) - set(spec.configs)
     if unknown:
         raise ValueError(f"--config {sorted(unknown)}: not in search {spec.name!r}'s configs "
@@ -130,7 +131,7 @@ def run_search(spec: SearchSpec, out: Path, *, tables: Path | None = None,
         for trial in spec.trials(config):
             where = run_dir(base / config.name, trial, spec.seed)
             summary = _finished(where)
-            if summary is None and (not only or name in only):
+            if summary is None and train and (not only or name in only):
                 resume = (where / "checkpoint.zip").exists()
                 if not resume and where.exists():
                     shutil.rmtree(where)  # killed before its first checkpoint

@@ -108,6 +108,11 @@ def test_the_search_ranks_by_the_best_validation_and_resumes(tmp_path):
     again = run_search(spec, tmp_path / "out", train_fn=fake_train)
     assert len(calls) == 4 and again == rows  # finished trials are read back, not retrained
 
+    (base / "spin" / "learning_rate-0.001_ent_coef-0.01" / "seed7" / "run.json").unlink()
+    partial = run_search(spec, tmp_path / "out", train_fn=fake_train, train=False)
+    assert len(calls) == 4 and [r["trial"] for r in partial] == [r["trial"] for r in rows[:3]]
+    assert "0.001 | 0.01" not in (base / "search.md").read_text()
+
 
 def test_an_interrupted_trial_stops_the_search_for_a_rerun(tmp_path):
     def interrupted(config, seed, out, *, resume, progress):
