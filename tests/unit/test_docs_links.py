@@ -60,9 +60,10 @@ def test_the_pages_exist_and_say_what_they_are_for() -> None:
 
 def test_docs_results_holds_generated_output_only():
     """Trial logs and design history live in docs/notebook/; docs/results/ only what the
-    harness, the bench scripts and `washenv curves` write."""
+    harness, the bench scripts, `washenv curves` and `washenv search` write."""
     results = ROOT / "docs" / "results"
     pages = sorted(p.relative_to(results) for p in results.rglob("*.md"))
-    assert pages and all(len(p.parts) == 2 and p.name in ("report.md", "per_seed.md")
-                         for p in pages), pages
+    assert pages and all((len(p.parts) == 2 and p.name in ("report.md", "per_seed.md"))
+                         or (len(p.parts) == 3 and p.parts[0] == "search"
+                             and p.name == "search.md") for p in pages), pages
     assert not list(results.glob("*.md"))
