@@ -17,8 +17,6 @@ editing its YAML by hand, so that every choice is a reviewed commit.
 
 from __future__ import annotations
 
-import csv
-import io
 import itertools
 import json
 import shutil
@@ -27,7 +25,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from washenv.io import atomic_write_text
+from washenv.io import atomic_write_text, rows_to_csv
 from washenv.params import CONFIG_DIR, config_file, read_yaml_mapping
 from washenv_agents.training.run import run_dir
 from washenv_agents.training.train_config import PPO_KEYS, SELECTION, TrainConfig
@@ -85,7 +83,8 @@ class SearchSpec:
         return spec
 
     def trials(self, config: TrainConfig) -> list[TrainConfig]:
-        """``config`` at each point of the grid, named by the point (``lr-0.001_ent-0``)."""
+        """``config`` at each point of the grid, named by the point
+        (``learning_rate-0.001_ent_coef-0``)."""
         keys = [k for k, _ in self.grid]
         out = []
         for point in itertools.product(*(values for _, values in self.grid)):
@@ -160,12 +159,8 @@ def _finished(where: Path) -> dict[str, Any] | None:
 
 def _write(base: Path, spec: SearchSpec, rows: list[dict[str, Any]]) -> None:
     base.mkdir(parents=True, exist_ok=True)
-    buf = io.StringIO()
-    fields = list(dict.fromkeys(k for r in rows for k in r))
-    writer = csv.DictWriter(buf, fieldnames=fields, lineterminator="\n")
-    writer.writeheader()
-    writer.writerows(rows)
-    atomic_write_text(base / "search.csv", buf.getvalue())
+    columns = list(dict.fromkeys(k for r in rows for k in r))
+    atomic_write_text(base / "search.csv", rows_to_csv(rows, columns))
     lines = [f"# Search `{spec.name}`", "",
              f"Each trial: {spec.total_timesteps:,} steps from seed {spec.seed}, validated every "
              f"{spec.validation_every:,}; ranked by its best validation score (lower is better "
