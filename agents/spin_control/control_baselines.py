@@ -60,7 +60,7 @@ class _Drum:
 
     def reset(self, context: PolicyContext) -> None:
         from washenv.envs.core.signals import ACCEL_RMS_SCALE
-        from washenv.envs.spin_control.observation import (
+        from washenv.envs.spin_control.interface import (
             MAX_REDISTRIBUTIONS_SCALE,
             RIPPLE_SCALE,
             RPM_SCALE,

@@ -9,7 +9,7 @@
 # Lower is better; every term is >= 0 and every reference is > 0. The terms and the
 # references are spin-v1's (SpinControl-v0's score):
 # - rmc_end: the laundry's remaining moisture content (kg water / kg dry) when the time
-#   budget ends (washenv.laundry.water). rmc_ref = 0.35 is cotton's mechanical limit
+#   budget ends (washenv.laundry.wet_laundry). rmc_ref = 0.35 is cotton's mechanical limit
 #   (Denton 1974: 30-40 %), which no spin reaches, so the term is the extraction
 #   shortfall against it; rmc_scale = 0.05 is five points of RMC, about half an EU
 #   energy-label class (A < 45 %, B 45-54 %, C 54-63 %).

@@ -13,7 +13,7 @@ from washenv.params import MachineParams
 from washenv.plant import Plant, kernel
 from washenv.plant.analysis.displace import displace_tub
 from washenv.plant.analysis.energy import mechanical_energy
-from washenv.plant.suspension import BodyState
+from washenv.plant.kinematics import BodyState
 from washenv.spin_profiles import SpinProfile
 
 # A free tub: no gravity, no springs worth the name, no gasket, dampers released, the

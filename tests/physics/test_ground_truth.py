@@ -14,7 +14,7 @@ from washenv.evaluation.stats.summary import charge_catastrophes
 from washenv.loads import LoadSpec, UnbalanceLump, load_set
 from washenv.params import MachineParams
 from washenv.plant import Plant, kernel
-from washenv.plant.suspension import BodyState
+from washenv.plant.kinematics import BodyState
 from washenv.plant.truth import GroundTruth
 from washenv.spin_profiles import SpinProfile
 

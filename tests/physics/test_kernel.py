@@ -10,8 +10,8 @@ import pytest
 from washenv.loads import LoadSpec
 from washenv.params import MachineParams
 from washenv.plant import Plant, kernel
-from washenv.plant.kinematics import cross
-from washenv.plant.suspension import BodyState, Suspension
+from washenv.plant.kinematics import BodyState, cross
+from washenv.plant.suspension import Suspension
 from washenv.spin_profiles import SpinProfile
 
 

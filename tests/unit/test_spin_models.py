@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from washenv.envs.spin_control.control_config import SET_POINTS_RPM, DrumDrive, drum_commands
-from washenv.envs.spin_control.drum import DOWN, HOLD, RUN, TUMBLE, UP, DrumCommand
+from washenv.envs.spin_control.interface import DOWN, HOLD, RUN, TUMBLE, UP, DrumCommand
 from washenv.laundry import (
     ExtractionParams,
     Laundry,
@@ -17,7 +17,7 @@ from washenv.laundry import (
     equilibrium_rmc,
     g_level,
 )
-from washenv.laundry.water import extract
+from washenv.laundry.wet_laundry import extract
 from washenv.loads.wet import WetLoad, WetLump
 
 P = ExtractionParams()

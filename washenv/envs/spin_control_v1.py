@@ -34,8 +34,7 @@ from washenv.envs.spin_control.control_config import (
     drum_commands,
     resolve_config,
 )
-from washenv.envs.spin_control.drum import RUN, DrumCommand
-from washenv.envs.spin_control.observation import SpinObservation
+from washenv.envs.spin_control.interface import RUN, DrumCommand, SpinObservation
 from washenv.laundry import ExtractionParams, Laundry, RedistributionParams, g_level
 from washenv.loads import LoadSet, load_set
 from washenv.loads.wet import WetLoad
@@ -138,7 +137,7 @@ class SpinControlEnv(PlantEnv):
     - ``drive`` (DrumDrive or dict; default ``{accel_rpm_s: 30, decel_rpm_s: 60,
       plateau_rpm: 93, tumble_rpm: 45, tumble_s: 4, set_points_rpm: [93, 200, ..., 1400]}``):
       the drum's speed drive
-    - ``water`` (ExtractionParams or dict; default washenv.laundry.water's): the extraction
+    - ``water`` (ExtractionParams or dict; default washenv.laundry's): the extraction
       model
     - ``redistribution`` (RedistributionParams or dict; default
       washenv.laundry.wet_laundry's): what tumbling does to the lumps
@@ -415,12 +414,12 @@ class SpinControlEnv(PlantEnv):
         plant, drum = self.plant, self._drum
         j, g = self._j_g(self._reference, plant.reference.period)
         out = plant.last_output
-        info = step_info(plant, plant.profile, None, self._observation.samples[-1], out, j=j,
-                         g=g, omega_paper=self._walking.paper(plant.t),
+        info = step_info(plant, drum.commanded, self.load.name if self.load else None,
+                         self._observation.samples[-1], out, j=j, g=g,
+                         omega_paper=self._walking.paper(plant.t),
                          omega_measured=self._walking.measured(out))
         info.update({
-            "load": self.load.name if self.load is not None else None,
-            "target_rpm": drum.commanded, "set_point_rpm": drum.set_point,
+            "set_point_rpm": drum.set_point,
             "drum_mode": drum.mode, "redistributions": drum.redistributions,
             "action_mask": self.action_masks(),
             "termination": reasons, "reward_terms": reward_terms or {},

@@ -278,8 +278,9 @@ class SpinCycleEnv(PlantEnv):
 
     def _reset_info(self) -> dict[str, Any]:
         assert self.plant is not None
-        return reset_info(self.plant, self.profile, self.load, self._observation.samples[-1],
-                          self._reset_suspension)
+        name = self.load.name if self.load is not None else None
+        return reset_info(self.plant, self.profile.rpm_at(self.plant.t), name,
+                          self._observation.samples[-1], self._reset_suspension)
 
     def _act(self, plant: Plant, action: Any) -> None:
         per_side = self.config.per_side
@@ -335,8 +336,10 @@ class SpinCycleEnv(PlantEnv):
         # The walking indices now (the episode's J_omega averages them over the
         # reference samples; a step of the rl timing may hold none).
         out = plant.last_output
-        info = step_info(plant, self.profile, self.load, self._observation.samples[-1], out,
-                         j=j, g=g, omega_paper=self._walking.paper(plant.t),
+        name = self.load.name if self.load is not None else None
+        info = step_info(plant, self.profile.rpm_at(plant.t), name,
+                         self._observation.samples[-1], out, j=j, g=g,
+                         omega_paper=self._walking.paper(plant.t),
                          omega_measured=self._walking.measured(out))
         info["floor_force_rms_step_n"] = self._floor.step(plant)
         info["reward_terms"] = reward_terms

@@ -1,9 +1,14 @@
-"""SpinControl's physics beyond the multibody: the water the spin extracts
-(:mod:`~washenv.laundry.water`), the wet laundry whose masses fall as it does, and what
-tumbling does to its lumps (:mod:`~washenv.laundry.wet_laundry`)."""
+"""SpinControl's physics beyond the multibody: the wet laundry, the water the spin
+extracts from it, its masses falling as it does, and what tumbling does to its lumps
+(:mod:`~washenv.laundry.wet_laundry`)."""
 
-from washenv.laundry.water import ExtractionParams, equilibrium_rmc, g_level
-from washenv.laundry.wet_laundry import Laundry, RedistributionParams
+from washenv.laundry.wet_laundry import (
+    ExtractionParams,
+    Laundry,
+    RedistributionParams,
+    equilibrium_rmc,
+    g_level,
+)
 
 __all__ = ["ExtractionParams", "Laundry",
            "RedistributionParams", "equilibrium_rmc", "g_level"]

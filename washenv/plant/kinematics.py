@@ -7,10 +7,27 @@ On 3-vectors, plain float arithmetic is an order of magnitude faster than numpy
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+
+from washenv.plant.kernel import quat_to_mat
 
 Vec = tuple[float, float, float]
 Mat = tuple[float, float, float, float, float, float, float, float, float]  # row-major
 Quat = tuple[float, float, float, float]  # PyBullet order (x, y, z, w)
+
+
+@dataclass(frozen=True)
+class BodyState:
+    """Pose and velocity of a body's centre-of-mass frame, world frame."""
+
+    pos: Vec
+    quat: Quat  # PyBullet order (x, y, z, w)
+    vel: Vec
+    omega: Vec
+
+    @property
+    def mat(self) -> Mat:
+        return quat_to_mat(self.quat)
 
 
 def mat_to_quat(m: Mat) -> tuple[float, float, float, float]:

@@ -19,8 +19,8 @@ import numpy as np
 import scipy.linalg
 
 from washenv.plant.kernel import quat_to_mat
-from washenv.plant.kinematics import Mat, Vec, mat_to_quat
-from washenv.plant.suspension import BodyState, Suspension
+from washenv.plant.kinematics import BodyState, Mat, Vec, mat_to_quat
+from washenv.plant.suspension import Suspension
 
 DOF_NAMES = ("x", "y", "z", "rx", "ry", "rz")
 

@@ -25,9 +25,9 @@ from washenv.params import MachineParams
 from washenv.plant import capi, kernel, stepper
 from washenv.plant.damper_drive import RELEASED, DamperDrive
 from washenv.plant.interpreted import advance_interpreted
-from washenv.plant.kinematics import Vec, cross, rot
-from washenv.plant.suspension import BodyState, Suspension, SuspensionOutput, output_from_array
-from washenv.plant.truth import GroundTruth
+from washenv.plant.kinematics import BodyState, Vec, cross, rot
+from washenv.plant.suspension import Suspension
+from washenv.plant.truth import GroundTruth, SuspensionOutput, output_from_array
 from washenv.plant.world import WorldIds, build_world, rotating_mass_properties
 from washenv.sensors import DriveSample, DriveSensor, HostReader, Imu, ImuSample
 from washenv.spin_profiles import SpinProfile
@@ -93,7 +93,10 @@ class Plant:
         self.lump_model = lump_model
         self.params = params
         self.load = load
-        self.profile = profile
+        self._profile: SpinProfile | None = profile
+        # A ramp commanded by ramp_drum: (t0, rpm0, t1, rpm1), sent to the compiled loop
+        # as numbers; its SpinProfile is built only if something asks for `profile`.
+        self._ramp: tuple[float, float, float, float] | None = None
         self.dt = params.sim.dt
         self.foot_mu = load.foot_mu if load.foot_mu is not None else params.cabinet.foot_mu
         self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
@@ -196,7 +199,7 @@ class Plant:
         pb.restoreState(self._saved_state, **kw)
         # restoreState restores positions and velocities only: the episode's own changes
         # to the drum's command and its rotating load are undone here.
-        if self.profile is not self._built_profile:
+        if self._profile is not self._built_profile:
             self.set_profile(self._built_profile)
         if self._lumps is not None and (self._masses != self._built_masses
                                         or tuple(self._lumps) != self._built_moments):
@@ -450,18 +453,29 @@ class Plant:
         return self.drive
 
     # ------------------------------------------------------------------ episode changes
+    @property
+    def profile(self) -> SpinProfile:
+        """The drum's speed command: the plant's own profile, or the last ramp_drum's."""
+        if self._profile is None:
+            assert self._ramp is not None
+            self._profile = SpinProfile.segment(*self._ramp)
+        return self._profile
+
     def set_profile(self, profile: SpinProfile) -> None:
-        """The drum's speed command from now on (SpinControl commands it step by step;
-        ``reset`` restores the plant's own profile)."""
-        self.profile = profile
+        """The drum's speed command from now on (``reset`` restores the plant's own)."""
+        self._profile, self._ramp = profile, None
         if self.loop is not None:
             self.loop.set_profile(profile)
 
     def ramp_drum(self, rpm_start: float, rpm_end: float, duration: float) -> None:
         """The drum's speed command from now on: a linear ramp from ``rpm_start`` now to
         ``rpm_end`` in ``duration`` seconds, held after (a speed drive's set-point ramp,
-        one control step of it)."""
-        self.set_profile(SpinProfile.segment(self.t, rpm_start, self.t + duration, rpm_end))
+        one control step of it: SpinControl's, every step, so no profile object is built
+        for it unless ``profile`` is read)."""
+        t0, t1 = self.t, self.t + duration
+        self._profile, self._ramp = None, (t0, rpm_start, t1, rpm_end)
+        if self.loop is not None:
+            self.loop.set_ramp(t0, rpm_start, t1, rpm_end)
 
     def set_rotating_masses(self, laundry_kg: float,
                             lumps: Sequence[UnbalanceLump | PointLump]) -> None:

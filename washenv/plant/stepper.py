@@ -392,6 +392,15 @@ class CompiledLoop:
         times, rpms = _breakpoints(profile)
         self.state = self.state._replace(times=times, rpms=rpms)
 
+    def set_ramp(self, t0: float, rpm0: float, t1: float, rpm1: float) -> None:
+        """The breakpoints of SpinProfile.segment(t0, rpm0, t1, rpm1), without the
+        profile."""
+        if t0 > 0.0:
+            times, rpms = [0.0, float(t0), float(t1)], [float(rpm0), float(rpm0), float(rpm1)]
+        else:
+            times, rpms = [0.0, float(t1)], [float(rpm0), float(rpm1)]
+        self.state = self.state._replace(times=np.array(times), rpms=np.array(rpms))
+
     def forget_motor(self) -> None:
         """A reset: the next step sends the drum motor's target whatever it is."""
         self.state.motor[0] = np.nan

@@ -3,7 +3,7 @@
 The tub and the cabinet are separate free bodies in PyBullet; every suspension element
 is an explicit force between an anchor on each. The laws are evaluated in the compiled
 kernel (kernel.py) and summed into one force and one torque per body; this module
-resolves the anchors and names the outputs.
+resolves the anchors (truth.SuspensionOutput names the outputs).
 
 - Springs: linear, preloaded: their free length is chosen at build time so that, at the
   design pose, their tension carries the whole suspended weight.
@@ -26,22 +26,8 @@ import numpy as np
 
 from washenv.params import MachineParams
 from washenv.plant import kernel
-from washenv.plant.kernel import quat_to_mat
-from washenv.plant.kinematics import Mat, Quat, Vec, rot
-
-
-@dataclass(frozen=True)
-class BodyState:
-    """Pose and velocity of a body's centre-of-mass frame, world frame."""
-
-    pos: Vec
-    quat: Quat  # PyBullet order (x, y, z, w)
-    vel: Vec
-    omega: Vec
-
-    @property
-    def mat(self) -> Mat:
-        return quat_to_mat(self.quat)
+from washenv.plant.kinematics import BodyState, Vec, rot
+from washenv.plant.truth import SuspensionOutput, output_from_array
 
 
 @dataclass(frozen=True)
@@ -53,49 +39,6 @@ class Element:
     tub_anchor: Vec
     stiffness: float
     rest_length: float  # length at which the elastic force is zero
-
-
-@dataclass
-class SuspensionOutput:
-    cab_force: Vec
-    cab_torque: Vec
-    tub_force: Vec
-    tub_torque: Vec
-    # Per damper (left, right): axial force on the tub (N, + pushes the tub away from the
-    # cabinet anchor), stroke from the design length (m), angle to the floor (rad).
-    damper_force: tuple[float, float]
-    damper_friction: tuple[float, float]
-    damper_stroke: tuple[float, float]
-    damper_angle: tuple[float, float]
-    # Per spring (left, right): tension (N) and angle to the horizontal (rad).
-    spring_tension: tuple[float, float]
-    spring_angle: tuple[float, float]
-    # Tub centre relative to its design position, cabinet frame (m); rotation vector (rad).
-    tub_offset: Vec
-    tub_rotation: Vec
-    # Bump stop: normal force (N) and penetration past the clearance (m).
-    bump_force: float = 0.0
-    bump_penetration: float = 0.0
-
-
-def output_from_array(out: np.ndarray) -> SuspensionOutput:
-    v = out.tolist()
-
-    def vec(i: int) -> Vec:
-        return (v[i], v[i + 1], v[i + 2])
-
-    def pair(i: int) -> tuple[float, float]:
-        return (v[i], v[i + 1])
-
-    k = kernel
-    return SuspensionOutput(
-        cab_force=vec(k.CAB_FORCE), cab_torque=vec(k.CAB_TORQUE),
-        tub_force=vec(k.TUB_FORCE), tub_torque=vec(k.TUB_TORQUE),
-        damper_force=pair(k.DAMPER_FORCE), damper_friction=pair(k.DAMPER_FRICTION),
-        damper_stroke=pair(k.DAMPER_STROKE), damper_angle=pair(k.DAMPER_ANGLE),
-        spring_tension=pair(k.SPRING_TENSION), spring_angle=pair(k.SPRING_ANGLE),
-        tub_offset=vec(k.TUB_OFFSET), tub_rotation=vec(k.TUB_ROTATION),
-        bump_force=v[k.BUMP_FORCE], bump_penetration=v[k.BUMP_PENETRATION])
 
 
 class Suspension:

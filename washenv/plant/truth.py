@@ -1,5 +1,7 @@
-"""Ground truth the paper could not measure: floor force, cabinet vibration, tub
-excursion and strikes, slip, lift-off.
+"""What the compiled kernel writes, named: the suspension's last output
+(:class:`SuspensionOutput`) and the ground truth the paper could not measure (floor
+force, cabinet vibration, tub excursion and strikes, slip, lift-off): no kernel index is
+read outside plant/.
 
 Updated after every physics step (by ``kernel.post_step_kernel``) from the contact
 solver's forces, the bump stop and the cabinet's kinematics; everything is cumulative
@@ -21,14 +23,57 @@ every physics step of the episode so far.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from washenv.plant import kernel as k
-from washenv.plant.suspension import BodyState
+from washenv.plant.kinematics import BodyState, Vec
 
 N_FEET = 4
 FOOT_NAMES = ("front_left", "front_right", "back_left", "back_right")
+
+
+@dataclass
+class SuspensionOutput:
+    cab_force: Vec
+    cab_torque: Vec
+    tub_force: Vec
+    tub_torque: Vec
+    # Per damper (left, right): axial force on the tub (N, + pushes the tub away from the
+    # cabinet anchor), stroke from the design length (m), angle to the floor (rad).
+    damper_force: tuple[float, float]
+    damper_friction: tuple[float, float]
+    damper_stroke: tuple[float, float]
+    damper_angle: tuple[float, float]
+    # Per spring (left, right): tension (N) and angle to the horizontal (rad).
+    spring_tension: tuple[float, float]
+    spring_angle: tuple[float, float]
+    # Tub centre relative to its design position, cabinet frame (m); rotation vector (rad).
+    tub_offset: Vec
+    tub_rotation: Vec
+    # Bump stop: normal force (N) and penetration past the clearance (m).
+    bump_force: float = 0.0
+    bump_penetration: float = 0.0
+
+
+def output_from_array(out: np.ndarray) -> SuspensionOutput:
+    v = out.tolist()
+
+    def vec(i: int) -> Vec:
+        return (v[i], v[i + 1], v[i + 2])
+
+    def pair(i: int) -> tuple[float, float]:
+        return (v[i], v[i + 1])
+
+    return SuspensionOutput(
+        cab_force=vec(k.CAB_FORCE), cab_torque=vec(k.CAB_TORQUE),
+        tub_force=vec(k.TUB_FORCE), tub_torque=vec(k.TUB_TORQUE),
+        damper_force=pair(k.DAMPER_FORCE), damper_friction=pair(k.DAMPER_FRICTION),
+        damper_stroke=pair(k.DAMPER_STROKE), damper_angle=pair(k.DAMPER_ANGLE),
+        spring_tension=pair(k.SPRING_TENSION), spring_angle=pair(k.SPRING_ANGLE),
+        tub_offset=vec(k.TUB_OFFSET), tub_rotation=vec(k.TUB_ROTATION),
+        bump_force=v[k.BUMP_FORCE], bump_penetration=v[k.BUMP_PENETRATION])
 
 
 class _Slot:

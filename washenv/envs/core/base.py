@@ -50,7 +50,7 @@ from washenv.envs.core.signals import SUMMARY_KEY, StepFloorForce
 from washenv.envs.core.time_limit import EpisodeLengthAware, check_time_limit
 from washenv.loads import LoadSpec
 from washenv.plant import Plant, PlantUnstable
-from washenv.plant.suspension import SuspensionOutput
+from washenv.plant.truth import SuspensionOutput
 from washenv.sensors import DriveSample, ImuSample
 
 

@@ -17,11 +17,9 @@ from typing import Any
 import numpy as np
 
 from washenv import metrics
-from washenv.loads import LoadSpec
 from washenv.plant import Plant, PlantUnstable
-from washenv.plant.suspension import SuspensionOutput
+from washenv.plant.truth import SuspensionOutput
 from washenv.sensors import ImuSample
-from washenv.spin_profiles import SpinProfile
 
 #: The info key of the end-of-episode summary (the last step's info). Not "episode":
 #: Gymnasium's RecordEpisodeStatistics and SB3's Monitor write their own record there.
@@ -110,15 +108,15 @@ class VibrationJG:
         return j_now, metrics.gradient_g(j_now, j_prev, imu_period)
 
 
-def step_info(plant: Plant, profile: SpinProfile, load: LoadSpec | None, smp: ImuSample,
+def step_info(plant: Plant, target_rpm: float, load: str | None, smp: ImuSample,
               out: SuspensionOutput, *, j: float, g: float, omega_paper: float,
               omega_measured: float) -> dict[str, Any]:
-    """The info of a step: ``smp`` is the latest IMU sample, ``out`` the suspension's
-    last output."""
+    """The info of a step: ``target_rpm`` is the drum's speed command now, ``load`` the
+    load's name, ``smp`` the latest IMU sample, ``out`` the suspension's last output."""
     truth = plant.truth
     return {
         "t": plant.t, "level": plant.levels, "drum_rpm": plant.drum_rpm(),
-        "target_rpm": profile.rpm_at(plant.t), "J": j, "G": g,
+        "target_rpm": target_rpm, "J": j, "G": g,
         "omega_walk_paper_rpm": omega_paper, "omega_walk_measured_rpm": omega_measured,
         "theta_deg": np.asarray(smp.theta_deg, dtype=float),
         "alpha_dps2": np.asarray(smp.alpha_dps2, dtype=float),
@@ -130,15 +128,15 @@ def step_info(plant: Plant, profile: SpinProfile, load: LoadSpec | None, smp: Im
         "max_excursion_mm": 1e3 * truth.max_excursion, "strikes": truth.strikes,
         "strike_impulse_ns": truth.strike_impulse,
         "foot_normal_n": tuple(truth.foot_normal), "unstable": False,
-        "load": load.name if load is not None else None,
+        "load": load,
     }
 
 
-def reset_info(plant: Plant, profile: SpinProfile, load: LoadSpec | None, smp: ImuSample,
+def reset_info(plant: Plant, target_rpm: float, load: str | None, smp: ImuSample,
                out: SuspensionOutput) -> dict[str, Any]:
     """The info of a reset: a step's, without G's history (0) or the walking indices."""
     j0 = metrics.vibration_j(smp.theta_deg, smp.alpha_dps2)
-    info = step_info(plant, profile, load, smp, out, j=j0, g=0.0,
+    info = step_info(plant, target_rpm, load, smp, out, j=j0, g=0.0,
                      omega_paper=float("nan"), omega_measured=float("nan"))
     info.pop("omega_walk_paper_rpm")
     info.pop("omega_walk_measured_rpm")
