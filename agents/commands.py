@@ -10,7 +10,6 @@ neither torch nor stable-baselines3.
 from __future__ import annotations
 
 import argparse
-import signal
 import sys
 from typing import Any
 
@@ -37,9 +36,7 @@ def _train(args: argparse.Namespace) -> int:
         for s in summaries:
             print(f"{config.name} seed {s['seed']}: {s['timesteps']} steps in {s['wall_s']} s")
         return 0
-    stop = StopFlag()
-    previous = stop.install()
-    try:
+    with StopFlag() as stop:
         for seed in seeds:
             out = run_dir(base, config, seed)
             try:
@@ -55,9 +52,6 @@ def _train(args: argparse.Namespace) -> int:
                 return 130
             print(f"{config.name} seed {seed}: {s['timesteps']} steps in {s['wall_s']} s; "
                   f"best model {out / 'best'}")
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
     return 0
 
 
@@ -69,19 +63,15 @@ def _search(args: argparse.Namespace) -> int:
     from washenv_agents.training.search import SearchSpec, run_search
 
     spec = SearchSpec.from_yaml(args.spec)
-    stop = StopFlag()
-    previous = stop.install()
     try:
-        rows = run_search(spec, Path(args.out), tables=Path(args.results),
-                          only=tuple(args.config or ()), train=not args.tables_only,
-                          train_fn=lambda *a, **kw: train(*a, stop=stop, **kw),
-                          progress=not args.quiet)
+        with StopFlag() as stop:
+            rows = run_search(spec, Path(args.out), tables=Path(args.results),
+                              only=tuple(args.config or ()), train=not args.tables_only,
+                              train_fn=lambda *a, **kw: train(*a, stop=stop, **kw),
+                              progress=not args.quiet)
     except KeyboardInterrupt as exc:
         print(f"washenv: {exc}", file=sys.stderr)
         return 130
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
     print((Path(args.results) / spec.name / "search.md").read_text())
     print(f"{len(rows)} trials in {Path(args.out) / spec.name}; tables in "
           f"{Path(args.results) / spec.name}")

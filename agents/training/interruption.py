@@ -9,16 +9,25 @@ from typing import Any
 
 
 class StopFlag:
-    """Set by SIGINT/SIGTERM; the StopOnSignal callback stops PPO at the next step."""
+    """Set by SIGINT/SIGTERM; the StopOnSignal callback stops PPO at the next step.
+    ``with StopFlag() as stop:`` catches both signals into it, and puts the handlers that
+    were there back on the way out."""
 
     def __init__(self) -> None:
         self.signal: int | None = None
+        self._previous: dict[int, Any] = {}
 
     def __call__(self, signum: int, _frame: Any) -> None:
         self.signal = signum
 
-    def install(self) -> dict[int, Any]:
-        return {s: signal.signal(s, self) for s in (signal.SIGINT, signal.SIGTERM)}
+    def __enter__(self) -> StopFlag:
+        self._previous = {s: signal.signal(s, self) for s in (signal.SIGINT, signal.SIGTERM)}
+        return self
+
+    def __exit__(self, *_exc: object) -> None:
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+        self._previous = {}
 
 
 class EnvWorkerDied(RuntimeError):

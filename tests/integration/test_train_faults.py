@@ -21,7 +21,11 @@ from _support import TINY_PPO
 
 pytest.importorskip("stable_baselines3")
 
-from washenv_agents.training.interruption import EXIT_WORKER_DIED, WORKER_PIDS  # noqa: E402
+from washenv_agents.training.interruption import (  # noqa: E402
+    EXIT_WORKER_DIED,
+    WORKER_PIDS,
+    StopFlag,
+)
 from washenv_agents.training.run import train  # noqa: E402
 from washenv_agents.training.train_config import TrainConfig  # noqa: E402
 
@@ -41,6 +45,15 @@ def _two_worker_config(tmp_path: Path) -> Path:
 def _cmd(config: Path, out: Path, *extra: str) -> list[str]:
     return [sys.executable, "-m", "washenv.cli", "train", "--config", str(config), "--seed",
             "1", "--out", str(out), "--timesteps", str(TOTAL), "--quiet", *extra]
+
+
+def test_stop_flag_catches_both_signals_and_puts_the_old_handlers_back():
+    before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    with StopFlag() as stop:
+        assert signal.getsignal(signal.SIGTERM) is stop
+        os.kill(os.getpid(), signal.SIGTERM)
+        assert stop.signal == signal.SIGTERM  # caught into the flag: the process goes on
+    assert {s: signal.getsignal(s) for s in before} == before
 
 
 def _gone(pid: int) -> bool:
