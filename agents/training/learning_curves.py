@@ -3,7 +3,8 @@ steps, the IQM over its training seeds with a 95 % bootstrap band, beside the cl
 baselines and the oracle as lines.
 
 The validation score of a run is its deterministic policy's mean headline over the
-validation split (``run.json``'s or an export's ``model.json``'s ``validation`` list). It
+validation split, at every validation of its budget (``run.json``'s ``validation`` list,
+or the ``validation.csv`` shipped beside an export). It
 is normalised on the split's means, 100 · (J̄_ref − J) / (J̄_ref − J̄_oracle), with J̄_ref
 and J̄_oracle the task's no-control reference and the privileged oracle on the same split
 (``docs/results/<validation split>/summary.json``): the runs validate on other seeds
@@ -68,13 +69,21 @@ def split_scale(summary_path: Path) -> tuple[Scale, dict[str, float]]:
 
 
 def validation_curve(source: Path) -> list[dict[str, Any]]:
-    """A run's validation points: from ``run.json`` (a run directory) or ``model.json``
-    (an export)."""
+    """A run's validation points over its whole budget: from ``run.json`` (a run
+    directory), or from an export's ``validation.csv`` (the run's curve, shipped beside
+    it), not its ``model.json``, whose curve stops at the checkpoint the export was chosen
+    at (a curve cut there would end each learner at its earliest-chosen seed)."""
     source = Path(source)
-    for name in ("run.json", "model.json"):
-        if (source / name).is_file():
-            data = json.loads((source / name).read_text())
-            return [dict(v) for v in data.get("validation") or []]
+    if (source / "run.json").is_file():
+        return [dict(v) for v in json.loads((source / "run.json").read_text())
+                .get("validation") or []]
+    if (source / "validation.csv").is_file():
+        with (source / "validation.csv").open(newline="") as f:
+            return [{"timesteps": int(float(r["timesteps"])), "headline": float(r["headline"])}
+                    for r in csv.DictReader(f)]
+    if (source / "model.json").is_file():
+        return [dict(v) for v in json.loads((source / "model.json").read_text())
+                .get("validation") or []]
     raise ValueError(f"{source}: neither run.json nor model.json: not a run or an export")
 
 
@@ -158,7 +167,7 @@ def plot_learning_curves(csv_path: Path, title: str, png: Path | None = None) ->
     from washenv.evaluation.report.canvas import new_figure, save_figure
 
     series = curve_series(read_csv(csv_path))
-    fig, axes = new_figure((8.5, 4.6), 1, 1)
+    fig, axes = new_figure((8.5, 5.4), 1, 1)
     ax = axes[0, 0]
     learners = [n for n, s in series.items() if s["kind"] == "learner"]
     for i, name in enumerate(learners):
@@ -182,9 +191,11 @@ def plot_learning_curves(csv_path: Path, title: str, png: Path | None = None) ->
     if off_scale:
         ax.text(0.01, 0.01, "below the axis: " + ", ".join(off_scale), fontsize=7,
                 transform=ax.transAxes)
-    ax.set(xlabel="env steps", ylabel="normalised validation score (0 reference, 100 oracle)",
-           title=title)
-    ax.legend(fontsize=7, loc="lower right", ncol=2)
+    # The means over the split, normalised: a baseline's rare failures pull its level
+    # down here, where the held-out tables' per-load IQM trims them.
+    ax.set(xlabel="env steps", ylabel="normalised mean validation score\n(0 reference, "
+           "100 oracle)", title=title)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=4)
     if png is not None:
         save_figure(fig, Path(png))
     return fig

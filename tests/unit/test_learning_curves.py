@@ -21,6 +21,7 @@ from washenv_agents.training.learning_curves import (  # noqa: E402
     read_csv,
     split_scale,
     task_sources,
+    validation_curve,
     write_csv,
 )
 
@@ -50,6 +51,19 @@ def test_a_committed_curve_csv_is_what_the_committed_exports_give(task: str):
     assert levels["oracle"] == pytest.approx(100.0)
     if scale.reference in levels:
         assert levels[scale.reference] == pytest.approx(0.0, abs=1e-9)
+
+
+@pytest.mark.parametrize("task", COMMITTED)
+def test_an_exports_curve_covers_its_runs_whole_budget(task: str):
+    # not only the steps up to the checkpoint the export was chosen at: a seed chosen
+    # early would otherwise end its learner's curve there
+    for seeds in task_sources(task, ROOT / "models", []).values():
+        for export in seeds.values():
+            meta = json.loads((export / "model.json").read_text())
+            curve = validation_curve(export)
+            assert curve[-1]["timesteps"] == meta["run"]["timesteps"] >= meta["timesteps"]
+            assert [v["timesteps"] for v in curve[:len(meta["validation"])]] == [
+                v["timesteps"] for v in meta["validation"]]
 
 
 @pytest.mark.parametrize("task", COMMITTED)
