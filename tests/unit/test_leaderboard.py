@@ -29,7 +29,7 @@ def test_every_row_reads_its_summary(tmp_path: Path) -> None:
                                                    "ci_high": 1.35}}}}
     (split / "summary.json").write_text(json.dumps(summary))
     text = render(tmp_path)
-    assert "| rule |  | 0.6 s, IMU 0.3 s, history 2 |  |  | 1.18 [1.07, 1.35] |" in text
+    assert "| rule |  |  | 0.6 s, IMU 0.3 s, history 2 |  |  | 1.18 [1.07, 1.35] |" in text
     assert "SpinControl-v1" not in text  # no results of that task: no table
 
 
@@ -132,4 +132,47 @@ def test_the_committed_spin_cycle_gap_is_within_noise_and_spin_controls_resolved
     assert "Gap closed on `test-id`: within noise" in cycle
     assert "Gap closed on `test`: within noise" in cycle
     assert "gap closed" not in cycle.split("## SpinCycle-v0")[1].splitlines()[2]
-    assert "spin-test-id gap closed" in spin and "within noise" not in spin
+    # resolved: said under the table, each row's in the detail (not the main table)
+    assert "Gap closed on `spin-test-id`: B - oracle = " in spin
+    assert "B = firmware:vibration: resolved" in spin
+    assert "gap closed" not in spin.splitlines()[2]
+    assert "| gap closed |" in spin.split("### SpinControl-v1: the detail")[1]
+
+
+def _two_split_summaries(tmp_path: Path, test_ci: tuple[float, float]) -> None:
+    for split, ci in (("spin-test-id", (65.0, 75.0)), ("spin-test", test_ci)):
+        (tmp_path / split).mkdir()
+        summary = _detail_summary(gap_ci_low=0.3)
+        summary["normalized"]["entries"]["PPO-x"].update(
+            {"iqm": sum(ci) / 2, "iqm_ci_low": ci[0], "iqm_ci_high": ci[1]})
+        (tmp_path / split / "summary.json").write_text(json.dumps(summary))
+
+
+def test_the_ood_gap_is_within_noise_where_the_splits_intervals_overlap(tmp_path: Path):
+    _two_split_summaries(tmp_path, test_ci=(40.0, 50.0))
+    row = next(line for line in render(tmp_path).splitlines()
+               if line.startswith("| PPO-x |"))
+    assert row.split(" | ")[3] == "25.0"  # 70 - 45, intervals apart
+    other = tmp_path / "overlap"
+    other.mkdir()
+    _two_split_summaries(other, test_ci=(60.0, 70.0))
+    row = next(line for line in render(other).splitlines() if line.startswith("| PPO-x |"))
+    assert row.split(" | ")[3] == "within noise (5.0)"
+    # the oracle's exact 100 on both splits is an exact gap, not noise
+    assert next(line for line in render(other).splitlines()
+                if line.startswith("| oracle |")).split(" | ")[3] == "0.0"
+
+
+def test_the_main_table_gives_p_of_improvement_over_the_best_baseline(tmp_path: Path):
+    split = tmp_path / "spin-test-id"
+    split.mkdir()
+    summary = _detail_summary(gap_ci_low=0.3)
+    summary["probability_of_improvement"]["PPO-x"]["firmware"].update(
+        {"ci_low": 0.6, "ci_high": 0.9})
+    (split / "summary.json").write_text(json.dumps(summary))
+    lines = render(tmp_path).split("## SpinControl-v1")[1].splitlines()
+    head = lines[2].split(" | ")
+    col = head.index("P(better than firmware) (spin-test-id)")
+    cells = {line.split(" | ")[0]: line.split(" | ") for line in lines[4:7]}
+    assert cells["| PPO-x"][col] == "0.75 [0.60, 0.90]"
+    assert cells["| firmware"][col] == "(B)"

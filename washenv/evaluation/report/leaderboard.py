@@ -57,20 +57,22 @@ def _entries(summary: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     spin = (summary.get("config") or {}).get("env_id") == TASKS["SpinControl-v1"][0]
     gaps = ((summary.get("gap_closed") or {}).get("entries")) or {}
     norms = ((summary.get("normalized") or {}).get("entries")) or {}
+    pois = summary.get("probability_of_improvement") or {}
     out: dict[str, dict[str, Any]] = {}
     for p, stats in (summary.get("policies") or {}).items():
         if p in grouped:
             continue
         out[p] = {"score": stats.get("headline"), "seeds": "", "budget": "",
                   "env": "privileged" if p == ORACLE else _timing(envs.get(p), spin),
-                  "gap": gaps.get(p), "norm": norms.get(p)}
+                  "gap": gaps.get(p), "norm": norms.get(p), "poi": pois.get(p)}
     for label, g in groups.items():
         first = g["policies"][0]
         out[label] = {"score": (g.get("metrics") or {}).get("headline"),
                       "seeds": str(len(g.get("training_seeds") or g["policies"])),
                       "budget": f"{int(g['budget_steps']):,}" if g.get("budget_steps") else "",
                       "env": _timing(envs.get(first), spin),
-                      "gap": gaps.get(label), "norm": norms.get(label)}
+                      "gap": gaps.get(label), "norm": norms.get(label),
+                      "poi": pois.get(label)}
     return out
 
 
@@ -98,12 +100,40 @@ def _norm(entry: Mapping[str, Any] | None, stat: str = "iqm") -> str:
 
 def _ood_gap(row: Mapping[str, Any], splits: tuple[str, ...]) -> str:
     """The normalised IQM in distribution minus out of it (a positive gap: the row loses
-    that much of the way to the oracle on loads it never trained on)."""
-    values = [v for s in splits
-              if isinstance(v := ((row.get(s) or {}).get("norm") or {}).get("iqm"), int | float)]
-    if len(values) != 2 or len(splits) != 2:
+    that much of the way to the oracle on loads it never trained on); "within noise (d)"
+    where the two splits' intervals overlap (a conservative check: the splits' loads are
+    not paired), unless both are exact (the oracle's, the reference's)."""
+    if len(splits) != 2:
         return ""
-    return f"{float(values[0]) - float(values[1]):.1f}"
+    norms = [((row.get(s) or {}).get("norm") or {}) for s in splits]
+    if not all(isinstance(n.get("iqm"), int | float) for n in norms):
+        return ""
+    d = f"{float(norms[0]['iqm']) - float(norms[1]['iqm']):.1f}"
+    bounds = [b for n in norms for k in ("iqm_ci_low", "iqm_ci_high")
+              if isinstance(b := n.get(k), int | float)]
+    if len(bounds) != 4:
+        return d
+    lo0, hi0, lo1, hi1 = (float(b) for b in bounds)
+    exact = lo0 == hi0 and lo1 == hi1
+    return d if exact or hi0 < lo1 or hi1 < lo0 else f"within noise ({d})"
+
+
+def best_baseline(summary: Mapping[str, Any]) -> str | None:
+    """The split's best classical baseline (the lowest mean score): gap closed's B."""
+    b = (summary.get("gap_closed") or {}).get("baseline")
+    return str(b) if b else None
+
+
+def _poi(entry: Mapping[str, Any] | None, baseline: str | None) -> str:
+    """rliable's probability that the row scores better than ``baseline``, P(X < B), with
+    its stratified bootstrap interval where it has one (a learned row's, over seeds)."""
+    poi = (((entry or {}).get("poi") or {}).get(baseline or "")) or {}
+    if not isinstance(poi.get("p"), int | float):
+        return ""
+    lo, hi = poi.get("ci_low"), poi.get("ci_high")
+    if isinstance(lo, int | float) and isinstance(hi, int | float) and lo != hi:
+        return f"{poi['p']:.2f} [{lo:.2f}, {hi:.2f}]"
+    return f"{poi['p']:.2f}"
 
 
 def gap_resolved(summary: Mapping[str, Any]) -> bool:
@@ -118,6 +148,17 @@ def within_noise(summary: Mapping[str, Any], split: str) -> str:
     return (f"Gap closed on `{split}`: within noise (B - oracle = {g['gap']:.3g} "
             f"[{g['gap_ci_low']:.3g}, {g['gap_ci_high']:.3g}], B = {g['baseline']}: "
             f"{gap_unresolved_reason(g)}).")
+
+
+def gap_line(summary: Mapping[str, Any], split: str) -> str:
+    """What a split's gap closed is: within noise, or resolved (each row's in the
+    detail)."""
+    if not gap_resolved(summary):
+        return within_noise(summary, split)
+    g = summary["gap_closed"]
+    return (f"Gap closed on `{split}`: B - oracle = {g['gap']:.3g} [{g['gap_ci_low']:.3g}, "
+            f"{g['gap_ci_high']:.3g}], B = {g['baseline']}: resolved; each row's gap closed "
+            "is in the detail.")
 
 
 def _with_seeds(label: str, seeds: str) -> str:
@@ -154,29 +195,44 @@ def _task_rows(results: Path, task: str) -> tuple[dict[str, Any], dict[str, dict
     return summaries, rows, key
 
 
-def compact(results: Path, task: str) -> str:
-    """The README's table of a task: each policy's normalised score (IQM) on both splits,
-    the out-of-distribution gap between them, the optimality gap in distribution, then
-    its score on each."""
-    table = _task_rows(results, task)
-    if table is None:
-        raise ValueError(f"leaderboard: no committed results for {task} under {results}")
-    summaries, rows, key = table
+def _table(summaries: Mapping[str, Any], rows: Mapping[str, dict[str, Any]], key: Any, *,
+           setup: bool) -> list[str]:
+    """A task's main table: each policy's normalised score (IQM) on both splits, the
+    out-of-distribution gap between them, the optimality gap on each, the probability of
+    improvement over the best baseline in distribution, then (``setup``) its env, budget
+    and seeds, and its score on each split."""
     splits = tuple(summaries)
+    best = best_baseline(summaries[splits[0]])
     head = ["policy", *(f"normalised ({s})" for s in splits),
-            *(["OOD gap"] if len(splits) == 2 else []), f"optimality gap ({splits[0]})",
+            *(["OOD gap"] if len(splits) == 2 else []),
+            *(f"optimality gap ({s})" for s in splits),
+            *([f"P(better than {best}) ({splits[0]})"] if best else []),
+            *(["env (timing)", "training steps", "seeds"] if setup else []),
             *(f"score ({s})" for s in splits)]
     lines = ["| " + " | ".join(head) + " |", "|" + "|".join([":--"] + ["--:"] * (len(head) - 1))
              + "|"]
     for label in sorted(rows, key=key):
         r = rows[label]
-        name = _with_seeds(label, r["seeds"])
-        cells = [name, *(_norm(r.get(s)) for s in splits),
+        first = r.get(splits[0])
+        cells = [label if setup else _with_seeds(label, r["seeds"]),
+                 *(_norm(r.get(s)) for s in splits),
                  *([_ood_gap(r, splits)] if len(splits) == 2 else []),
-                 _norm(r.get(splits[0]), "optimality_gap"),
+                 *(_norm(r.get(s), "optimality_gap") for s in splits),
+                 *([_poi(first, best) if label != best else "(B)"] if best else []),
+                 *([str(r["env"]), r["budget"], r["seeds"]] if setup else []),
                  *(_ci((r.get(s) or {}).get("score")) for s in splits)]
         lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n"
+    return lines
+
+
+def compact(results: Path, task: str) -> str:
+    """The README's table of a task (:func:`_table` without the env, budget and seeds:
+    a learned row's name carries its seeds)."""
+    table = _task_rows(results, task)
+    if table is None:
+        raise ValueError(f"leaderboard: no committed results for {task} under {results}")
+    summaries, rows, key = table
+    return "\n".join(_table(summaries, rows, key, setup=False)) + "\n"
 
 
 def _worst(summary: Mapping[str, Any], label: str) -> str:
@@ -290,7 +346,11 @@ def render(results: Path) -> str:
              "0 the task's no-control reference (SpinCycle: uncontrolled; SpinControl: "
              "holding the 93 rpm plateau), 100 the privileged oracle (an upper reference, "
              "not a competitor); the IQM over runs x loads with a 95 % stratified "
-             "bootstrap CI. Gap closed is (B - X) / (B - oracle) on the split, B the best "
+             "bootstrap CI. OOD gap: the normalised IQM in distribution minus out of it, "
+             "\"within noise\" where the two intervals overlap. Optimality gap: rliable's, "
+             "the mean shortfall below 100 (the loads an IQM trims weigh in full). P: "
+             "rliable's probability of improvement over the split's best baseline B, "
+             "P(X < B). Gap closed is (B - X) / (B - oracle) on the split, B the best "
              "baseline, printed only where B - oracle is resolved (its paired CI excludes "
              "zero and it is at least 1 % of B); otherwise \"within noise\".", ""]
     for task in TASKS:
@@ -298,22 +358,9 @@ def render(results: Path) -> str:
         if table is None:
             continue
         summaries, rows, key = table
-        resolved = [s for s in summaries if gap_resolved(summaries[s])]
-        head = ["policy", *(f"{s} normalised" for s in summaries), "env (timing)",
-                "training steps", "seeds", *(f"{s} score" for s in summaries),
-                *(f"{s} gap closed" for s in resolved)]
-        lines += [f"## {task}", "", "| " + " | ".join(head) + " |",
-                  "|" + "|".join([":--"] + ["--:"] * (len(head) - 1)) + "|"]
-        for label in sorted(rows, key=key):
-            r = rows[label]
-            cells = [label, *(_norm(r.get(s)) for s in summaries), str(r["env"]),
-                     r["budget"], r["seeds"],
-                     *(_ci((r.get(s) or {}).get("score")) for s in summaries),
-                     *(_gap((r.get(s) or {}).get("gap")) for s in resolved)]
-            lines.append("| " + " | ".join(cells) + " |")
-        lines.append("")
+        lines += [f"## {task}", "", *_table(summaries, rows, key, setup=True), ""]
         lines += [line for s in summaries if summaries[s].get("gap_closed")
-                  and s not in resolved for line in (within_noise(summaries[s], s), "")]
+                  for line in (gap_line(summaries[s], s), "")]
         lines += [f"### {task}: the detail", "", detail(results, task)]
     lines += ["## Adding a row", "",
               "1. Evaluate your policy on both held-out splits of its task, beside the "
