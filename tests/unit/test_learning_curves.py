@@ -84,6 +84,23 @@ def test_a_committed_figure_draws_its_csvs_series(task: str):
             assert drawn[name].get_ydata()[0] == s["normalised"]
 
 
+@pytest.mark.parametrize("task", COMMITTED)
+def test_a_committed_figure_is_its_csv_redrawn(task: str, tmp_path: Path):
+    """The committed PNG is the figure its CSV draws now (pixel for pixel, up to a
+    renderer's antialiasing): a CSV committed without its figure, or the reverse, fails."""
+    import matplotlib.image as mpimg
+
+    _, split, stem = TASKS[task]
+    png = tmp_path / f"{stem}.png"
+    plot_learning_curves(CURVES / f"{stem}.csv", f"{task}: the {split} split during training",
+                         png)
+    new, committed = mpimg.imread(png), mpimg.imread(CURVES / f"{stem}.png")
+    assert new.shape == committed.shape
+    # One seed's point moved by 0.5 on the scale changes about 450 pixels by more than 0.1
+    differing = int((np.abs(new - committed).max(axis=2) > 0.1).sum())
+    assert differing <= 20, f"{differing} pixels differ from the CSV's figure"
+
+
 def test_the_curve_is_the_iqm_over_seeds_with_a_bootstrap_band(tmp_path: Path):
     scale = Scale("uncontrolled", 10.0, 5.0)
     runs = {}
