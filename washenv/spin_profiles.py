@@ -53,9 +53,8 @@ class SpinProfile:
     @classmethod
     def segment(cls, t0: float, rpm0: float, t1: float, rpm1: float) -> SpinProfile:
         """``rpm0`` until ``t0``, a linear ramp to ``rpm1`` at ``t1``, held after: the
-        drive's command of one control step, built once a step from numbers the drive
-        already checked (so without the constructor's checks, which would cost more than
-        the rest of the step's Python)."""
+        drive's command of one control step (Plant.profile after a ramp_drum), from
+        numbers the drive already checked, so without the constructor's checks."""
         points: tuple[tuple[float, float], ...] = (
             (0.0, float(rpm0)), (float(t0), float(rpm0)), (float(t1), float(rpm1)))
         if not t0 > 0.0:

@@ -79,8 +79,12 @@ def validation_curve(source: Path) -> list[dict[str, Any]]:
                 .get("validation") or []]
     if (source / "validation.csv").is_file():
         with (source / "validation.csv").open(newline="") as f:
+            reader = csv.DictReader(f)
+            if not {"timesteps", "headline"} <= set(reader.fieldnames or ()):
+                raise ValueError(f"{source / 'validation.csv'}: needs the columns timesteps "
+                                 f"and headline (it has {reader.fieldnames})")
             return [{"timesteps": int(float(r["timesteps"])), "headline": float(r["headline"])}
-                    for r in csv.DictReader(f)]
+                    for r in reader]
     if (source / "model.json").is_file():
         return [dict(v) for v in json.loads((source / "model.json").read_text())
                 .get("validation") or []]

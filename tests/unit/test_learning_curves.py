@@ -66,6 +66,13 @@ def test_an_exports_curve_covers_its_runs_whole_budget(task: str):
                 v["timesteps"] for v in meta["validation"]]
 
 
+def test_an_exports_validation_csv_without_its_columns_is_refused_by_name(tmp_path: Path):
+    (tmp_path / "validation.csv").write_text("steps,score\n10,1.0\n")
+    with pytest.raises(ValueError, match="validation.csv: needs the columns timesteps and "
+                                         "headline"):
+        validation_curve(tmp_path)
+
+
 @pytest.mark.parametrize("task", COMMITTED)
 def test_a_committed_figure_draws_its_csvs_series(task: str):
     stem = TASKS[task][2]
