@@ -68,7 +68,7 @@ def _search(args: argparse.Namespace) -> int:
             rows = run_search(spec, Path(args.out), tables=Path(args.results),
                               only=tuple(args.config or ()), train=not args.tables_only,
                               train_fn=lambda *a, **kw: train(*a, stop=stop, **kw),
-                              progress=not args.quiet)
+                              progress=not args.quiet, models=Path(args.models))
     except KeyboardInterrupt as exc:
         print(f"washenv: {exc}", file=sys.stderr)
         return 130
@@ -216,6 +216,8 @@ def register_commands(sub: Any) -> None:
     se.add_argument("--spec", default="spin", help="a name in configs/search/ or a YAML path")
     se.add_argument("--out", default="runs/search",
                     help="trials go to OUT/SEARCH/CONFIG/TRIAL/seedN")
+    se.add_argument("--models", default="models",
+                    help="the shipped exports whose curves give each config's seed spread")
     se.add_argument("--results", default="docs/results/search",
                     help="search.csv and search.md go to RESULTS/SEARCH")
     se.add_argument("--config", action="append",

@@ -11,15 +11,25 @@ either, so no trial reads one.
 Resumable like ``make train-...``: a finished trial is read back from its ``run.json``,
 one with a checkpoint is resumed, any other starts afresh. The results go to
 ``search.csv`` (one row a trial) and ``search.md`` (each config's trials, best first),
-committed under ``docs/results/search/<search>/``; a config's winner is adopted by
-editing its YAML by hand, so that every choice is a reviewed commit.
+committed under ``docs/results/search/<search>/``.
+
+One seed a trial cannot tell a better point from a luckier seed, so ``search.md`` also
+gives each config's seed spread at the search's budget: the best validation score, up to
+that many steps, of each of the config's shipped exports (``models/ppo-CONFIG-seedN``,
+trained on its own point). Two one-seed runs differ with a standard deviation of sqrt(2)
+SD; the best trial is adopted over the config's own point only if it beats that point's
+trial by more than 2 sqrt(2) SD, and then by editing the config's YAML by hand, so that
+every choice is a reviewed commit.
 """
 
 from __future__ import annotations
 
+import csv
 import itertools
 import json
+import math
 import shutil
+import statistics
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -88,13 +98,18 @@ class SearchSpec:
         keys = [k for k, _ in self.grid]
         out = []
         for point in itertools.product(*(values for _, values in self.grid)):
-            name = "_".join(f"{k}-{v:g}" if isinstance(v, float) else f"{k}-{v}"
-                            for k, v in zip(keys, point, strict=True))
+            name = point_name(keys, point)
             out.append(replace(config, name=name, ppo={**config.ppo, **dict(zip(keys, point,
                                                                                  strict=True))},
                                total_timesteps=self.total_timesteps,
                                validation_every=self.validation_every))
         return out
+
+
+def point_name(keys: list[str], values: Any) -> str:
+    """A grid point's trial name: ``learning_rate-0.001_ent_coef-0``."""
+    return "_".join(f"{k}-{v:g}" if isinstance(v, float) else f"{k}-{v}"
+                    for k, v in zip(keys, values, strict=True))
 
 
 def trial_score(summary: Mapping[str, Any], select_on: str) -> tuple[float, int]:
@@ -108,14 +123,33 @@ def trial_score(summary: Mapping[str, Any], select_on: str) -> tuple[float, int]
     return float(best[column]), int(best["timesteps"])
 
 
+def seed_spread(config: TrainConfig, models: Path, budget: int) -> list[float]:
+    """The best validation score by ``config.select_on`` within ``budget`` steps of each
+    shipped export of ``config`` (``models/ppo-NAME-seedN/validation.csv``, the runs' whole
+    curves), in seed order: what one seed a trial is up against."""
+    column, higher = SELECTION[config.select_on]
+    out = []
+    exports = sorted(Path(models).glob(f"ppo-{config.name}-seed*/validation.csv"),
+                     key=lambda f: int(f.parent.name.rsplit("seed", 1)[1]))
+    for path in exports:
+        with path.open(newline="") as f:
+            values = [float(r[column]) for r in csv.DictReader(f)
+                      if float(r["timesteps"]) <= budget]
+        if values:
+            out.append(max(values) if higher else min(values))
+    return out
+
+
 def run_search(spec: SearchSpec, out: Path, *, tables: Path | None = None,
                only: tuple[str, ...] = (), train_fn: TrainFn | None = None,
-               progress: bool = False, train: bool = True) -> list[dict[str, Any]]:
+               progress: bool = False, train: bool = True,
+               models: Path | None = None) -> list[dict[str, Any]]:
     """Train (or read back) every trial of ``spec`` under ``out/<spec>/``; write
     ``search.csv`` and ``search.md`` to ``tables/<spec>/`` (default: beside the trials)
     and return the rows. ``only`` restricts the training to some of the spec's configs,
     ``train=False`` trains none (the tables of a search in progress); ``train_fn``
-    (``training.run.train``'s signature) lets a test stand in for training."""
+    (``training.run.train``'s signature) lets a test stand in for training; ``models``:
+    where each config's shipped exports give its seed spread (:func:`seed_spread`)."""
     if train_fn is None:
         from washenv_agents.training.run import train as train_run
     run = train_fn if train_fn is not None else train_run
@@ -125,8 +159,13 @@ def run_search(spec: SearchSpec, out: Path, *, tables: Path | None = None,
                          f"{list(spec.configs)}")
     base = Path(out) / spec.name
     rows: list[dict[str, Any]] = []
+    own: dict[str, tuple[str, list[float]]] = {}
     for name in spec.configs:
         config = TrainConfig.from_yaml(name)
+        keys = [k for k, _ in spec.grid]
+        own[config.name] = (point_name(keys, [config.ppo.get(k) for k in keys]),
+                            seed_spread(config, models, spec.total_timesteps)
+                            if models is not None else [])
         for trial in spec.trials(config):
             where = run_dir(base / config.name, trial, spec.seed)
             summary = _finished(where)
@@ -145,7 +184,7 @@ def run_search(spec: SearchSpec, out: Path, *, tables: Path | None = None,
                          f"best_{config.select_on}": score, "at_steps": at,
                          "steps": summary["timesteps"], "wall_s": summary.get("wall_s"),
                          "validation_loads": trial.validation_loads})
-    _write(Path(tables) / spec.name if tables is not None else base, spec, rows)
+    _write(Path(tables) / spec.name if tables is not None else base, spec, rows, own)
     return rows
 
 
@@ -157,7 +196,32 @@ def _finished(where: Path) -> dict[str, Any] | None:
     return summary if summary.get("finished") else None
 
 
-def _write(base: Path, spec: SearchSpec, rows: list[dict[str, Any]]) -> None:
+def adoption(rows: list[dict[str, Any]], score: str, higher: bool, point: str,
+             spread: list[float], budget: int) -> str:
+    """The line under a config's trials: its seed spread and whether the best trial beats
+    the config's own point by more than 2 sqrt(2) SD (``rows`` best first)."""
+    mine = next((r for r in rows if r["trial"] == point), None)
+    if mine is None:
+        return "The config's own point is not among the finished trials."
+    if len(spread) < 2:
+        return (f"The config's own point: {mine[score]:.3f}. Fewer than two shipped seeds: "
+                "no seed spread to read the trials against.")
+    sd = statistics.stdev(spread)
+    bar = 2 * math.sqrt(2) * sd
+    best = rows[0]
+    gain = (best[score] - mine[score]) if higher else (mine[score] - best[score])
+    verdict = (f"the best trial beats it by {gain:.3f}, more than 2 sqrt(2) SD = {bar:.3f}: "
+               "adopt it" if gain > bar else
+               f"the best trial beats it by {gain:.3f}, within 2 sqrt(2) SD = {bar:.3f}: "
+               "keep the config")
+    seeds = ", ".join(f"{v:.3f}" for v in spread)
+    return (f"The config's own point (marked *) scores {mine[score]:.3f}. Its {len(spread)} "
+            f"shipped seeds' best within the same {budget:,} steps: {seeds} "
+            f"(SD {sd:.3f}); {verdict}.")
+
+
+def _write(base: Path, spec: SearchSpec, rows: list[dict[str, Any]],
+           own: Mapping[str, tuple[str, list[float]]] | None = None) -> None:
     base.mkdir(parents=True, exist_ok=True)
     columns = list(dict.fromkeys(k for r in rows for k in r))
     atomic_write_text(base / "search.csv", rows_to_csv(rows, columns))
@@ -176,7 +240,9 @@ def _write(base: Path, spec: SearchSpec, rows: list[dict[str, Any]]) -> None:
         keys = [k for k, _ in spec.grid]
         lines += [f"## {config}", "", "| " + " | ".join([*keys, score, "at steps"]) + " |",
                   "|" + "---|" * (len(keys) + 2)]
-        lines += ["| " + " | ".join([*(f"{r[k]:g}" for k in keys), f"{r[score]:.3f}",
+        point, spread = (own or {}).get(config, ("", []))
+        lines += ["| " + " | ".join([*(f"{r[k]:g}" for k in keys),
+                                     f"{r[score]:.3f}" + (" *" if r["trial"] == point else ""),
                                      f"{r['at_steps']:,}"]) + " |" for r in mine]
-        lines.append("")
+        lines += ["", adoption(mine, score, higher, point, spread, spec.total_timesteps), ""]
     atomic_write_text(base / "search.md", "\n".join(lines))

@@ -14,7 +14,12 @@ from _support import TINY_PPO
 
 pytest.importorskip("stable_baselines3")
 
-from washenv_agents.training.search import SearchSpec, run_search  # noqa: E402
+from washenv_agents.training.search import (  # noqa: E402
+    SearchSpec,
+    adoption,
+    run_search,
+    seed_spread,
+)
 from washenv_agents.training.train_config import TrainConfig  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -112,6 +117,28 @@ def test_the_search_ranks_by_the_best_validation_and_resumes(tmp_path):
     partial = run_search(spec, tmp_path / "out", train_fn=fake_train, train=False)
     assert len(calls) == 4 and [r["trial"] for r in partial] == [r["trial"] for r in rows[:3]]
     assert "0.001 | 0.01" not in (base / "search.md").read_text()
+
+
+def test_a_winner_is_adopted_only_beyond_the_configs_seed_spread(tmp_path):
+    """The seed spread comes from the shipped exports' curves within the search's budget;
+    the best trial must beat the config's own point by more than 2 sqrt(2) SD."""
+    config = TrainConfig.from_yaml("spin")
+    for seed, curve in enumerate(([(2048, 8.0), (4096, 7.9), (8192, 1.0)],
+                                  [(2048, 8.2), (4096, 8.1)], [(2048, 8.3), (4096, 8.0)])):
+        export = tmp_path / f"ppo-spin-seed{seed}"
+        export.mkdir()
+        export.joinpath("validation.csv").write_text(
+            "timesteps,return,j_v_sum,headline,wall_s\n"
+            + "".join(f"{t}.0,{-h},4.2,{h},1.0\n" for t, h in curve))
+    spread = seed_spread(config, tmp_path, 4096)  # 8192's 1.0 is past the budget
+    assert spread == pytest.approx([7.9, 8.1, 8.0])
+    bar = 2 * 2 ** 0.5 * 0.1  # SD of 7.9, 8.1, 8.0 is 0.1
+    rows = [{"trial": "a", "best_headline": 8.0 - bar - 0.01},
+            {"trial": "own", "best_headline": 8.0}]
+    assert adoption(rows, "best_headline", False, "own", spread, 4096).endswith("adopt it.")
+    rows[0]["best_headline"] = 8.0 - bar + 0.01
+    assert "keep the config" in adoption(rows, "best_headline", False, "own", spread, 4096)
+    assert "no seed spread" in adoption(rows, "best_headline", False, "own", spread[:1], 4096)
 
 
 def test_an_interrupted_trial_stops_the_search_for_a_rerun(tmp_path):
