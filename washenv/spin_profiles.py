@@ -55,10 +55,7 @@ class SpinProfile:
         """``rpm0`` until ``t0``, a linear ramp to ``rpm1`` at ``t1``, held after: the
         drive's command of one control step (Plant.profile after a ramp_drum), from
         numbers the drive already checked, so without the constructor's checks."""
-        points: tuple[tuple[float, float], ...] = (
-            (0.0, float(rpm0)), (float(t0), float(rpm0)), (float(t1), float(rpm1)))
-        if not t0 > 0.0:
-            points = (points[0], points[2])
+        points = segment_points(t0, rpm0, t1, rpm1)
         profile = object.__new__(cls)
         object.__setattr__(profile, "breakpoints", points)
         object.__setattr__(profile, "name", "custom")
@@ -143,6 +140,14 @@ class SpinProfile:
             return cls.stepped(**args)
         except TypeError as exc:
             raise ValueError(f"profile.{kind}: {exc}") from None
+
+
+def segment_points(t0: float, rpm0: float, t1: float, rpm1: float
+                   ) -> tuple[tuple[float, float], ...]:
+    """The breakpoints of :meth:`SpinProfile.segment` (the compiled loop takes them as they
+    are, Plant.ramp_drum): ``rpm0`` from 0 to ``t0``, then a ramp to ``rpm1`` at ``t1``."""
+    points = ((0.0, float(rpm0)), (float(t0), float(rpm0)), (float(t1), float(rpm1)))
+    return points if t0 > 0.0 else (points[0], points[2])
 
 
 DEFAULT_PROFILE = SpinProfile.ramp()

@@ -22,6 +22,7 @@ The body state lives in one float64 array ``raw``: cabinet position (3), quatern
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
@@ -41,6 +42,7 @@ from washenv.plant.kernel import (
     post_step_kernel,
     suspension_kernel,
 )
+from washenv.spin_profiles import segment_points
 
 if TYPE_CHECKING:
     from washenv.plant.world import WorldIds
@@ -340,8 +342,7 @@ def run_steps(s, n, t, row, f_left, f_right):  # pragma: no cover - compiled
     return n, DONE, t, row, speed2
 
 
-def _breakpoints(profile: SpinProfile) -> tuple[np.ndarray, np.ndarray]:
-    bps = profile.breakpoints
+def _breakpoints(bps: Sequence[tuple[float, float]]) -> tuple[np.ndarray, np.ndarray]:
     return np.array([b[0] for b in bps]), np.array([b[1] for b in bps])
 
 
@@ -375,7 +376,7 @@ class CompiledLoop:
                 else np.zeros(3, dtype=np.int64))
         drum_u = pb.getJointInfo(ids.tub, ids.drum_joint, **kw)[4]
         ints = np.array([h, ids.cabinet, ids.tub, ids.floor, drum_u, 0], dtype=np.int64)
-        times, rpms = _breakpoints(profile)
+        times, rpms = _breakpoints(profile.breakpoints)
         return cls(LoopState(
             fn=fn, ints=ints, link=link, settings=np.asarray(settings, dtype=np.float64),
             times=times, rpms=rpms, constants=constants, geometry=geometry, out=out,
@@ -389,17 +390,14 @@ class CompiledLoop:
             motor=np.full(1, np.nan)))
 
     def set_profile(self, profile: SpinProfile) -> None:
-        times, rpms = _breakpoints(profile)
+        times, rpms = _breakpoints(profile.breakpoints)
         self.state = self.state._replace(times=times, rpms=rpms)
 
     def set_ramp(self, t0: float, rpm0: float, t1: float, rpm1: float) -> None:
         """The breakpoints of SpinProfile.segment(t0, rpm0, t1, rpm1), without the
         profile."""
-        if t0 > 0.0:
-            times, rpms = [0.0, float(t0), float(t1)], [float(rpm0), float(rpm0), float(rpm1)]
-        else:
-            times, rpms = [0.0, float(t1)], [float(rpm0), float(rpm1)]
-        self.state = self.state._replace(times=np.array(times), rpms=np.array(rpms))
+        times, rpms = _breakpoints(segment_points(t0, rpm0, t1, rpm1))
+        self.state = self.state._replace(times=times, rpms=rpms)
 
     def forget_motor(self) -> None:
         """A reset: the next step sends the drum motor's target whatever it is."""
