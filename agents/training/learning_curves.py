@@ -83,7 +83,7 @@ def validation_curve(source: Path) -> list[dict[str, Any]]:
             if not {"timesteps", "headline"} <= set(reader.fieldnames or ()):
                 raise ValueError(f"{source / 'validation.csv'}: needs the columns timesteps "
                                  f"and headline (it has {reader.fieldnames})")
-            return [{"timesteps": int(float(r["timesteps"])), "headline": float(r["headline"])}
+            return [{k: int(float(v)) if k == "timesteps" else float(v) for k, v in r.items()}
                     for r in reader]
     if (source / "model.json").is_file():
         return [dict(v) for v in json.loads((source / "model.json").read_text())

@@ -24,7 +24,6 @@ every choice is a reviewed commit.
 
 from __future__ import annotations
 
-import csv
 import itertools
 import json
 import math
@@ -37,6 +36,7 @@ from typing import Any
 
 from washenv.io import atomic_write_text, rows_to_csv
 from washenv.params import CONFIG_DIR, config_file, read_yaml_mapping
+from washenv_agents.training.learning_curves import validation_curve
 from washenv_agents.training.run import run_dir
 from washenv_agents.training.train_config import PPO_KEYS, SELECTION, TrainConfig
 
@@ -126,15 +126,15 @@ def trial_score(summary: Mapping[str, Any], select_on: str) -> tuple[float, int]
 def seed_spread(config: TrainConfig, models: Path, budget: int) -> list[float]:
     """The best validation score by ``config.select_on`` within ``budget`` steps of each
     shipped export of ``config`` (``models/ppo-NAME-seedN/validation.csv``, the runs' whole
-    curves), in seed order: what one seed a trial is up against."""
+    curves, read by learning_curves.validation_curve), in seed order: what one seed a
+    trial is up against."""
     column, higher = SELECTION[config.select_on]
     out = []
     exports = sorted(Path(models).glob(f"ppo-{config.name}-seed*/validation.csv"),
                      key=lambda f: int(f.parent.name.rsplit("seed", 1)[1]))
     for path in exports:
-        with path.open(newline="") as f:
-            values = [float(r[column]) for r in csv.DictReader(f)
-                      if float(r["timesteps"]) <= budget]
+        values = [float(v[column]) for v in validation_curve(path.parent)
+                  if v["timesteps"] <= budget]
         if values:
             out.append(max(values) if higher else min(values))
     return out
@@ -160,9 +160,9 @@ def run_search(spec: SearchSpec, out: Path, *, tables: Path | None = None,
     base = Path(out) / spec.name
     rows: list[dict[str, Any]] = []
     own: dict[str, tuple[str, list[float]]] = {}
+    keys = [k for k, _ in spec.grid]
     for name in spec.configs:
         config = TrainConfig.from_yaml(name)
-        keys = [k for k, _ in spec.grid]
         own[config.name] = (point_name(keys, [config.ppo.get(k) for k in keys]),
                             seed_spread(config, models, spec.total_timesteps)
                             if models is not None else [])
